@@ -1,0 +1,11 @@
+# sunshift_bench: Google Benchmark, one binary, <stage>_bench.cpp per stage.
+find_package(benchmark CONFIG REQUIRED)
+add_executable(sunshift_bench
+    main.cpp
+    core_bench.cpp
+    io_bench.cpp
+)
+target_link_libraries(sunshift_bench PRIVATE sunshift::sunshift benchmark::benchmark)
+target_compile_definitions(sunshift_bench PRIVATE
+    SUNSHIFT_BENCH_PHOTO="${PROJECT_SOURCE_DIR}/examples/photos/sunset_sun_low_mountains.jpg")
+sunshift_target_flags(sunshift_bench)

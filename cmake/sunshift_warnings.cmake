@@ -1,0 +1,18 @@
+# Compiler flags for sunshift's own targets: warnings, floating-point policy, ISA, sanitizers.
+# Dependency headers are included as SYSTEM so these warnings are ours alone.
+function(sunshift_target_flags target)
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
+                                             -Wno-missing-field-initializers)
+    # Floating point: IEEE semantics as written. No -ffast-math (it reorders sums and drops
+    # NaN checks) and no contraction of a*b+c into FMA, so scalar results do not depend on
+    # whether the target ISA has FMA.
+    target_compile_options(${target} PRIVATE -ffp-contract=off -fno-fast-math)
+    if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND SUNSHIFT_ARCH)
+        target_compile_options(${target} PRIVATE -march=${SUNSHIFT_ARCH})
+    endif()
+    if(SUNSHIFT_SANITIZE)
+        target_compile_options(${target} PRIVATE -fsanitize=${SUNSHIFT_SANITIZE}
+                                                 -fno-omit-frame-pointer -fno-sanitize-recover=all)
+        target_link_options(${target} PRIVATE -fsanitize=${SUNSHIFT_SANITIZE})
+    endif()
+endfunction()

@@ -1,0 +1,60 @@
+// ExecContext: how a stage may run (threads, tile size, seed) and where it reports messages.
+//
+// The CLI builds one ExecContext from ExecSettings and passes it down by const reference.
+// It owns a TBB task arena sized to `threads`, so a render that was asked for 2 threads uses 2
+// even on a 64-core node. The library never prints: warnings go to the context's log sink.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include <sunshift/core/status.h>
+
+namespace sunshift {
+
+/// Execution settings shared by every stage.
+struct ExecSettings {
+    int threads = 0;         ///< worker threads; 0 = all cores. Range [0, 1024].
+    int tile_size = 64;      ///< edge of the square tiles of the per-pixel executor. [8, 4096]
+    std::uint64_t seed = 0;  ///< root of every counter-based random number (see rng.h)
+};
+
+/// Check ranges of ExecSettings; invalid_argument names the field.
+Status validate(const ExecSettings& settings);
+
+enum class LogLevel { debug, info, warning };
+using LogFn = std::function<void(LogLevel, const std::string&)>;
+
+class ExecContext {
+public:
+    /// All cores, 64-pixel tiles, seed 0, messages dropped.
+    ExecContext();
+    /// Settings must have passed validate(); `log` may be empty (messages are dropped).
+    explicit ExecContext(const ExecSettings& settings, LogFn log = {});
+
+    const ExecSettings& settings() const { return m_settings; }
+    int threads() const { return m_threads; }  ///< resolved count, >= 1
+    int tile_size() const { return m_settings.tile_size; }
+    std::uint64_t seed() const { return m_settings.seed; }
+
+    void log(LogLevel level, const std::string& message) const;
+    void warn(const std::string& message) const { log(LogLevel::warning, message); }
+
+    /// Run `fn` inside this context's task arena (so nested TBB work uses only its threads).
+    void run(const std::function<void()>& fn) const;
+
+    class Arena;  // wraps tbb::task_arena (src/core/exec.cpp)
+
+private:
+    ExecSettings m_settings;
+    int m_threads = 1;
+    std::shared_ptr<Arena> m_arena;
+    LogFn m_log;
+};
+
+/// Number of hardware threads available to this process (>= 1).
+int hardware_threads();
+
+}  // namespace sunshift

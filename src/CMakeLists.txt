@@ -1,0 +1,51 @@
+# The sunshift library (one static library, by pipeline stage) and the thin CLI.
+find_package(Git QUIET)
+set(SUNSHIFT_GIT_REVISION "")
+if(GIT_FOUND AND EXISTS "${PROJECT_SOURCE_DIR}/.git")
+    execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --short=12 HEAD
+                    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+                    OUTPUT_VARIABLE SUNSHIFT_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+                    ERROR_QUIET)
+endif()
+configure_file("${PROJECT_SOURCE_DIR}/include/sunshift/version.h.in"
+               "${PROJECT_BINARY_DIR}/include/sunshift/version.h" @ONLY)
+
+add_library(sunshift_lib STATIC
+    core/color.cpp
+    core/exec.cpp
+    core/image.cpp
+    core/stats.cpp
+    core/status.cpp
+    core/timer.cpp
+    io/atomic_file.cpp
+    io/image_info.cpp
+    io/image_read.cpp
+    io/image_write.cpp
+    io/stream_check.cpp
+    io/settings.cpp
+    pipeline/convert.cpp
+    post/exposure.cpp
+)
+add_library(sunshift::sunshift ALIAS sunshift_lib)
+set_target_properties(sunshift_lib PROPERTIES OUTPUT_NAME sunshift EXPORT_NAME sunshift
+                                              POSITION_INDEPENDENT_CODE ON)
+target_include_directories(sunshift_lib
+    PUBLIC "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
+           "$<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>"
+           "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>"
+    PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_features(sunshift_lib PUBLIC cxx_std_20)
+target_link_libraries(sunshift_lib
+    PUBLIC TBB::tbb glm::glm
+    PRIVATE OpenImageIO::OpenImageIO opencv_core nlohmann_json::nlohmann_json)
+sunshift_target_flags(sunshift_lib)
+
+add_executable(sunshift
+    cli/args.cpp
+    cli/cmd_convert.cpp
+    cli/cmd_info.cpp
+    cli/main.cpp
+)
+target_link_libraries(sunshift PRIVATE sunshift::sunshift CLI11::CLI11 opencv_core
+                                       nlohmann_json::nlohmann_json)
+sunshift_target_flags(sunshift)

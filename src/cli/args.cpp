@@ -1,0 +1,75 @@
+// Common CLI options, execution context, error reporting.
+#include "args.h"
+
+#include <cstdio>
+#include <iostream>
+
+#include <opencv2/core/utility.hpp>
+
+namespace sunshift::cli {
+
+void add_common_options(CLI::App& cmd, CommonOptions& o) {
+    cmd.add_option("--threads", o.exec.threads, "Worker threads, 0 = all cores")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 1024));
+    cmd.add_option("--tile-size", o.exec.tile_size,
+                   "Tile edge in pixels of the parallel executor (results do not depend on it)")
+        ->capture_default_str()
+        ->check(CLI::Range(8, 4096));
+    cmd.add_option("--seed", o.exec.seed, "Seed of every random number (dither, noise)")
+        ->capture_default_str();
+    auto* quiet = cmd.add_flag("-q,--quiet", o.quiet, "Print only errors");
+    cmd.add_flag("-v,--verbose", o.verbose, "Print details and progress")->excludes(quiet);
+}
+
+Status make_context(const CommonOptions& o, ExecContext& ctx) {
+    SUNSHIFT_RETURN_IF_ERROR(validate(o.exec));
+    const bool quiet = o.quiet, verbose = o.verbose;
+    ctx = ExecContext(o.exec, [quiet, verbose](LogLevel level, const std::string& msg) {
+        if (level == LogLevel::warning && !quiet)
+            std::fprintf(stderr, "sunshift: warning: %s\n", msg.c_str());
+        else if (level != LogLevel::warning && verbose)
+            std::fprintf(stderr, "sunshift: %s\n", msg.c_str());
+    });
+    cv::setNumThreads(ctx.threads());
+    return Status::ok();
+}
+
+std::string command_line(int argc, char** argv) {
+    std::string out;
+    for (int i = 0; i < argc; ++i) {
+        std::string a = argv[i];
+        if (i == 0) a = "sunshift";
+        const bool plain = !a.empty() && a.find_first_not_of(
+                                             "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                             "0123456789-_=.,/:+@%") == std::string::npos;
+        if (!out.empty()) out += ' ';
+        if (plain) {
+            out += a;
+        } else {
+            out += '\'';
+            for (char c : a) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+            out += '\'';
+        }
+    }
+    return out;
+}
+
+int exit_code(StatusCode code) {
+    switch (code) {
+        case StatusCode::ok: return kExitOk;
+        case StatusCode::invalid_argument: return kExitUsage;
+        case StatusCode::bad_input:
+        case StatusCode::io_error: return kExitBadInput;
+        case StatusCode::internal: return kExitInternal;
+    }
+    return kExitInternal;
+}
+
+int report(const Status& status) {
+    if (status.is_ok()) return kExitOk;
+    std::fprintf(stderr, "sunshift: error: %s\n", status.message().c_str());
+    return exit_code(status.code());
+}
+
+}  // namespace sunshift::cli

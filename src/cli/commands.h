@@ -1,0 +1,19 @@
+// Registration of the sunshift commands. Each command adds its subcommand and options to
+// the app and returns the function that runs it after parsing.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace sunshift::cli {
+
+using RunFn = std::function<int()>;
+
+/// `sunshift info IMAGE`: header, EXIF and pixel statistics.
+RunFn add_info_command(CLI::App& app);
+/// `sunshift convert IN -o OUT`: decode, expose, encode.
+RunFn add_convert_command(CLI::App& app, const std::string& command_line);
+
+}  // namespace sunshift::cli

@@ -1,0 +1,57 @@
+# sunshift_tests: one Catch2 binary, each TEST_CASE registered as a ctest test (labels from
+# its tags). Tests mirror src/: tests/<stage>/<unit>_test.cpp.
+find_package(Catch2 2 CONFIG REQUIRED)
+include(Catch)
+
+add_executable(sunshift_tests
+    main.cpp
+    support/bad_files.cpp
+    support/image_compare.cpp
+    support/test_env.cpp
+    cli/cli_test.cpp
+    core/color_test.cpp
+    core/exec_test.cpp
+    core/image_test.cpp
+    core/rng_test.cpp
+    core/stats_test.cpp
+    io/bad_input_test.cpp
+    io/info_test.cpp
+    io/read_test.cpp
+    io/write_test.cpp
+    pipeline/convert_test.cpp
+)
+target_include_directories(sunshift_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(sunshift_tests PRIVATE sunshift::sunshift Catch2::Catch2
+                                             OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+target_compile_definitions(sunshift_tests PRIVATE
+    SUNSHIFT_TEST_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+    SUNSHIFT_TEST_PHOTOS_DIR="${SUNSHIFT_PHOTOS_DIR}"
+    SUNSHIFT_TEST_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+    SUNSHIFT_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test-output"
+    SUNSHIFT_TEST_CLI="$<TARGET_FILE:sunshift>")
+sunshift_target_flags(sunshift_tests)
+add_dependencies(sunshift_tests sunshift)
+
+catch_discover_tests(sunshift_tests
+    WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
+    PROPERTIES TIMEOUT 600)
+
+# Regenerate the golden references (review the images, then commit them).
+add_custom_target(update-golden
+    COMMAND sunshift_tests "[golden]" --update-golden
+    DEPENDS sunshift_tests
+    WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
+    COMMENT "Rewriting tests/golden/*/ref from this build")
+
+# find_package(sunshift) from an installed copy: install to a scratch prefix, then configure,
+# build and run examples/consumer against it. Not under sanitizers (the consumer is not
+# instrumented).
+if(NOT SUNSHIFT_SANITIZE)
+    add_test(NAME install.find_package_consumer
+             COMMAND "${CMAKE_COMMAND}"
+                     -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                     -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                     -DPHOTO=${PROJECT_SOURCE_DIR}/examples/photos/sunset_sun_low_mountains.jpg
+                     -P "${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake")
+    set_tests_properties(install.find_package_consumer PROPERTIES LABELS install TIMEOUT 900)
+endif()
