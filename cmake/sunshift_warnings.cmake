@@ -14,5 +14,8 @@ function(sunshift_target_flags target)
         target_compile_options(${target} PRIVATE -fsanitize=${SUNSHIFT_SANITIZE}
                                                  -fno-omit-frame-pointer -fno-sanitize-recover=all)
         target_link_options(${target} PRIVATE -fsanitize=${SUNSHIFT_SANITIZE})
+        # GCC 12 reports false -Wmaybe-uninitialized inside libstdc++ <regex> (pulled in by
+        # Catch2) once sanitizer instrumentation changes inlining.
+        target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
     endif()
 endfunction()

@@ -31,6 +31,10 @@ target_compile_definitions(sunshift_tests PRIVATE
     SUNSHIFT_TEST_CLI="$<TARGET_FILE:sunshift>")
 sunshift_target_flags(sunshift_tests)
 add_dependencies(sunshift_tests sunshift)
+# Catch2 v2 is one large header: compile it once. main.cpp defines CATCH_CONFIG_RUNNER before
+# including it, so it must not see the precompiled copy.
+target_precompile_headers(sunshift_tests PRIVATE <catch2/catch.hpp>)
+set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
 catch_discover_tests(sunshift_tests
     WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"

@@ -163,6 +163,9 @@ Status read_image(const std::string& path, LoadedImage& out, const ReadSettings&
         out.rgb = apply_orientation(out.rgb, out.info.orientation);
         if (!out.alpha.empty()) out.alpha = apply_orientation(out.alpha, out.info.orientation);
     }
+    ctx.log(LogLevel::info, "read " + path + ": " + std::to_string(out.rgb.width()) + "x" +
+                                std::to_string(out.rgb.height()) + " " + out.info.format + " " +
+                                out.info.pixel_type + ", decoded as " + to_string(out.info.transfer));
     return Status::ok();
 }
 

@@ -177,6 +177,9 @@ Status write_image(const std::string& path, const ImageF& rgb, const ImageF* alp
         case OutputFormat::png:
             spec.attribute("oiio:ColorSpace", "sRGB");
             spec.attribute("oiio:UnassociatedAlpha", 1);
+            // zlib level 3 instead of 6: about twice as fast for 4 % larger files (measured on
+            // the dithered 2400 x 1600 example photo).
+            spec.attribute("png:compressionLevel", 3);
             break;
         case OutputFormat::jpeg:
             spec.attribute("oiio:ColorSpace", "sRGB");
@@ -185,6 +188,7 @@ Status write_image(const std::string& path, const ImageF& rgb, const ImageF* alp
         case OutputFormat::tiff:
             spec.attribute("oiio:ColorSpace", "sRGB");
             spec.attribute("compression", "zip");
+            spec.attribute("tiff:zipquality", 3);  // as PNG: speed over the last few percent
             spec.attribute("oiio:UnassociatedAlpha", 1);
             break;
     }
@@ -227,7 +231,10 @@ Status write_image(const std::string& path, const ImageF& rgb, const ImageF* alp
     if (!ok || !closed)
         return Status::io_error(path + ": write failed: " +
                                 detail::one_line(err.empty() ? out->geterror() : err));
-    return file.commit();
+    SUNSHIFT_RETURN_IF_ERROR(file.commit());
+    ctx.log(LogLevel::info, "wrote " + path + " (" + std::to_string(rgb.width()) + "x" +
+                                std::to_string(rgb.height()) + ", " + type.c_str() + ")");
+    return Status::ok();
 }
 
 }  // namespace sunshift::io
