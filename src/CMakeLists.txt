@@ -11,6 +11,15 @@ configure_file("${PROJECT_SOURCE_DIR}/include/sunshift/version.h.in"
                "${PROJECT_BINARY_DIR}/include/sunshift/version.h" @ONLY)
 
 add_library(sunshift_lib STATIC
+    atmosphere/cache.cpp
+    atmosphere/luts.cpp
+    atmosphere/model.cpp
+    atmosphere/render.cpp
+    atmosphere/settings.cpp
+    atmosphere/sky.cpp
+    atmosphere/spectral_data.cpp
+    atmosphere/spectrum.cpp
+    core/camera.cpp
     core/color.cpp
     core/exec.cpp
     core/image.cpp
@@ -42,6 +51,9 @@ sunshift_target_flags(sunshift_lib)
 
 add_executable(sunshift
     cli/args.cpp
+    cli/atmosphere_options.cpp
+    cli/cmd_precompute.cpp
+    cli/cmd_sky.cpp
     cli/cmd_convert.cpp
     cli/cmd_info.cpp
     cli/main.cpp

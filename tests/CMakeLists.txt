@@ -8,7 +8,13 @@ add_executable(sunshift_tests
     support/bad_files.cpp
     support/image_compare.cpp
     support/test_env.cpp
+    atmosphere/atmosphere_fixture.cpp
+    atmosphere/cache_test.cpp
+    atmosphere/luts_test.cpp
+    atmosphere/spectrum_test.cpp
     cli/cli_test.cpp
+    cli/sky_cli_test.cpp
+    core/camera_test.cpp
     core/color_test.cpp
     core/exec_test.cpp
     core/image_test.cpp
@@ -20,7 +26,9 @@ add_executable(sunshift_tests
     io/write_test.cpp
     pipeline/convert_test.cpp
 )
-target_include_directories(sunshift_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+# src/ too: white-box tests of private mappings (atmosphere/lut_coords.h).
+target_include_directories(sunshift_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
+                                                  "${PROJECT_SOURCE_DIR}/src")
 target_link_libraries(sunshift_tests PRIVATE sunshift::sunshift Catch2::Catch2
                                              OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 target_compile_definitions(sunshift_tests PRIVATE

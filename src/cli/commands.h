@@ -15,5 +15,9 @@ using RunFn = std::function<int()>;
 RunFn add_info_command(CLI::App& app);
 /// `sunshift convert IN -o OUT`: decode, expose, encode.
 RunFn add_convert_command(CLI::App& app, const std::string& command_line);
+/// `sunshift sky -o OUT`: render the sky with no photo.
+RunFn add_sky_command(CLI::App& app, const std::string& command_line);
+/// `sunshift precompute`: fill the atmosphere LUT cache.
+RunFn add_precompute_command(CLI::App& app);
 
 }  // namespace sunshift::cli

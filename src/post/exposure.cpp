@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include <sunshift/core/color.h>
@@ -20,25 +21,31 @@ Status validate(const ExposureSettings& s) {
     return Status::ok();
 }
 
-double log_average_luminance(const ImageF& img, const ExecContext& ctx) {
+double log_average_luminance(const ImageF& img, const ExecContext& ctx, bool skip_black) {
     if (img.empty() || img.channels() < 3) return 0.0;
     // delta keeps log() finite on black pixels (Reinhard's eq. 1).
     constexpr double kDelta = 1e-6;
-    const double sum = deterministic_reduce(
-        img.roi(), ctx, 0.0,
+    struct Sum {
+        double log_sum = 0.0;
+        std::int64_t n = 0;
+    };
+    const Sum sum = deterministic_reduce(
+        img.roi(), ctx, Sum{},
         [&](const Roi& r) {
-            double s = 0.0;
+            Sum s;
             for (int y = r.y0; y < r.y1; ++y) {
                 const float* p = img.pixel(r.x0, y);
                 for (int x = r.x0; x < r.x1; ++x, p += img.channels()) {
                     const double lum = std::max(0.0, kLumR * p[0] + kLumG * p[1] + kLumB * p[2]);
-                    s += std::log(kDelta + lum);
+                    if (skip_black && lum == 0.0) continue;
+                    s.log_sum += std::log(kDelta + lum);
+                    ++s.n;
                 }
             }
             return s;
         },
-        [](double a, double b) { return a + b; });
-    return std::exp(sum / double(img.roi().npixels()));
+        [](Sum a, const Sum& b) { return Sum{a.log_sum + b.log_sum, a.n + b.n}; });
+    return sum.n > 0 ? std::exp(sum.log_sum / double(sum.n)) : 0.0;
 }
 
 void scale_exposure(ImageF& img, double ev, const ExecContext& ctx) {
@@ -53,10 +60,11 @@ void scale_exposure(ImageF& img, double ev, const ExecContext& ctx) {
     });
 }
 
-double expose(ImageF& img, const ExposureSettings& settings, const ExecContext& ctx) {
+double expose(ImageF& img, const ExposureSettings& settings, const ExecContext& ctx,
+              bool skip_black) {
     double ev = settings.exposure_ev;
     if (settings.auto_exposure) {
-        const double lavg = log_average_luminance(img, ctx);
+        const double lavg = log_average_luminance(img, ctx, skip_black);
         // Scale by key / L_avg (Reinhard's eq. 2); a black image is left as it is.
         if (lavg > 1e-5) ev += std::log2(settings.key / lavg);
     }
