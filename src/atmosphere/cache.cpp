@@ -14,11 +14,19 @@
 namespace sunshift::atmosphere {
 namespace {
 
+// FNV-1a over 64-bit words (two floats at a time; a trailing float alone), then mixed.
 std::uint64_t fnv1a(std::uint64_t h, const std::vector<float>& data) {
-    const auto* p = reinterpret_cast<const unsigned char*>(data.data());
-    for (std::size_t i = 0; i < data.size() * sizeof(float); ++i) {
-        h ^= p[i];
-        h *= 0x100000001b3ULL;
+    const std::size_t n = data.size();
+    for (std::size_t i = 0; i + 1 < n; i += 2) {
+        std::uint64_t word;
+        std::memcpy(&word, &data[i], sizeof word);
+        h = (h ^ word) * 0x100000001b3ULL;
+        h ^= h >> 29;
+    }
+    if (n % 2 == 1) {
+        std::uint32_t last;
+        std::memcpy(&last, &data[n - 1], sizeof last);
+        h = (h ^ last) * 0x100000001b3ULL;
     }
     return h;
 }
@@ -98,7 +106,9 @@ Status save_luts(const std::string& path, const AtmosphereLuts& l) {
         specs[i].full_x = specs[i].full_y = 0;
         specs[i].full_width = full_w;
         specs[i].full_height = full_h;
-        specs[i].attribute("compression", "zip");
+        // Uncompressed: the tables are noise-like floats that ZIP barely shrinks, and the
+        // cache must load in a few tens of milliseconds.
+        specs[i].attribute("compression", "none");
         specs[i].attribute("oiio:subimagename", names[i]);
         specs[i].attribute("sunshift:lut_key", hex(settings_hash(l.settings)));
         specs[i].attribute("sunshift:checksum", hex(checksum(l)));

@@ -25,18 +25,23 @@ namespace sunshift::atmosphere::detail {
 
 struct Geometry {
     double rb, rt, H;
+    double A;  ///< normalised distance from the ground to the top along mu_s_min (mu_s map)
     explicit Geometry(const AtmosphereModel& m)
-        : rb(m.bottom_radius), rt(m.top_radius), H(std::sqrt(m.top_radius * m.top_radius -
-                                                            m.bottom_radius * m.bottom_radius)) {}
+        : rb(m.bottom_radius), rt(m.top_radius),
+          H(std::sqrt(m.top_radius * m.top_radius - m.bottom_radius * m.bottom_radius)) {
+        const double D = max0(-rb * m.mu_s_min +
+                                            safe_sqrt(rb * rb * (m.mu_s_min * m.mu_s_min - 1.0) + rt * rt));
+        A = (D - (rt - rb)) / (H - (rt - rb));
+    }
     double rho(double r) const { return safe_sqrt(r * r - rb * rb); }
     double r_from_rho(double rho) const { return std::sqrt(rho * rho + rb * rb); }
 };
 
 // ---- transmittance (r, mu) ----
-inline void transmittance_index(const Geometry& g, double r, double mu, int w, int h, double& fx,
+[[gnu::always_inline]] inline void transmittance_index(const Geometry& g, double r, double mu, int w, int h, double& fx,
                                 double& fy) {
     const double rho = g.rho(r);
-    const double d = std::fmax(0.0, -r * mu + safe_sqrt(r * r * (mu * mu - 1.0) + g.rt * g.rt));
+    const double d = max0(-r * mu + safe_sqrt(r * r * (mu * mu - 1.0) + g.rt * g.rt));
     const double d_min = g.rt - r, d_max = rho + g.H;
     const double x_mu = d_max > d_min ? (d - d_min) / (d_max - d_min) : 0.0;
     fx = std::clamp(x_mu, 0.0, 1.0) * (w - 1);
@@ -57,26 +62,19 @@ struct ScatteringSize {
     int r, mu, mu_s, nu;
 };
 
-inline double mu_s_x_max(const Geometry& g, const AtmosphereModel& m) {
-    // A = normalised distance to the top along mu_s_min, from the ground.
-    const double D = std::fmax(0.0, -g.rb * m.mu_s_min +
-                                        safe_sqrt(g.rb * g.rb * (m.mu_s_min * m.mu_s_min - 1.0) + g.rt * g.rt));
-    return (D - (g.rt - g.rb)) / (g.H - (g.rt - g.rb));
-}
-
-inline double mu_s_to_x(const Geometry& g, const AtmosphereModel& m, double mu_s) {
-    const double d = std::fmax(0.0, -g.rb * mu_s + safe_sqrt(g.rb * g.rb * (mu_s * mu_s - 1.0) + g.rt * g.rt));
+inline double mu_s_to_x(const Geometry& g, const AtmosphereModel&, double mu_s) {
+    const double d = max0(-g.rb * mu_s + safe_sqrt(g.rb * g.rb * (mu_s * mu_s - 1.0) + g.rt * g.rt));
     const double d_min = g.rt - g.rb, d_max = g.H;
     const double a = (d - d_min) / (d_max - d_min);
-    const double A = mu_s_x_max(g, m);
-    return std::clamp(std::fmax(1.0 - a / A, 0.0) / (1.0 + a), 0.0, 1.0);
+    const double A = g.A;
+    return std::clamp(max0(1.0 - a / A) / (1.0 + a), 0.0, 1.0);
 }
 
-inline double x_to_mu_s(const Geometry& g, const AtmosphereModel& m, double x) {
+inline double x_to_mu_s(const Geometry& g, const AtmosphereModel&, double x) {
     const double d_min = g.rt - g.rb, d_max = g.H;
-    const double A = mu_s_x_max(g, m);
+    const double A = g.A;
     const double a = (A - x * A) / (1.0 + x * A);
-    const double d = d_min + std::fmin(a, A) * (d_max - d_min);
+    const double d = d_min + (a < A ? a : A) * (d_max - d_min);
     return d == 0.0 ? 1.0 : clamp_cosine((g.H * g.H - d * d) / (2.0 * g.rb * d));
 }
 
@@ -117,7 +115,7 @@ inline void index_to_mu(const Geometry& g, double r, int j, int n, double& mu, b
 
 /// The valid nu range for given mu and mu_s: nu = mu mu_s +- sqrt((1-mu^2)(1-mu_s^2)).
 inline double clamp_nu(double nu, double mu, double mu_s) {
-    const double s = std::sqrt(std::fmax(0.0, (1.0 - mu * mu) * (1.0 - mu_s * mu_s)));
+    const double s = std::sqrt(max0((1.0 - mu * mu) * (1.0 - mu_s * mu_s)));
     return std::clamp(nu, mu * mu_s - s, mu * mu_s + s);
 }
 
@@ -175,7 +173,7 @@ inline void sample4(const float* table, const ScatteringSize& n, const Scatterin
 
 /// Bilinear interpolation of a C-channel 2D table [y][x] at continuous indices.
 template <int C, class Out>
-inline void sample2(const float* table, int w, int h, double fx, double fy, Out* out) {
+[[gnu::always_inline]] inline void sample2(const float* table, int w, int h, double fx, double fy, Out* out) {
     fx = std::clamp(fx, 0.0, double(w - 1));
     fy = std::clamp(fy, 0.0, double(h - 1));
     const int x0 = std::min(int(fx), w - 1), y0 = std::min(int(fy), h - 1);

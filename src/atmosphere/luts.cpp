@@ -47,7 +47,7 @@ struct Context {
 
 using Spec = std::array<float, N>;
 
-void transmittance_top(const Context& c, double r, double mu, float* out) {
+[[gnu::always_inline]] inline void transmittance_top(const Context& c, double r, double mu, float* out) {
     double fx, fy;
     detail::transmittance_index(c.g, r, mu, c.tw, c.th, fx, fy);
     detail::sample2<N>(c.T, c.tw, c.th, fx, fy, out);
@@ -155,7 +155,7 @@ void compute_single_scattering(const Context& c, SpectralTables& t, const ExecCo
     for_each_scattering_texel(c.sn, ctx, [&](int ir, int imu, int imus, int inu) {
         const TexelParams p = texel_params(c, ir, imu, imus, inu);
         const double dx = distance_to_boundary(c.m, p.r, p.mu, p.ground) / kSingleScatteringSteps;
-        double ray[N] = {}, mie[N] = {};
+        float ray[N] = {}, mie[N] = {};
         // T(x, x_d) = T_top(x) / T_top(x_d) (or the reverse for rays hitting the ground): the
         // texel's own term is the same for every sample.
         float t0[N];
@@ -172,9 +172,9 @@ void compute_single_scattering(const Context& c, SpectralTables& t, const ExecCo
             transmittance_to_sun(c, q.r, q.mu_s, ts);
             const double w = (i == 0 || i == kSingleScatteringSteps) ? 0.5 : 1.0;
             const double alt = q.r - c.m.bottom_radius;
-            const double dr = w * rayleigh_density(c.m, alt), dm = w * mie_density(c.m, alt);
+            const float dr = float(w * rayleigh_density(c.m, alt)), dm = float(w * mie_density(c.m, alt));
             for (int k = 0; k < N; ++k) {
-                const double tt = double(tv[k]) * ts[k];
+                const float tt = tv[k] * ts[k];
                 ray[k] += tt * dr;
                 mie[k] += tt * dm;
             }
@@ -182,8 +182,8 @@ void compute_single_scattering(const Context& c, SpectralTables& t, const ExecCo
         const std::size_t o = detail::scattering_offset(c.sn, ir, imu, imus, inu) * N;
         for (int k = 0; k < N; ++k) {
             const std::size_t kk = std::size_t(k);
-            t.delta_rayleigh[o + kk] = float(ray[k] * dx * c.m.solar_irradiance[kk] * c.m.rayleigh_scattering[kk]);
-            t.delta_mie[o + kk] = float(mie[k] * dx * c.m.solar_irradiance[kk] * c.m.mie_scattering[kk]);
+            t.delta_rayleigh[o + kk] = float(double(ray[k]) * dx * c.m.solar_irradiance[kk] * c.m.rayleigh_scattering[kk]);
+            t.delta_mie[o + kk] = float(double(mie[k]) * dx * c.m.solar_irradiance[kk] * c.m.mie_scattering[kk]);
         }
     });
 }
@@ -273,13 +273,14 @@ void compute_scattering_density(const Context& c, SpectralTables& t, int order,
                 if (sin_v > 1e-9 && sin_s > 1e-9) cphi = std::clamp((nu - mu * mu_s) / (sin_v * sin_s), -1.0, 1.0);
                 const double sphi = std::sqrt(std::fmax(0.0, 1.0 - cphi * cphi));
                 const double wx = cphi * sin_v, wy = sphi * sin_v, wz = mu;
-                double mie[N] = {};
+                float mie[N] = {};
                 for (int i = 0; i < kDirs; ++i) {
                     const auto& d = dir[std::size_t(i)];
                     const double base = wx * d[0] + wz * d[2];
-                    const double pm = mie_phase(c.m.mie_g, clamp_cosine(base + wy * d[1])) +
-                                      mie_phase(c.m.mie_g, clamp_cosine(base - wy * d[1]));
-                    for (int k = 0; k < N; ++k) mie[k] += pm * L[std::size_t(i)][std::size_t(k)];
+                    const float pm = float(mie_phase(c.m.mie_g, clamp_cosine(base + wy * d[1])) +
+                                           mie_phase(c.m.mie_g, clamp_cosine(base - wy * d[1])));
+                    const float* li = L[std::size_t(i)].data();
+                    for (int k = 0; k < N; ++k) mie[k] += pm * li[k];
                 }
                 const std::size_t o = detail::scattering_offset(c.sn, ir, imu, imus, inu) * N;
                 for (int k = 0; k < N; ++k) {
@@ -287,7 +288,7 @@ void compute_scattering_density(const Context& c, SpectralTables& t, int order,
                     const double quad = m0[k] + wx * wx * m2[0][k] + wy * wy * m2[1][k] +
                                         wz * wz * m2[2][k] + 2.0 * wx * wz * m2[4][k];
                     const double jr = c.m.rayleigh_scattering[kk] * rho_r * 3.0 / (16.0 * kPi) * quad;
-                    const double jm = c.m.mie_scattering[kk] * rho_m * mie[k];
+                    const double jm = c.m.mie_scattering[kk] * rho_m * double(mie[k]);
                     t.density[o + kk] = float(jr + jm);
                 }
             }
@@ -302,7 +303,7 @@ void compute_multiple_scattering(const Context& c, SpectralTables& t, const Exec
     for_each_scattering_texel(c.sn, ctx, [&](int ir, int imu, int imus, int inu) {
         const TexelParams p = texel_params(c, ir, imu, imus, inu);
         const double dx = distance_to_boundary(c.m, p.r, p.mu, p.ground) / kMultipleScatteringSteps;
-        double sum[N] = {};
+        float sum[N] = {};
         float t0[N];
         transmittance_top(c, p.r, p.ground ? -p.mu : p.mu, t0);
         for (int i = 0; i <= kMultipleScatteringSteps; ++i) {
@@ -316,11 +317,11 @@ void compute_multiple_scattering(const Context& c, SpectralTables& t, const Exec
                 const float num = p.ground ? td[k] : t0[k], den = p.ground ? t0[k] : td[k];
                 tv[k] = den > 0.0f ? std::min(1.0f, num / den) : 0.0f;
             }
-            const double w = (i == 0 || i == kMultipleScatteringSteps) ? 0.5 : 1.0;
-            for (int k = 0; k < N; ++k) sum[k] += w * double(j[k]) * tv[k];
+            const float w = (i == 0 || i == kMultipleScatteringSteps) ? 0.5f : 1.0f;
+            for (int k = 0; k < N; ++k) sum[k] += w * j[k] * tv[k];
         }
         const std::size_t o = detail::scattering_offset(c.sn, ir, imu, imus, inu) * N;
-        for (int k = 0; k < N; ++k) t.delta_multiple[o + std::size_t(k)] = float(sum[k] * dx);
+        for (int k = 0; k < N; ++k) t.delta_multiple[o + std::size_t(k)] = float(double(sum[k]) * dx);
     });
 }
 

@@ -56,6 +56,23 @@ Status validate(const SkyRenderSettings& s) {
     return Status::ok();
 }
 
+Rgb view_radiance(const Sky& sky, const glm::dvec3& camera, const glm::dvec3& v,
+                  const glm::dvec3& sun, bool sun_disk, double sun_size_scale) {
+    const AtmosphereModel& m = sky.luts().model;
+    const double r = glm::length(camera), mu = glm::dot(camera, v) / r;
+    if (ray_hits_ground(m, r, mu)) {
+        const double d = distance_to_bottom(m, r, mu);
+        const glm::dvec3 point = camera + v * d;
+        Rgb t_ground, e_sun, e_sky;
+        const Rgb in_scatter = sky.sky_radiance_to_point(camera, point, sun, &t_ground);
+        sky.sun_and_sky_irradiance(point, glm::normalize(point), sun, e_sun, e_sky);
+        return in_scatter + t_ground * (m.ground_albedo / kPi) * (e_sun + e_sky);
+    }
+    Rgb l = sky.sky_radiance(camera, v, sun);
+    if (sun_disk) l += sky.sun_radiance(camera, v, sun, sun_size_scale);
+    return l;
+}
+
 Status render_sky(ImageF& out, const Sky& sky, const SkyRenderSettings& s, const ExecContext& ctx) {
     SUNSHIFT_RETURN_IF_ERROR(validate(s));
     const AtmosphereModel& m = sky.luts().model;
@@ -69,20 +86,7 @@ Status render_sky(ImageF& out, const Sky& sky, const SkyRenderSettings& s, const
                 glm::dvec3 v;
                 float* p = out.pixel(x, y);
                 if (!view_direction(s, cam, x + 0.5, y + 0.5, v)) continue;
-                Rgb transmittance;
-                Rgb l = sky.sky_radiance(camera, v, sun, &transmittance);
-                const double r = glm::length(camera), mu = glm::dot(camera, v) / r;
-                if (ray_hits_ground(m, r, mu)) {
-                    // Lambertian ground seen through the atmosphere.
-                    const double d = distance_to_bottom(m, r, mu);
-                    const glm::dvec3 point = camera + v * d;
-                    Rgb t_ground, e_sun, e_sky;
-                    l = sky.sky_radiance_to_point(camera, point, sun, &t_ground);
-                    sky.sun_and_sky_irradiance(point, glm::normalize(point), sun, e_sun, e_sky);
-                    l += t_ground * (m.ground_albedo / kPi) * (e_sun + e_sky);
-                } else if (s.sun_disk) {
-                    l += sky.sun_radiance(camera, v, sun, s.sun_size_scale);
-                }
+                const Rgb l = view_radiance(sky, camera, v, sun, s.sun_disk, s.sun_size_scale);
                 p[0] = float(l.x);
                 p[1] = float(l.y);
                 p[2] = float(l.z);

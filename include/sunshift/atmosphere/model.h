@@ -61,21 +61,23 @@ inline double mie_phase(double g, double nu) {
     return k * (1.0 + nu * nu) / (x * std::sqrt(x));  // x^1.5 without pow()
 }
 
-inline double clamp_cosine(double mu) { return std::fmin(1.0, std::fmax(-1.0, mu)); }
-inline double safe_sqrt(double a) { return std::sqrt(std::fmax(a, 0.0)); }
+// Plain comparisons rather than std::fmin/fmax: those keep IEEE NaN rules and are library
+// calls on the baseline ISA, which showed in the LUT precompute's profile.
+inline double max0(double a) { return a > 0.0 ? a : 0.0; }
+inline double clamp_cosine(double mu) { return mu < -1.0 ? -1.0 : (mu > 1.0 ? 1.0 : mu); }
+inline double safe_sqrt(double a) { return std::sqrt(max0(a)); }
 inline double clamp_radius(const AtmosphereModel& m, double r) {
-    return std::fmin(m.top_radius, std::fmax(m.bottom_radius, r));
+    return r < m.bottom_radius ? m.bottom_radius : (r > m.top_radius ? m.top_radius : r);
 }
 
 /// Distance from radius r along mu to the top of the atmosphere (the far intersection):
 ///     d = -r mu + sqrt(r^2 (mu^2 - 1) + r_top^2).
 inline double distance_to_top(const AtmosphereModel& m, double r, double mu) {
-    return std::fmax(0.0, -r * mu + safe_sqrt(r * r * (mu * mu - 1.0) + m.top_radius * m.top_radius));
+    return max0(-r * mu + safe_sqrt(r * r * (mu * mu - 1.0) + m.top_radius * m.top_radius));
 }
 /// Distance to the ground (near intersection): d = -r mu - sqrt(r^2 (mu^2 - 1) + r_bottom^2).
 inline double distance_to_bottom(const AtmosphereModel& m, double r, double mu) {
-    return std::fmax(0.0,
-                     -r * mu - safe_sqrt(r * r * (mu * mu - 1.0) + m.bottom_radius * m.bottom_radius));
+    return max0(-r * mu - safe_sqrt(r * r * (mu * mu - 1.0) + m.bottom_radius * m.bottom_radius));
 }
 /// Whether the ray (r, mu) hits the ground: mu < 0 and a real intersection exists.
 inline bool ray_hits_ground(const AtmosphereModel& m, double r, double mu) {

@@ -32,6 +32,12 @@ struct SkyRenderSettings {
 
 Status validate(const SkyRenderSettings& s);
 
+/// Radiance seen from `camera` along `view`: the sky (and the sun disc when `sun_disk`), or,
+/// for rays below the horizon, the Lambertian ground lit by sun and sky seen through the
+/// atmosphere.
+Rgb view_radiance(const Sky& sky, const glm::dvec3& camera, const glm::dvec3& view,
+                  const glm::dvec3& sun, bool sun_disk = true, double sun_size_scale = 1.0);
+
 /// Render linear Rec.709 radiance (absolute: luminance in cd/m^2) into `out` (3 channels).
 /// Rays below the horizon see the ground (Lambertian, the atmosphere's albedo) through the
 /// atmosphere.
