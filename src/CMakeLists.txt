@@ -19,6 +19,7 @@ add_library(sunshift_lib STATIC
     atmosphere/sky.cpp
     atmosphere/spectral_data.cpp
     atmosphere/spectrum.cpp
+    core/allocator.cpp
     core/camera.cpp
     core/color.cpp
     core/exec.cpp

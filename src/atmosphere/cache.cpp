@@ -15,7 +15,7 @@ namespace sunshift::atmosphere {
 namespace {
 
 // FNV-1a over 64-bit words (two floats at a time; a trailing float alone), then mixed.
-std::uint64_t fnv1a(std::uint64_t h, const std::vector<float>& data) {
+std::uint64_t fnv1a(std::uint64_t h, const LargeFloatVector& data) {
     const std::size_t n = data.size();
     for (std::size_t i = 0; i + 1 < n; i += 2) {
         std::uint64_t word;
@@ -53,20 +53,6 @@ Shapes shapes(const AtmosphereSettings& s) {
             s.scattering_mu * s.scattering_r, s.irradiance_width, s.irradiance_height};
 }
 
-// The 4D tables are stored [r][mu][mu_s][nu]; the image rows are (r, mu) and the columns
-// (mu_s, nu), which is exactly that memory order, so the two RGB tables are interleaved per
-// texel into 6 channels.
-std::vector<float> interleave(const AtmosphereLuts& l) {
-    const std::size_t n = l.scattering_texels();
-    std::vector<float> out(n * 6);
-    for (std::size_t i = 0; i < n; ++i)
-        for (int c = 0; c < 3; ++c) {
-            out[i * 6 + std::size_t(c)] = l.scattering[i * 3 + std::size_t(c)];
-            out[i * 6 + 3 + std::size_t(c)] = l.single_mie[i * 3 + std::size_t(c)];
-        }
-    return out;
-}
-
 std::vector<std::string> channel_names(int n) {
     std::vector<std::string> names;
     for (int c = 0; c < n; ++c) {
@@ -91,15 +77,17 @@ Status save_luts(const std::string& path, const AtmosphereLuts& l) {
     if (!parent.empty()) fs::create_directories(parent, ec);
     if (ec) return Status::io_error(path + ": cannot create the cache folder: " + ec.message());
     const Shapes sh = shapes(l.settings);
-    OIIO::ImageSpec specs[3] = {
+    constexpr int kParts = 4;
+    OIIO::ImageSpec specs[kParts] = {
         OIIO::ImageSpec(sh.tw, sh.th, kBands, OIIO::TypeDesc::FLOAT),
-        OIIO::ImageSpec(sh.sw, sh.sh, 6, OIIO::TypeDesc::FLOAT),
+        OIIO::ImageSpec(sh.sw, sh.sh, 3, OIIO::TypeDesc::FLOAT),
+        OIIO::ImageSpec(sh.sw, sh.sh, 3, OIIO::TypeDesc::FLOAT),
         OIIO::ImageSpec(sh.iw, sh.ih, 3, OIIO::TypeDesc::FLOAT),
     };
-    const char* names[3] = {"transmittance", "scattering", "irradiance"};
+    const char* names[kParts] = {"transmittance", "scattering", "single_mie", "irradiance"};
     // Every part of a multi-part EXR must share one display window.
     const int full_w = std::max({sh.tw, sh.sw, sh.iw}), full_h = std::max({sh.th, sh.sh, sh.ih});
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < kParts; ++i) {
         // OpenEXR stores channels sorted by name: zero-padded names keep our order.
         specs[i].channelnames = channel_names(specs[i].nchannels);
         specs[i].alpha_channel = -1;
@@ -119,10 +107,10 @@ Status save_luts(const std::string& path, const AtmosphereLuts& l) {
     auto out = OIIO::ImageOutput::create("openexr");
     if (!out || !out->supports("multiimage"))
         return Status::internal(path + ": OpenEXR writer without multi-part support");
-    const std::vector<float> scattering = interleave(l);
-    const float* data[3] = {l.transmittance.data(), scattering.data(), l.irradiance.data()};
-    for (int i = 0; i < 3; ++i) {
-        const bool ok = i == 0 ? out->open(file.temp_path(), 3, specs)
+    const float* data[kParts] = {l.transmittance.data(), l.scattering.data(), l.single_mie.data(),
+                                 l.irradiance.data()};
+    for (int i = 0; i < kParts; ++i) {
+        const bool ok = i == 0 ? out->open(file.temp_path(), kParts, specs)
                                : out->open(file.temp_path(), specs[i], OIIO::ImageOutput::AppendSubimage);
         if (!ok || !out->write_image(OIIO::TypeDesc::FLOAT, data[i]))
             return Status::io_error(path + ": cannot write the LUT cache: " + out->geterror());
@@ -140,10 +128,11 @@ Status load_luts(const std::string& path, const AtmosphereSettings& settings, At
     AtmosphereLuts l;
     l.settings = settings;
     l.model = make_model(settings);
-    const int want[3][3] = {{sh.tw, sh.th, kBands}, {sh.sw, sh.sh, 6}, {sh.iw, sh.ih, 3}};
-    std::vector<float> parts[3];
+    constexpr int kParts = 4;
+    const int want[kParts][3] = {{sh.tw, sh.th, kBands}, {sh.sw, sh.sh, 3}, {sh.sw, sh.sh, 3}, {sh.iw, sh.ih, 3}};
+    LargeFloatVector* parts[kParts] = {&l.transmittance, &l.scattering, &l.single_mie, &l.irradiance};
     std::string stored_sum;
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < kParts; ++i) {
         if (!in->seek_subimage(i, 0)) return Status::bad_input(path + ": cache file lacks part " + std::to_string(i));
         const OIIO::ImageSpec& spec = in->spec();
         if (spec.get_string_attribute("sunshift:lut_key") != key)
@@ -152,22 +141,12 @@ Status load_luts(const std::string& path, const AtmosphereSettings& settings, At
             spec.channelnames != channel_names(want[i][2]))
             return Status::bad_input(path + ": cache table sizes do not match the settings");
         stored_sum = spec.get_string_attribute("sunshift:checksum");
-        parts[i].resize(std::size_t(spec.width) * spec.height * spec.nchannels);
-        if (!in->read_image(i, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, parts[i].data()) ||
+        parts[i]->resize(std::size_t(spec.width) * spec.height * spec.nchannels);
+        if (!in->read_image(i, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, parts[i]->data()) ||
             in->has_error())
             return Status::bad_input(path + ": corrupt cache file (" + in->geterror() + ")");
     }
     in->close();
-    l.transmittance = std::move(parts[0]);
-    l.irradiance = std::move(parts[2]);
-    const std::size_t n = l.scattering_texels();
-    l.scattering.resize(n * 3);
-    l.single_mie.resize(n * 3);
-    for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t c = 0; c < 3; ++c) {
-            l.scattering[i * 3 + c] = parts[1][i * 6 + c];
-            l.single_mie[i * 3 + c] = parts[1][i * 6 + 3 + c];
-        }
     if (hex(checksum(l)) != stored_sum)
         return Status::bad_input(path + ": cache checksum mismatch (corrupt file)");
     out = std::move(l);

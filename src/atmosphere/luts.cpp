@@ -100,11 +100,11 @@ std::array<double, 3> optical_lengths_to_top(const AtmosphereModel& m, double r,
 }
 
 struct SpectralTables {
-    std::vector<float> delta_irradiance;  // [ih][iw][N]
-    std::vector<float> delta_rayleigh;    // [tex][N]
-    std::vector<float> delta_mie;
-    std::vector<float> delta_multiple;
-    std::vector<float> density;
+    LargeFloatVector delta_irradiance;  // [ih][iw][N]
+    LargeFloatVector delta_rayleigh;    // [tex][N]
+    LargeFloatVector delta_mie;
+    LargeFloatVector delta_multiple;
+    LargeFloatVector density;
 };
 
 // Radiance arriving at (r, mu) after `order` bounces in the atmosphere (no ground bounce
@@ -328,7 +328,7 @@ void compute_multiple_scattering(const Context& c, SpectralTables& t, const Exec
 // Indirect irradiance of order n on a horizontal surface: the integral over the upper
 // hemisphere of L_n(w) cos(theta) dw.
 void compute_indirect_irradiance(const Context& c, SpectralTables& t, int order,
-                                 std::vector<float>& out, const ExecContext& ctx) {
+                                 LargeFloatVector& out, const ExecContext& ctx) {
     out.assign(std::size_t(c.iw) * c.ih * N, 0.0f);
     const double dtheta = kPi / kIrrThetaSteps, dphi = kPi / kIrrThetaSteps;
     const TileGrid grid(Roi{0, 0, c.iw, c.ih}, 8);
@@ -359,8 +359,8 @@ void compute_indirect_irradiance(const Context& c, SpectralTables& t, int order,
 
 // Accumulate a spectral scattering table into an RGB one, optionally divided by the Rayleigh
 // phase function at each texel's nu (the convention of the final scattering table).
-void accumulate_rgb(const Context& c, const std::vector<float>& spectral, bool divide_by_rayleigh,
-                    std::vector<float>& rgb, const ExecContext& ctx) {
+void accumulate_rgb(const Context& c, const LargeFloatVector& spectral, bool divide_by_rayleigh,
+                    LargeFloatVector& rgb, const ExecContext& ctx) {
     const auto& w = spectrum_to_rgb_weights();
     for_each_scattering_texel(c.sn, ctx, [&](int ir, int imu, int imus, int inu) {
         const std::size_t o = detail::scattering_offset(c.sn, ir, imu, imus, inu);
@@ -438,14 +438,14 @@ Status build_luts(AtmosphereLuts& out, const AtmosphereSettings& settings, const
     accumulate_rgb(c, t.delta_mie, false, luts.single_mie, ctx);
 
     // 4. Multiple scattering orders.
-    std::vector<float> irradiance_spectral(std::size_t(iw) * ih * N, 0.0f);
+    LargeFloatVector irradiance_spectral(std::size_t(iw) * ih * N, 0.0f);
     const int orders = settings.scattering_orders;
     for (int order = 2; order <= orders; ++order) {
         const double f0 = 0.15 + 0.85 * double(order - 2) / std::max(1, orders - 1);
         report(f0, "scattering density");
         compute_scattering_density(c, t, order, ctx);
         report(f0 + 0.2 / std::max(1, orders - 1), "indirect irradiance");
-        std::vector<float> indirect;
+        LargeFloatVector indirect;
         compute_indirect_irradiance(c, t, order - 1, indirect, ctx);
         for (std::size_t i = 0; i < indirect.size(); ++i) irradiance_spectral[i] += indirect[i];
         t.delta_irradiance = std::move(indirect);
@@ -456,7 +456,7 @@ Status build_luts(AtmosphereLuts& out, const AtmosphereSettings& settings, const
     // As in Bruneton 2017, the sky irradiance holds orders 1..orders-1 of scattered light
     // (with one order only, the single-scattering irradiance).
     if (orders == 1) {
-        std::vector<float> indirect;
+        LargeFloatVector indirect;
         compute_indirect_irradiance(c, t, 1, indirect, ctx);
         irradiance_spectral = std::move(indirect);
     }

@@ -58,13 +58,13 @@ TEST_CASE("transmittance between two points is symmetric", "[atmosphere][closed-
 
 TEST_CASE("LUT texel <-> parameter maps round-trip at texel centres", "[atmosphere][luts]") {
     const auto& l = test::small_luts();
-    const detail::Geometry g(l.model);
+    const atmosphere::detail::Geometry g(l.model);
     const auto& s = l.settings;
     for (int j = 0; j < s.transmittance_height; ++j)
         for (int i = 0; i < s.transmittance_width; i += 7) {
             double r, mu, fx, fy;
-            detail::transmittance_params(g, i, j, s.transmittance_width, s.transmittance_height, r, mu);
-            detail::transmittance_index(g, r, mu, s.transmittance_width, s.transmittance_height, fx, fy);
+            atmosphere::detail::transmittance_params(g, i, j, s.transmittance_width, s.transmittance_height, r, mu);
+            atmosphere::detail::transmittance_index(g, r, mu, s.transmittance_width, s.transmittance_height, fx, fy);
             REQUIRE(fx == Approx(i).margin(1e-6));
             REQUIRE(fy == Approx(j).margin(1e-6));
         }
@@ -72,17 +72,17 @@ TEST_CASE("LUT texel <-> parameter maps round-trip at texel centres", "[atmosphe
     for (int j = 0; j < s.scattering_mu; ++j) {
         double mu;
         bool ground;
-        detail::index_to_mu(g, r, j, s.scattering_mu, mu, ground);
+        atmosphere::detail::index_to_mu(g, r, j, s.scattering_mu, mu, ground);
         REQUIRE(ground == (j < s.scattering_mu / 2));
-        REQUIRE(detail::mu_to_index(g, r, mu, ground, s.scattering_mu) == Approx(j).margin(1e-6));
+        REQUIRE(atmosphere::detail::mu_to_index(g, r, mu, ground, s.scattering_mu) == Approx(j).margin(1e-6));
     }
     for (int i = 0; i < s.scattering_mu_s; ++i) {
         const double x = double(i) / (s.scattering_mu_s - 1);
-        REQUIRE(detail::mu_s_to_x(g, l.model, detail::x_to_mu_s(g, l.model, x)) == Approx(x).margin(1e-9));
+        REQUIRE(atmosphere::detail::mu_s_to_x(g, l.model, atmosphere::detail::x_to_mu_s(g, l.model, x)) == Approx(x).margin(1e-9));
     }
     // mu_s = 1 maps to the last texel and mu_s_min to the first.
-    CHECK(detail::mu_s_to_x(g, l.model, 1.0) == Approx(1.0));
-    CHECK(detail::mu_s_to_x(g, l.model, l.model.mu_s_min) == Approx(0.0).margin(1e-9));
+    CHECK(atmosphere::detail::mu_s_to_x(g, l.model, 1.0) == Approx(1.0));
+    CHECK(atmosphere::detail::mu_s_to_x(g, l.model, l.model.mu_s_min) == Approx(0.0).margin(1e-9));
 }
 
 TEST_CASE("single scattering of a uniform atmosphere matches direct integration in double",

@@ -1,9 +1,9 @@
 // The on-disk LUT cache: one EXR file per atmosphere, named by the hash of every setting.
 //
-// File: <dir>/atmosphere-<16 hex digits of settings_hash>.exr, float samples, ZIP, three
-// subimages: "transmittance" (width x height, 16 band channels), "scattering" (nu * mu_s
-// columns x mu * r rows, 6 channels: scattering RGB then single Mie RGB) and "irradiance"
-// (3 channels). Attributes hold the key, the settings JSON, and an FNV-1a checksum of all
+// File: <dir>/atmosphere-<16 hex digits of settings_hash>.exr, uncompressed float samples,
+// four parts: "transmittance" (width x height, 16 band channels), "scattering" and
+// "single_mie" (nu * mu_s columns x mu * r rows, RGB: Bruneton's 3D packing of the 4D table)
+// and "irradiance" (RGB). Attributes hold the key, the settings JSON, and an FNV-1a checksum of all
 // samples. A file whose key, sizes or checksum do not match, or that cannot be read, is never
 // used: the LUTs are recomputed and the file rewritten. Writes are atomic (temporary file +
 // rename), so processes filling one shared cache never see each other's partial files.

@@ -18,6 +18,7 @@
 
 #include <sunshift/atmosphere/model.h>
 #include <sunshift/atmosphere/settings.h>
+#include <sunshift/core/allocator.h>
 #include <sunshift/core/exec.h>
 #include <sunshift/core/status.h>
 
@@ -27,12 +28,12 @@ struct AtmosphereLuts {
     AtmosphereSettings settings;
     AtmosphereModel model;
     /// [r][mu][band], transmittance_height x transmittance_width x kBands
-    std::vector<float> transmittance;
+    LargeFloatVector transmittance;
     /// [r][mu][mu_s][nu][rgb]
-    std::vector<float> scattering;
-    std::vector<float> single_mie;
+    LargeFloatVector scattering;
+    LargeFloatVector single_mie;
     /// [r][mu_s][rgb]
-    std::vector<float> irradiance;
+    LargeFloatVector irradiance;
 
     std::size_t scattering_texels() const {
         return std::size_t(settings.scattering_r) * settings.scattering_mu *
