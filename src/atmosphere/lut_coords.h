@@ -33,6 +33,9 @@ struct Geometry {
                                             safe_sqrt(rb * rb * (m.mu_s_min * m.mu_s_min - 1.0) + rt * rt));
         A = (D - (rt - rb)) / (H - (rt - rb));
     }
+    /// From precomputed values (Sky keeps them), without the square roots.
+    Geometry(const AtmosphereModel&, double rb_, double rt_, double H_, double A_)
+        : rb(rb_), rt(rt_), H(H_), A(A_) {}
     double rho(double r) const { return safe_sqrt(r * r - rb * rb); }
     double r_from_rho(double rho) const { return std::sqrt(rho * rho + rb * rb); }
 };
@@ -168,6 +171,39 @@ inline void sample4(const float* table, const ScatteringSize& n, const Scatterin
                     if (w == Out(0)) continue;
                     const float* p = table + scattering_offset(n, rs[a], ms[b], ss[e], us[f]) * C;
                     for (int c = 0; c < C; ++c) out[c] += w * Out(p[c]);
+                }
+}
+
+/// Two C-channel 4D tables sampled at the same point (one set of weights).
+template <int C, class Out>
+inline void sample4_pair(const float* a, const float* b, const ScatteringSize& n,
+                         const ScatteringIndex& s, Out* out_a, Out* out_b) {
+    auto split = [](double f, int lo, int hi, int& i0, int& i1, double& t) {
+        f = std::clamp(f, double(lo), double(hi));
+        i0 = std::min(int(f), hi);
+        i1 = std::min(i0 + 1, hi);
+        t = f - i0;
+    };
+    int r0, r1, m0, m1, s0, s1, u0, u1;
+    double tr, tm, ts, tu;
+    split(s.fr, 0, n.r - 1, r0, r1, tr);
+    split(s.fmu, s.mu_lo, s.mu_hi, m0, m1, tm);
+    split(s.fmu_s, 0, n.mu_s - 1, s0, s1, ts);
+    split(s.fnu, 0, n.nu - 1, u0, u1, tu);
+    for (int c = 0; c < C; ++c) out_a[c] = out_b[c] = Out(0);
+    const int rs[2] = {r0, r1}, ms[2] = {m0, m1}, ss[2] = {s0, s1}, us[2] = {u0, u1};
+    const double wr[2] = {1 - tr, tr}, wm[2] = {1 - tm, tm}, ws[2] = {1 - ts, ts}, wu[2] = {1 - tu, tu};
+    for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j)
+            for (int e = 0; e < 2; ++e)
+                for (int f = 0; f < 2; ++f) {
+                    const Out w = Out(wr[i] * wm[j] * ws[e] * wu[f]);
+                    if (w == Out(0)) continue;
+                    const std::size_t o = scattering_offset(n, rs[i], ms[j], ss[e], us[f]) * C;
+                    for (int c = 0; c < C; ++c) {
+                        out_a[c] += w * Out(a[o + std::size_t(c)]);
+                        out_b[c] += w * Out(b[o + std::size_t(c)]);
+                    }
                 }
 }
 

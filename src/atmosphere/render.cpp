@@ -76,7 +76,10 @@ Rgb view_radiance(const Sky& sky, const glm::dvec3& camera, const glm::dvec3& v,
 Status render_sky(ImageF& out, const Sky& sky, const SkyRenderSettings& s, const ExecContext& ctx) {
     SUNSHIFT_RETURN_IF_ERROR(validate(s));
     const AtmosphereModel& m = sky.luts().model;
-    out = ImageF(s.width, s.height, 3);
+    // Reuse the caller's buffer when it already has the size (interactive previews render
+    // many frames; fresh 13 MB buffers cost page faults every frame).
+    if (out.width() != s.width || out.height() != s.height || out.channels() != 3)
+        out = ImageF(s.width, s.height, 3);
     const PinholeCamera cam(s.camera, s.width, s.height);
     const glm::dvec3 camera(0.0, 0.0, m.bottom_radius + std::fmax(s.altitude_m, 0.5));
     const glm::dvec3 sun = direction_from_az_el(s.sun_azimuth_deg, s.sun_elevation_deg);
@@ -85,7 +88,10 @@ Status render_sky(ImageF& out, const Sky& sky, const SkyRenderSettings& s, const
             for (int x = t.roi.x0; x < t.roi.x1; ++x) {
                 glm::dvec3 v;
                 float* p = out.pixel(x, y);
-                if (!view_direction(s, cam, x + 0.5, y + 0.5, v)) continue;
+                if (!view_direction(s, cam, x + 0.5, y + 0.5, v)) {
+                    p[0] = p[1] = p[2] = 0.0f;
+                    continue;
+                }
                 const Rgb l = view_radiance(sky, camera, v, sun, s.sun_disk, s.sun_size_scale);
                 p[0] = float(l.x);
                 p[1] = float(l.y);

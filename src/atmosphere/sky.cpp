@@ -36,11 +36,17 @@ bool enter_atmosphere(const AtmosphereModel& m, glm::dvec3& camera, const glm::d
 
 }  // namespace
 
-Sky::Sky(const AtmosphereLuts& luts) : m_luts(luts) {}
+Sky::Sky(const AtmosphereLuts& luts) : m_luts(luts) {
+    const Geometry g(luts.model);
+    m_rb = g.rb;
+    m_rt = g.rt;
+    m_H = g.H;
+    m_A = g.A;
+}
 
 Spectrum Sky::transmittance_spectrum(double r, double mu) const {
     const auto& s = m_luts.settings;
-    const Geometry g(m_luts.model);
+    const Geometry g(m_luts.model, m_rb, m_rt, m_H, m_A);
     double fx, fy;
     detail::transmittance_index(g, r, mu, s.transmittance_width, s.transmittance_height, fx, fy);
     Spectrum out;
@@ -57,12 +63,11 @@ Rgb Sky::transmittance_rgb(double r, double mu) const {
 Rgb Sky::scattering_rgb(double r, double mu, double mu_s, double nu, bool ground,
                         Rgb* single_mie) const {
     const AtmosphereModel& m = m_luts.model;
-    const Geometry g(m);
+    Geometry g(m, m_rb, m_rt, m_H, m_A);
     const auto n = size_of(m_luts.settings);
     const auto idx = detail::scattering_index(g, m, n, r, mu, mu_s, nu, ground);
     double s[3], mie[3];
-    detail::sample4<3>(m_luts.scattering.data(), n, idx, s);
-    detail::sample4<3>(m_luts.single_mie.data(), n, idx, mie);
+    detail::sample4_pair<3>(m_luts.scattering.data(), m_luts.single_mie.data(), n, idx, s, mie);
     if (single_mie) *single_mie = {mie[0], mie[1], mie[2]};
     return {s[0], s[1], s[2]};
 }
@@ -126,7 +131,7 @@ void Sky::sun_and_sky_irradiance(const glm::dvec3& point, const glm::dvec3& norm
     const double r = clamp_radius(m, glm::length(point));
     const glm::dvec3 up = point / glm::length(point);
     const double mu_s = clamp_cosine(glm::dot(up, sun));
-    const Geometry g(m);
+    const Geometry g(m, m_rb, m_rt, m_H, m_A);
 
     double fx, fy;
     detail::irradiance_index(g, r, mu_s, s.irradiance_width, s.irradiance_height, fx, fy);

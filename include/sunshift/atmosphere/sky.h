@@ -54,6 +54,8 @@ private:
     Rgb transmittance_rgb(double r, double mu) const;
 
     const AtmosphereLuts& m_luts;
+    // Derived geometry (planet radii, H, the mu_s map constant), computed once.
+    double m_rb, m_rt, m_H, m_A;
 };
 
 }  // namespace sunshift::atmosphere
