@@ -12,6 +12,7 @@ add_executable(sunshift_tests
     atmosphere/cache_test.cpp
     atmosphere/luts_test.cpp
     atmosphere/sky_golden_test.cpp
+    atmosphere/sky_view_test.cpp
     atmosphere/spectrum_test.cpp
     cli/cli_test.cpp
     cli/sky_cli_test.cpp

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include <glm/geometric.hpp>
 
@@ -73,6 +74,93 @@ Rgb view_radiance(const Sky& sky, const glm::dvec3& camera, const glm::dvec3& v,
     return l;
 }
 
+SkyViewTable::SkyViewTable(const Sky& sky, const glm::dvec3& camera, const glm::dvec3& sun,
+                           int width, int height, const ExecContext& ctx)
+    : m_width(width), m_height(height) {
+    const AtmosphereModel& m = sky.luts().model;
+    const double r = glm::length(camera);
+    m_up = camera / r;
+    m_sin_horizon = -std::sqrt(std::max(0.0, 1.0 - (m.bottom_radius / r) * (m.bottom_radius / r)));
+    // Horizontal frame: towards the sun's azimuth, and across (any, if the sun is at zenith).
+    glm::dvec3 h = sun - m_up * glm::dot(sun, m_up);
+    if (glm::length(h) < 1e-9) h = glm::cross(m_up, glm::dvec3(1, 0, 0));
+    if (glm::length(h) < 1e-9) h = glm::cross(m_up, glm::dvec3(0, 1, 0));
+    m_sun_h = glm::normalize(h);
+    m_side = glm::cross(m_up, m_sun_h);
+    m_table.assign(std::size_t(width) * height * 3, 0.0f);
+    parallel_tiles(TileGrid(Roi{0, 0, width, height}, 16), ctx, [&](const Tile& t) {
+        for (int y = t.roi.y0; y < t.roi.y1; ++y)
+            for (int x = t.roi.x0; x < t.roi.x1; ++x) {
+                glm::dvec3 v;
+                direction(double(x), double(y), v);
+                const Rgb l = view_radiance(sky, camera, v, sun, false);
+                float* p = m_table.data() + (std::size_t(y) * width + x) * 3;
+                p[0] = float(l.x);
+                p[1] = float(l.y);
+                p[2] = float(l.z);
+            }
+    });
+}
+
+// Table index space: column fx in [0, w-1] for u = sin(phi/2) in [0, 1]; rows [0, h/2 - 1]
+// the sky from the zenith down to just above the horizon, rows [h/2, h - 1] the ground from
+// just below the horizon to the nadir. Within a half, t = sqrt(x) with x the distance in
+// sin(elevation) from the horizon normalised to [0, 1]; the horizon itself lies between the
+// halves and is never interpolated across.
+void SkyViewTable::direction(double fx, double fy, glm::dvec3& v) const {
+    const int half = m_height / 2;
+    const double u = fx / (m_width - 1);
+    const double phi = 2.0 * std::asin(std::min(1.0, u));
+    double s;
+    if (fy < half) {
+        const double t = 1.0 - fy / (half - 1);  // 1 at the zenith row, 0 at the horizon
+        s = m_sin_horizon + t * t * (1.0 - m_sin_horizon);
+        s = std::min(1.0, s + 1e-7);  // stay strictly above the horizon
+    } else {
+        const double t = (fy - half) / (half - 1);  // 0 at the horizon, 1 at the nadir
+        s = m_sin_horizon - t * t * (1.0 + m_sin_horizon);
+        s = std::max(-1.0, s - 1e-7);
+    }
+    const double c = std::sqrt(std::max(0.0, 1.0 - s * s));
+    v = m_up * s + (m_sun_h * std::cos(phi) + m_side * std::sin(phi)) * c;
+}
+
+void SkyViewTable::coords(const glm::dvec3& v, double& fx, double& fy) const {
+    const int half = m_height / 2;
+    const double s = glm::dot(v, m_up);
+    const double hx = glm::dot(v, m_sun_h), hy = glm::dot(v, m_side);
+    const double hl = std::sqrt(hx * hx + hy * hy);
+    // sin(phi / 2) = sqrt((1 - cos phi) / 2).
+    const double cos_phi = hl > 1e-12 ? hx / hl : 1.0;
+    fx = std::sqrt(std::max(0.0, 0.5 * (1.0 - cos_phi))) * (m_width - 1);
+    if (s > m_sin_horizon) {
+        const double t = std::sqrt((s - m_sin_horizon) / (1.0 - m_sin_horizon));
+        fy = (1.0 - t) * (half - 1);
+    } else {
+        const double t = std::sqrt((m_sin_horizon - s) / (1.0 + m_sin_horizon));
+        fy = half + t * (half - 1);
+    }
+}
+
+Rgb SkyViewTable::radiance(const glm::dvec3& v) const {
+    double fx, fy;
+    coords(v, fx, fy);
+    const int half = m_height / 2;
+    const bool sky = fy < half;
+    const int lo = sky ? 0 : half, hi = sky ? half - 1 : m_height - 1;
+    fy = std::clamp(fy, double(lo), double(hi));
+    fx = std::clamp(fx, 0.0, double(m_width - 1));
+    const int x0 = std::min(int(fx), m_width - 2), y0 = std::min(int(fy), hi - 1);
+    const float tx = float(fx - x0), ty = float(fy - y0);
+    const float* p00 = m_table.data() + (std::size_t(y0) * m_width + x0) * 3;
+    const float* p01 = p00 + std::size_t(m_width) * 3;
+    Rgb out;
+    for (int c = 0; c < 3; ++c)
+        out[c] = (1.0f - ty) * ((1.0f - tx) * p00[c] + tx * p00[3 + c]) +
+                 ty * ((1.0f - tx) * p01[c] + tx * p01[3 + c]);
+    return out;
+}
+
 Status render_sky(ImageF& out, const Sky& sky, const SkyRenderSettings& s, const ExecContext& ctx) {
     SUNSHIFT_RETURN_IF_ERROR(validate(s));
     const AtmosphereModel& m = sky.luts().model;
@@ -83,6 +171,9 @@ Status render_sky(ImageF& out, const Sky& sky, const SkyRenderSettings& s, const
     const PinholeCamera cam(s.camera, s.width, s.height);
     const glm::dvec3 camera(0.0, 0.0, m.bottom_radius + std::fmax(s.altitude_m, 0.5));
     const glm::dvec3 sun = direction_from_az_el(s.sun_azimuth_deg, s.sun_elevation_deg);
+    std::optional<SkyViewTable> table;
+    if (!s.exact) table.emplace(sky, camera, sun, 128, 128, ctx);
+    const double cos_sun = std::cos(m.sun_angular_radius * s.sun_size_scale);
     parallel_tiles(out.roi(), ctx, [&](const Tile& t) {
         for (int y = t.roi.y0; y < t.roi.y1; ++y)
             for (int x = t.roi.x0; x < t.roi.x1; ++x) {
@@ -92,7 +183,14 @@ Status render_sky(ImageF& out, const Sky& sky, const SkyRenderSettings& s, const
                     p[0] = p[1] = p[2] = 0.0f;
                     continue;
                 }
-                const Rgb l = view_radiance(sky, camera, v, sun, s.sun_disk, s.sun_size_scale);
+                Rgb l;
+                if (table) {
+                    l = table->radiance(v);
+                    if (s.sun_disk && glm::dot(v, sun) >= cos_sun)
+                        l += sky.sun_radiance(camera, v, sun, s.sun_size_scale);
+                } else {
+                    l = view_radiance(sky, camera, v, sun, s.sun_disk, s.sun_size_scale);
+                }
                 p[0] = float(l.x);
                 p[1] = float(l.y);
                 p[2] = float(l.z);

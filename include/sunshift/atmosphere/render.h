@@ -6,6 +6,8 @@
 #include <sunshift/core/exec.h>
 #include <sunshift/core/image.h>
 
+#include <vector>
+
 namespace sunshift::atmosphere {
 
 enum class Projection {
@@ -28,6 +30,33 @@ struct SkyRenderSettings {
     double altitude_m = 0.0;        ///< camera altitude above the ground, [0, 1e5]
     bool sun_disk = true;
     double sun_size_scale = 1.0;    ///< (0, 50]
+    /// Evaluate the LUTs at every pixel (slow reference path) instead of through the
+    /// per-frame sky-view table (SkyViewTable below).
+    bool exact = false;
+};
+
+/// The radiance of every view direction for one camera position and sun direction,
+/// tabulated once per frame so that pixels cost one bilinear lookup (the "sky-view LUT" of
+/// Hillaire 2020 on top of Bruneton's tables). The sky is symmetric about the sun's vertical
+/// plane, so the table covers the relative azimuth phi in [0, pi], indexed by
+/// u = sin(phi / 2) (fine near the sun's Mie peak); rows index the sine of the elevation
+/// relative to the geometric horizon with a square-root law, half for the sky and half for
+/// the ground, so that the horizon is sampled densely. The sun disc is not in the table.
+class SkyViewTable {
+public:
+    SkyViewTable(const Sky& sky, const glm::dvec3& camera, const glm::dvec3& sun, int width = 256,
+                 int height = 256, const ExecContext& ctx = {});
+    /// Radiance along unit direction `view` (bilinear in the table).
+    Rgb radiance(const glm::dvec3& view) const;
+
+private:
+    void coords(const glm::dvec3& view, double& fx, double& fy) const;
+    void direction(double fx, double fy, glm::dvec3& view) const;
+
+    int m_width, m_height;
+    double m_sin_horizon;       // sine of the geometric horizon elevation (<= 0)
+    glm::dvec3 m_up, m_sun_h, m_side;  // zenith, horizontal towards the sun, and across
+    std::vector<float> m_table;  // [row][column][rgb]
 };
 
 Status validate(const SkyRenderSettings& s);
