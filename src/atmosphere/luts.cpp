@@ -31,6 +31,7 @@ constexpr int N = kBands;
 constexpr int kTransmittanceSteps = 500;
 constexpr int kSingleScatteringSteps = 50;
 constexpr int kMultipleScatteringSteps = 50;
+static_assert(kSingleScatteringSteps < 64 && kMultipleScatteringSteps < 64, "RaySamples holds 64");
 // Incident directions of the scattering density: kThetaSteps x 2 kThetaSteps (as Bruneton).
 constexpr int kThetaSteps = 16;
 // Indirect irradiance: kIrrThetaSteps/2 x 2 kIrrThetaSteps over the upper hemisphere.
@@ -148,43 +149,96 @@ TexelParams texel_params(const Context& c, int ir, int imu, int imus, int inu) {
     return p;
 }
 
+// Iterate over the scattering table by rows (ir, imu): a view ray's sample points, and so
+// its transmittance and densities, are shared by every (mu_s, nu) column of the row.
+template <class Fn>
+void for_each_scattering_row(const ScatteringSize& n, const ExecContext& ctx, Fn&& fn) {
+    const TileGrid grid(Roi{0, 0, 1, n.r * n.mu}, 4);
+    parallel_tiles(grid, ctx, [&](const Tile& tile) {
+        for (int y = tile.roi.y0; y < tile.roi.y1; ++y) fn(y / n.mu, y % n.mu);
+    });
+}
+
+// The sample points of one view ray (r, mu), with the transmittance from the ray's origin.
+struct RaySamples {
+    double r = 0.0, mu = 0.0, dx = 0.0;
+    bool ground = false;
+    int count = 0;
+    std::array<double, 64> d{}, r_d{}, mu_d{};
+    std::array<Spec, 64> t_view{};
+};
+
+void ray_samples(const Context& c, int ir, int imu, int steps, RaySamples& rs) {
+    rs.r = c.g.r_from_rho(c.g.H * double(ir) / (c.sn.r - 1));
+    detail::index_to_mu(c.g, rs.r, imu, c.sn.mu, rs.mu, rs.ground);
+    rs.dx = distance_to_boundary(c.m, rs.r, rs.mu, rs.ground) / steps;
+    rs.count = steps + 1;
+    // T(x, x_d) = T_top(x) / T_top(x_d) (the reversed rays for rays that hit the ground).
+    float t0[N];
+    transmittance_top(c, rs.r, rs.ground ? -rs.mu : rs.mu, t0);
+    for (int i = 0; i < rs.count; ++i) {
+        const double d = i * rs.dx;
+        const double r_d = clamp_radius(c.m, std::sqrt(d * d + 2.0 * rs.r * rs.mu * d + rs.r * rs.r));
+        const double mu_d = clamp_cosine((rs.r * rs.mu + d) / r_d);
+        rs.d[std::size_t(i)] = d;
+        rs.r_d[std::size_t(i)] = r_d;
+        rs.mu_d[std::size_t(i)] = mu_d;
+        float td[N];
+        transmittance_top(c, r_d, rs.ground ? -mu_d : mu_d, td);
+        Spec& tv = rs.t_view[std::size_t(i)];
+        for (int k = 0; k < N; ++k) {
+            const float num = rs.ground ? td[k] : t0[k], den = rs.ground ? t0[k] : td[k];
+            tv[std::size_t(k)] = den > 0.0f ? std::min(1.0f, num / den) : 0.0f;
+        }
+    }
+}
+
+// mu_s and nu of column (imus, inu) for a ray of cosine mu (nu clamped to its valid range).
+void column_params(const Context& c, double mu, int imus, int inu, double& mu_s, double& nu) {
+    mu_s = detail::x_to_mu_s(c.g, c.m, double(imus) / (c.sn.mu_s - 1));
+    nu = detail::clamp_nu(2.0 * inu / (c.sn.nu - 1) - 1.0, mu, mu_s);
+}
+
+// Single scattering (Bruneton's ComputeSingleScattering): the trapezoidal integral along the
+// view ray of T(x, x_d) T_sun(x_d) rho(x_d), times E_sun beta at sea level.
 void compute_single_scattering(const Context& c, SpectralTables& t, const ExecContext& ctx) {
     const std::size_t texels = std::size_t(c.sn.r) * c.sn.mu * c.sn.mu_s * c.sn.nu;
     t.delta_rayleigh.assign(texels * N, 0.0f);
     t.delta_mie.assign(texels * N, 0.0f);
-    for_each_scattering_texel(c.sn, ctx, [&](int ir, int imu, int imus, int inu) {
-        const TexelParams p = texel_params(c, ir, imu, imus, inu);
-        const double dx = distance_to_boundary(c.m, p.r, p.mu, p.ground) / kSingleScatteringSteps;
-        float ray[N] = {}, mie[N] = {};
-        // T(x, x_d) = T_top(x) / T_top(x_d) (or the reverse for rays hitting the ground): the
-        // texel's own term is the same for every sample.
-        float t0[N];
-        transmittance_top(c, p.r, p.ground ? -p.mu : p.mu, t0);
-        for (int i = 0; i <= kSingleScatteringSteps; ++i) {
-            const double d = i * dx;
-            const RayPoint q = advance(c.m, p.r, p.mu, p.mu_s, p.nu, d);
-            float tv[N], ts[N], td[N];
-            transmittance_top(c, q.r, p.ground ? -q.mu : q.mu, td);
-            for (int k = 0; k < N; ++k) {
-                const float num = p.ground ? td[k] : t0[k], den = p.ground ? t0[k] : td[k];
-                tv[k] = den > 0.0f ? std::min(1.0f, num / den) : 0.0f;
-            }
-            transmittance_to_sun(c, q.r, q.mu_s, ts);
-            const double w = (i == 0 || i == kSingleScatteringSteps) ? 0.5 : 1.0;
-            const double alt = q.r - c.m.bottom_radius;
-            const float dr = float(w * rayleigh_density(c.m, alt)), dm = float(w * mie_density(c.m, alt));
-            for (int k = 0; k < N; ++k) {
-                const float tt = tv[k] * ts[k];
-                ray[k] += tt * dr;
-                mie[k] += tt * dm;
-            }
+    for_each_scattering_row(c.sn, ctx, [&](int ir, int imu) {
+        RaySamples rs;
+        ray_samples(c, ir, imu, kSingleScatteringSteps, rs);
+        std::array<float, 64> wr{}, wm{};
+        for (int i = 0; i < rs.count; ++i) {
+            const double w = (i == 0 || i == rs.count - 1) ? 0.5 : 1.0;
+            const double alt = rs.r_d[std::size_t(i)] - c.m.bottom_radius;
+            wr[std::size_t(i)] = float(w * rayleigh_density(c.m, alt));
+            wm[std::size_t(i)] = float(w * mie_density(c.m, alt));
         }
-        const std::size_t o = detail::scattering_offset(c.sn, ir, imu, imus, inu) * N;
-        for (int k = 0; k < N; ++k) {
-            const std::size_t kk = std::size_t(k);
-            t.delta_rayleigh[o + kk] = float(double(ray[k]) * dx * c.m.solar_irradiance[kk] * c.m.rayleigh_scattering[kk]);
-            t.delta_mie[o + kk] = float(double(mie[k]) * dx * c.m.solar_irradiance[kk] * c.m.mie_scattering[kk]);
-        }
+        for (int imus = 0; imus < c.sn.mu_s; ++imus)
+            for (int inu = 0; inu < c.sn.nu; ++inu) {
+                double mu_s, nu;
+                column_params(c, rs.mu, imus, inu, mu_s, nu);
+                float ray[N] = {}, mie[N] = {};
+                for (int i = 0; i < rs.count; ++i) {
+                    const std::size_t ii = std::size_t(i);
+                    const double mu_s_d = clamp_cosine((rs.r * mu_s + rs.d[ii] * nu) / rs.r_d[ii]);
+                    float ts[N];
+                    transmittance_to_sun(c, rs.r_d[ii], mu_s_d, ts);
+                    const Spec& tv = rs.t_view[ii];
+                    for (int k = 0; k < N; ++k) {
+                        const float tt = tv[std::size_t(k)] * ts[k];
+                        ray[k] += tt * wr[ii];
+                        mie[k] += tt * wm[ii];
+                    }
+                }
+                const std::size_t o = detail::scattering_offset(c.sn, ir, imu, imus, inu) * N;
+                for (int k = 0; k < N; ++k) {
+                    const std::size_t kk = std::size_t(k);
+                    t.delta_rayleigh[o + kk] = float(double(ray[k]) * rs.dx * c.m.solar_irradiance[kk] * c.m.rayleigh_scattering[kk]);
+                    t.delta_mie[o + kk] = float(double(mie[k]) * rs.dx * c.m.solar_irradiance[kk] * c.m.mie_scattering[kk]);
+                }
+            }
     });
 }
 
@@ -297,31 +351,76 @@ void compute_scattering_density(const Context& c, SpectralTables& t, int order,
 }
 
 // Scattering of order n: the integral along the view ray of T(x, x_t) J_n(x_t) dt.
+//
+// Every texel of a row (ir, imu) integrates along the same ray, so for each sample point the
+// density table is first interpolated in r and mu into a (mu_s, nu) slice; each column then
+// needs only a bilinear lookup in that slice. Samples are the outer loop so that the slice
+// and the 256 column sums stay in cache. The weights are those of the 4D interpolation, so
+// the result equals sampling the 4D table directly.
 void compute_multiple_scattering(const Context& c, SpectralTables& t, const ExecContext& ctx) {
     const std::size_t texels = std::size_t(c.sn.r) * c.sn.mu * c.sn.mu_s * c.sn.nu;
     t.delta_multiple.assign(texels * N, 0.0f);
-    for_each_scattering_texel(c.sn, ctx, [&](int ir, int imu, int imus, int inu) {
-        const TexelParams p = texel_params(c, ir, imu, imus, inu);
-        const double dx = distance_to_boundary(c.m, p.r, p.mu, p.ground) / kMultipleScatteringSteps;
-        float sum[N] = {};
-        float t0[N];
-        transmittance_top(c, p.r, p.ground ? -p.mu : p.mu, t0);
-        for (int i = 0; i <= kMultipleScatteringSteps; ++i) {
-            const double d = i * dx;
-            const RayPoint q = advance(c.m, p.r, p.mu, p.mu_s, p.nu, d);
-            const auto idx = detail::scattering_index(c.g, c.m, c.sn, q.r, q.mu, q.mu_s, p.nu, p.ground);
-            float j[N], tv[N], td[N];
-            detail::sample4<N>(t.density.data(), c.sn, idx, j);
-            transmittance_top(c, q.r, p.ground ? -q.mu : q.mu, td);
-            for (int k = 0; k < N; ++k) {
-                const float num = p.ground ? td[k] : t0[k], den = p.ground ? t0[k] : td[k];
-                tv[k] = den > 0.0f ? std::min(1.0f, num / den) : 0.0f;
+    const int cols = c.sn.mu_s * c.sn.nu;
+    for_each_scattering_row(c.sn, ctx, [&](int ir, int imu) {
+        RaySamples rs;
+        ray_samples(c, ir, imu, kMultipleScatteringSteps, rs);
+        const std::size_t ncols = std::size_t(cols);
+        std::vector<double> col_mu_s(ncols), col_nu(ncols), col_fnu(ncols);
+        for (int imus = 0; imus < c.sn.mu_s; ++imus)
+            for (int inu = 0; inu < c.sn.nu; ++inu) {
+                const std::size_t k = std::size_t(imus * c.sn.nu + inu);
+                column_params(c, rs.mu, imus, inu, col_mu_s[k], col_nu[k]);
+                col_fnu[k] = std::clamp((col_nu[k] + 1.0) * 0.5, 0.0, 1.0) * (c.sn.nu - 1);
             }
-            const float w = (i == 0 || i == kMultipleScatteringSteps) ? 0.5f : 1.0f;
-            for (int k = 0; k < N; ++k) sum[k] += w * j[k] * tv[k];
+        std::vector<float> sums(ncols * N, 0.0f);
+        std::vector<float> slice(ncols * N);
+        for (int i = 0; i < rs.count; ++i) {
+            const std::size_t ii = std::size_t(i);
+            // Interpolate the density in (r, mu) at this sample: a (mu_s, nu) slice.
+            const auto base = detail::scattering_index(c.g, c.m, c.sn, rs.r_d[ii], rs.mu_d[ii], 1.0, 0.0, rs.ground);
+            auto split = [](double f, int lo, int hi, int& i0, int& i1, float& w) {
+                f = std::clamp(f, double(lo), double(hi));
+                i0 = std::min(int(f), hi);
+                i1 = std::min(i0 + 1, hi);
+                w = float(f - i0);
+            };
+            int r0, r1, m0, m1;
+            float tr, tm;
+            split(base.fr, 0, c.sn.r - 1, r0, r1, tr);
+            split(base.fmu, base.mu_lo, base.mu_hi, m0, m1, tm);
+            const float w00 = (1 - tr) * (1 - tm), w01 = (1 - tr) * tm, w10 = tr * (1 - tm), w11 = tr * tm;
+            const float* p00 = t.density.data() + detail::scattering_offset(c.sn, r0, m0, 0, 0) * N;
+            const float* p01 = t.density.data() + detail::scattering_offset(c.sn, r0, m1, 0, 0) * N;
+            const float* p10 = t.density.data() + detail::scattering_offset(c.sn, r1, m0, 0, 0) * N;
+            const float* p11 = t.density.data() + detail::scattering_offset(c.sn, r1, m1, 0, 0) * N;
+            for (std::size_t k = 0; k < slice.size(); ++k)
+                slice[k] = w00 * p00[k] + w01 * p01[k] + w10 * p10[k] + w11 * p11[k];
+            const float w = (i == 0 || i == rs.count - 1) ? 0.5f : 1.0f;
+            const Spec& tv = rs.t_view[ii];
+            for (int col = 0; col < cols; ++col) {
+                const std::size_t cc = std::size_t(col);
+                const double mu_s_d = clamp_cosine((rs.r * col_mu_s[cc] + rs.d[ii] * col_nu[cc]) / rs.r_d[ii]);
+                int s0, s1, u0, u1;
+                float ts, tu;
+                split(detail::mu_s_to_x(c.g, c.m, mu_s_d) * (c.sn.mu_s - 1), 0, c.sn.mu_s - 1, s0, s1, ts);
+                split(col_fnu[cc], 0, c.sn.nu - 1, u0, u1, tu);
+                const float* q00 = slice.data() + std::size_t(s0 * c.sn.nu + u0) * N;
+                const float* q01 = slice.data() + std::size_t(s0 * c.sn.nu + u1) * N;
+                const float* q10 = slice.data() + std::size_t(s1 * c.sn.nu + u0) * N;
+                const float* q11 = slice.data() + std::size_t(s1 * c.sn.nu + u1) * N;
+                const float a00 = (1 - ts) * (1 - tu), a01 = (1 - ts) * tu, a10 = ts * (1 - tu), a11 = ts * tu;
+                float* out = sums.data() + cc * N;
+                for (int k = 0; k < N; ++k) {
+                    const float j = a00 * q00[k] + a01 * q01[k] + a10 * q10[k] + a11 * q11[k];
+                    out[k] += w * j * tv[std::size_t(k)];
+                }
+            }
         }
-        const std::size_t o = detail::scattering_offset(c.sn, ir, imu, imus, inu) * N;
-        for (int k = 0; k < N; ++k) t.delta_multiple[o + std::size_t(k)] = float(double(sum[k]) * dx);
+        for (int col = 0; col < cols; ++col) {
+            const std::size_t o = detail::scattering_offset(c.sn, ir, imu, col / c.sn.nu, col % c.sn.nu) * N;
+            for (int k = 0; k < N; ++k)
+                t.delta_multiple[o + std::size_t(k)] = float(double(sums[std::size_t(col) * N + std::size_t(k)]) * rs.dx);
+        }
     });
 }
 
