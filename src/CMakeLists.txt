@@ -14,6 +14,7 @@ add_library(sunshift_lib STATIC
     atmosphere/cache.cpp
     atmosphere/luts.cpp
     atmosphere/model.cpp
+    atmosphere/reference.cpp
     atmosphere/render.cpp
     atmosphere/settings.cpp
     atmosphere/sky.cpp

@@ -11,6 +11,7 @@ add_executable(sunshift_tests
     atmosphere/atmosphere_fixture.cpp
     atmosphere/cache_test.cpp
     atmosphere/luts_test.cpp
+    atmosphere/reference_test.cpp
     atmosphere/sky_golden_test.cpp
     atmosphere/sky_view_test.cpp
     atmosphere/spectrum_test.cpp
