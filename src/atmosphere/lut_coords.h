@@ -145,66 +145,70 @@ inline std::size_t scattering_offset(const ScatteringSize& n, int ir, int imu, i
     return ((std::size_t(ir) * n.mu + imu) * n.mu_s + imus) * n.nu + inu;
 }
 
-/// Linear interpolation of a C-channel 4D table at continuous indices.
-template <int C, class Out>
-inline void sample4(const float* table, const ScatteringSize& n, const ScatteringIndex& s, Out* out) {
-    auto split = [](double f, int lo, int hi, int& i0, int& i1, double& t) {
-        f = std::clamp(f, double(lo), double(hi));
-        i0 = std::min(int(f), hi);
-        i1 = std::min(i0 + 1, hi);
-        t = f - i0;
-    };
-    int r0, r1, m0, m1, s0, s1, u0, u1;
+/// Split a continuous index clamped to [lo, hi] into the two neighbours and the weight of
+/// the upper one.
+template <class W>
+inline void split_index(double f, int lo, int hi, int& i0, int& i1, W& t) {
+    f = std::clamp(f, double(lo), double(hi));
+    i0 = std::min(int(f), hi);
+    i1 = std::min(i0 + 1, hi);
+    t = W(f - i0);
+}
+
+/// The 16 corners (flat texel offsets) and weights of a 4D linear interpolation.
+struct Corners4 {
+    std::size_t offset[16];
+    double weight[16];
+};
+
+inline Corners4 corners4(const ScatteringSize& n, const ScatteringIndex& s) {
+    int r[2], m[2], ms[2], u[2];
     double tr, tm, ts, tu;
-    split(s.fr, 0, n.r - 1, r0, r1, tr);
-    split(s.fmu, s.mu_lo, s.mu_hi, m0, m1, tm);
-    split(s.fmu_s, 0, n.mu_s - 1, s0, s1, ts);
-    split(s.fnu, 0, n.nu - 1, u0, u1, tu);
-    for (int c = 0; c < C; ++c) out[c] = Out(0);
-    const int rs[2] = {r0, r1}, ms[2] = {m0, m1}, ss[2] = {s0, s1}, us[2] = {u0, u1};
+    split_index(s.fr, 0, n.r - 1, r[0], r[1], tr);
+    split_index(s.fmu, s.mu_lo, s.mu_hi, m[0], m[1], tm);
+    split_index(s.fmu_s, 0, n.mu_s - 1, ms[0], ms[1], ts);
+    split_index(s.fnu, 0, n.nu - 1, u[0], u[1], tu);
     const double wr[2] = {1 - tr, tr}, wm[2] = {1 - tm, tm}, ws[2] = {1 - ts, ts}, wu[2] = {1 - tu, tu};
+    Corners4 c;
+    int k = 0;
     for (int a = 0; a < 2; ++a)
         for (int b = 0; b < 2; ++b)
             for (int e = 0; e < 2; ++e)
-                for (int f = 0; f < 2; ++f) {
-                    const Out w = Out(wr[a] * wm[b] * ws[e] * wu[f]);
-                    if (w == Out(0)) continue;
-                    const float* p = table + scattering_offset(n, rs[a], ms[b], ss[e], us[f]) * C;
-                    for (int c = 0; c < C; ++c) out[c] += w * Out(p[c]);
+                for (int f = 0; f < 2; ++f, ++k) {
+                    c.offset[k] = scattering_offset(n, r[a], m[b], ms[e], u[f]);
+                    c.weight[k] = wr[a] * wm[b] * ws[e] * wu[f];
                 }
+    return c;
+}
+
+/// Linear interpolation of a C-channel 4D table at continuous indices.
+template <int C, class Out>
+inline void sample4(const float* table, const ScatteringSize& n, const ScatteringIndex& s, Out* out) {
+    const Corners4 c = corners4(n, s);
+    for (int ch = 0; ch < C; ++ch) out[ch] = Out(0);
+    for (int k = 0; k < 16; ++k) {
+        const Out w = Out(c.weight[k]);
+        if (w == Out(0)) continue;
+        const float* p = table + c.offset[k] * C;
+        for (int ch = 0; ch < C; ++ch) out[ch] += w * Out(p[ch]);
+    }
 }
 
 /// Two C-channel 4D tables sampled at the same point (one set of weights).
 template <int C, class Out>
 inline void sample4_pair(const float* a, const float* b, const ScatteringSize& n,
                          const ScatteringIndex& s, Out* out_a, Out* out_b) {
-    auto split = [](double f, int lo, int hi, int& i0, int& i1, double& t) {
-        f = std::clamp(f, double(lo), double(hi));
-        i0 = std::min(int(f), hi);
-        i1 = std::min(i0 + 1, hi);
-        t = f - i0;
-    };
-    int r0, r1, m0, m1, s0, s1, u0, u1;
-    double tr, tm, ts, tu;
-    split(s.fr, 0, n.r - 1, r0, r1, tr);
-    split(s.fmu, s.mu_lo, s.mu_hi, m0, m1, tm);
-    split(s.fmu_s, 0, n.mu_s - 1, s0, s1, ts);
-    split(s.fnu, 0, n.nu - 1, u0, u1, tu);
-    for (int c = 0; c < C; ++c) out_a[c] = out_b[c] = Out(0);
-    const int rs[2] = {r0, r1}, ms[2] = {m0, m1}, ss[2] = {s0, s1}, us[2] = {u0, u1};
-    const double wr[2] = {1 - tr, tr}, wm[2] = {1 - tm, tm}, ws[2] = {1 - ts, ts}, wu[2] = {1 - tu, tu};
-    for (int i = 0; i < 2; ++i)
-        for (int j = 0; j < 2; ++j)
-            for (int e = 0; e < 2; ++e)
-                for (int f = 0; f < 2; ++f) {
-                    const Out w = Out(wr[i] * wm[j] * ws[e] * wu[f]);
-                    if (w == Out(0)) continue;
-                    const std::size_t o = scattering_offset(n, rs[i], ms[j], ss[e], us[f]) * C;
-                    for (int c = 0; c < C; ++c) {
-                        out_a[c] += w * Out(a[o + std::size_t(c)]);
-                        out_b[c] += w * Out(b[o + std::size_t(c)]);
-                    }
-                }
+    const Corners4 c = corners4(n, s);
+    for (int ch = 0; ch < C; ++ch) out_a[ch] = out_b[ch] = Out(0);
+    for (int k = 0; k < 16; ++k) {
+        const Out w = Out(c.weight[k]);
+        if (w == Out(0)) continue;
+        const std::size_t o = c.offset[k] * C;
+        for (int ch = 0; ch < C; ++ch) {
+            out_a[ch] += w * Out(a[o + std::size_t(ch)]);
+            out_b[ch] += w * Out(b[o + std::size_t(ch)]);
+        }
+    }
 }
 
 /// Bilinear interpolation of a C-channel 2D table [y][x] at continuous indices.

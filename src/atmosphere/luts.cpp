@@ -378,11 +378,8 @@ void compute_multiple_scattering(const Context& c, SpectralTables& t, const Exec
             const std::size_t ii = std::size_t(i);
             // Interpolate the density in (r, mu) at this sample: a (mu_s, nu) slice.
             const auto base = detail::scattering_index(c.g, c.m, c.sn, rs.r_d[ii], rs.mu_d[ii], 1.0, 0.0, rs.ground);
-            auto split = [](double f, int lo, int hi, int& i0, int& i1, float& w) {
-                f = std::clamp(f, double(lo), double(hi));
-                i0 = std::min(int(f), hi);
-                i1 = std::min(i0 + 1, hi);
-                w = float(f - i0);
+            const auto split = [](double f, int lo, int hi, int& i0, int& i1, float& w) {
+                detail::split_index(f, lo, hi, i0, i1, w);
             };
             int r0, r1, m0, m1;
             float tr, tm;

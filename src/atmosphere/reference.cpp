@@ -27,6 +27,13 @@ void transmittance_from_depth(const AtmosphereModel& m, const std::array<double,
     }
 }
 
+// Advance a running optical depth by one trapezoid step from density `prev` to `rho`.
+void accumulate_depth(std::array<double, 3>& tau, std::array<double, 3>& prev,
+                      const std::array<double, 3>& rho, double dx) {
+    for (int s = 0; s < 3; ++s) tau[std::size_t(s)] += 0.5 * (prev[std::size_t(s)] + rho[std::size_t(s)]) * dx;
+    prev = rho;
+}
+
 // Distance from p along unit d to the atmosphere boundary (ground or top), and whether the
 // ground was hit.
 double boundary(const AtmosphereModel& m, const V3& p, const V3& d, bool& ground) {
@@ -70,9 +77,7 @@ void single(const AtmosphereModel& m, const V3& p, const V3& d, const V3& sun,
     for (int i = 0; i <= rs.view_steps; ++i) {
         const V3 q = add(p, d, i * dx);
         const auto rho = densities(m, q);
-        if (i > 0)
-            for (int s = 0; s < 3; ++s) tau[std::size_t(s)] += 0.5 * (prev[std::size_t(s)] + rho[std::size_t(s)]) * dx;
-        prev = rho;
+        if (i > 0) accumulate_depth(tau, prev, rho, dx);
         transmittance_from_depth(m, tau, tv);
         sun_transmittance(m, q, sun, rs.sun_steps, ts);
         const double w = (i == 0 || i == rs.view_steps) ? 0.5 : 1.0;
@@ -110,9 +115,7 @@ void reference_radiance(const AtmosphereModel& m, double r, const V3& view, cons
     for (int i = 0; i <= rs.outer_steps; ++i) {
         const V3 y = add(x, view, i * dx);
         const auto rho = densities(m, y);
-        if (i > 0)
-            for (int s = 0; s < 3; ++s) tau[std::size_t(s)] += 0.5 * (prev[std::size_t(s)] + rho[std::size_t(s)]) * dx;
-        prev = rho;
+        if (i > 0) accumulate_depth(tau, prev, rho, dx);
         transmittance_from_depth(m, tau, tv);
         // J2 at y: the sphere of incident directions in a frame whose z axis is y's zenith.
         const V3 up{y[0] / norm(y), y[1] / norm(y), y[2] / norm(y)};
