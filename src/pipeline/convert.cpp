@@ -2,6 +2,8 @@
 // library's stages; `render` (issue 5) grows the full relighting pipeline beside it.
 #include <sunshift/pipeline/pipeline.h>
 
+#include <filesystem>
+
 #include <sunshift/io/image_io.h>
 #include <sunshift/post/exposure.h>
 
@@ -33,7 +35,8 @@ Status convert(const std::string& input, const std::string& output,
         ev = post::expose(image.rgb, settings.exposure, ctx);
     }
     io::WriteSettings write = settings.write;
-    write.metadata.emplace_back("input", input);
+    // The file name only: the full path, as typed, is in the recorded command line.
+    write.metadata.emplace_back("input", std::filesystem::path(input).filename().string());
     write.metadata.emplace_back("exposure_ev", std::to_string(ev));
     write.metadata.emplace_back("seed", std::to_string(ctx.seed()));
     {
