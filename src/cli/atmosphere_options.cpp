@@ -55,14 +55,10 @@ Status resolve_atmosphere(const AtmosphereOptions& o, atmosphere::AtmosphereSett
     return Status::ok();
 }
 
-Status load_atmosphere(const AtmosphereOptions& o, bool quiet, const ExecContext& ctx,
-                       atmosphere::AtmosphereLuts& luts, atmosphere::CacheOutcome* outcome) {
-    atmosphere::AtmosphereSettings settings;
-    atmosphere::CacheSettings cache;
-    SUNSHIFT_RETURN_IF_ERROR(resolve_atmosphere(o, settings, cache));
+atmosphere::ProgressFn progress_display(bool quiet) {
+    if (quiet) return {};
     const bool tty = ::isatty(STDERR_FILENO);
-    auto progress = [&](double f, const char* step) {
-        if (quiet) return;
+    return [tty](double f, const char* step) {
         const int width = 30, filled = int(f * width + 0.5);
         if (tty) {
             std::fprintf(stderr, "\rprecomputing atmosphere [%-*s] %3.0f%% %-20s", width,
@@ -73,7 +69,14 @@ Status load_atmosphere(const AtmosphereOptions& o, bool quiet, const ExecContext
         }
         std::fflush(stderr);
     };
-    return atmosphere::get_luts(luts, settings, cache, ctx, progress, outcome);
+}
+
+Status load_atmosphere(const AtmosphereOptions& o, bool quiet, const ExecContext& ctx,
+                       atmosphere::AtmosphereLuts& luts, atmosphere::CacheOutcome* outcome) {
+    atmosphere::AtmosphereSettings settings;
+    atmosphere::CacheSettings cache;
+    SUNSHIFT_RETURN_IF_ERROR(resolve_atmosphere(o, settings, cache));
+    return atmosphere::get_luts(luts, settings, cache, ctx, progress_display(quiet), outcome);
 }
 
 }  // namespace sunshift::cli

@@ -28,6 +28,10 @@ void add_atmosphere_options(CLI::App& cmd, AtmosphereOptions& o);
 Status resolve_atmosphere(const AtmosphereOptions& o, atmosphere::AtmosphereSettings& settings,
                           atmosphere::CacheSettings& cache);
 
+/// A progress display for the precompute on stderr (a bar on a terminal, one line per step
+/// otherwise); empty when quiet.
+atmosphere::ProgressFn progress_display(bool quiet);
+
 /// LUTs through the cache, with a progress bar on stderr unless quiet.
 Status load_atmosphere(const AtmosphereOptions& o, bool quiet, const ExecContext& ctx,
                        atmosphere::AtmosphereLuts& luts, atmosphere::CacheOutcome* outcome = nullptr);

@@ -31,24 +31,15 @@ int run_precompute(PrecomputeOptions& o) {
     }
     if (cache.dir.empty())
         return report(Status::invalid_argument("precompute needs a cache folder (not --no-cache)"));
-    if (o.force) o.atmosphere.no_cache = false;
     StageTimings timings;
     atmosphere::AtmosphereLuts luts;
     atmosphere::CacheOutcome outcome;
     {
         ScopedTimer t(&timings, "precompute");
-        AtmosphereOptions opts = o.atmosphere;
         atmosphere::CacheSettings c = cache;
         c.read = !o.force;
-        const Status s = atmosphere::get_luts(
-            luts, settings, c, ctx,
-            [&](double f, const char* step) {
-                if (!o.common.quiet)
-                    std::fprintf(stderr, "\rprecomputing atmosphere [%-30s] %3.0f%% %-20s",
-                                 std::string(std::size_t(f * 30 + 0.5), '#').c_str(), 100 * f, step);
-                if (!o.common.quiet && f >= 1.0) std::fprintf(stderr, "\n");
-            },
-            &outcome);
+        const Status s = atmosphere::get_luts(luts, settings, c, ctx,
+                                              progress_display(o.common.quiet), &outcome);
         if (int rc = report(s)) return rc;
     }
     if (!outcome.loaded && !outcome.saved)

@@ -45,7 +45,7 @@ int run_sky(SkyOptions& o, const std::string& command_line) {
     atmosphere::AtmosphereLuts luts;
     atmosphere::CacheOutcome cache;
     {
-        ScopedTimer t(&timings, cache.loaded ? "Atmosphere LUTs" : "Atmosphere LUTs");
+        ScopedTimer t(&timings, "Atmosphere LUTs");
         if (int rc = report(load_atmosphere(o.atmosphere, o.common.quiet, ctx, luts, &cache))) return rc;
     }
     ImageF image;
