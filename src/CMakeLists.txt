@@ -48,7 +48,7 @@ target_include_directories(sunshift_lib
 target_compile_features(sunshift_lib PUBLIC cxx_std_20)
 target_link_libraries(sunshift_lib
     PUBLIC TBB::tbb glm::glm
-    PRIVATE OpenImageIO::OpenImageIO opencv_core nlohmann_json::nlohmann_json)
+    PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR opencv_core nlohmann_json::nlohmann_json)
 sunshift_target_flags(sunshift_lib)
 
 add_executable(sunshift

@@ -9,6 +9,7 @@ add_executable(sunshift_tests
     support/image_compare.cpp
     support/test_env.cpp
     atmosphere/atmosphere_fixture.cpp
+    atmosphere/bruneton_test.cpp
     atmosphere/cache_test.cpp
     atmosphere/luts_test.cpp
     atmosphere/reference_test.cpp
@@ -36,6 +37,7 @@ target_link_libraries(sunshift_tests PRIVATE sunshift::sunshift Catch2::Catch2
                                              OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 target_compile_definitions(sunshift_tests PRIVATE
     SUNSHIFT_TEST_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+    SUNSHIFT_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     SUNSHIFT_TEST_PHOTOS_DIR="${SUNSHIFT_PHOTOS_DIR}"
     SUNSHIFT_TEST_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
     SUNSHIFT_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test-output"

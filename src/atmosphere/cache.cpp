@@ -7,6 +7,12 @@
 #include <cstring>
 #include <filesystem>
 
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputPart.h>
+#include <OpenEXR/ImfMultiPartInputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
 #include <OpenImageIO/imageio.h>
 
 #include "io/atomic_file.h"
@@ -14,19 +20,34 @@
 namespace sunshift::atmosphere {
 namespace {
 
-// FNV-1a over 64-bit words (two floats at a time; a trailing float alone), then mixed.
+// FNV-1a-style hash over 64-bit words in four interleaved lanes (word i feeds lane i % 4),
+// the lanes folded together at the end; a trailing odd float is folded in last. Four
+// independent multiply chains run about four times faster than one (the checksum is
+// part of every warm load); it only has to catch corruption, not resist attacks.
 std::uint64_t fnv1a(std::uint64_t h, const LargeFloatVector& data) {
-    const std::size_t n = data.size();
-    for (std::size_t i = 0; i + 1 < n; i += 2) {
-        std::uint64_t word;
-        std::memcpy(&word, &data[i], sizeof word);
-        h = (h ^ word) * 0x100000001b3ULL;
-        h ^= h >> 29;
+    const std::size_t n = data.size(), words = n / 2;
+    std::uint64_t lane[4] = {h, h ^ 0x9e3779b97f4a7c15ULL, h ^ 0xbf58476d1ce4e5b9ULL,
+                             h ^ 0x94d049bb133111ebULL};
+    const auto mix = [](std::uint64_t x, std::uint64_t word) {
+        x = (x ^ word) * 0x100000001b3ULL;
+        return x ^ (x >> 29);
+    };
+    std::size_t w = 0;
+    for (; w + 4 <= words; w += 4) {
+        std::uint64_t v[4];
+        std::memcpy(v, &data[2 * w], sizeof v);
+        for (int k = 0; k < 4; ++k) lane[k] = mix(lane[k], v[k]);
     }
+    for (; w < words; ++w) {
+        std::uint64_t v;
+        std::memcpy(&v, &data[2 * w], sizeof v);
+        lane[w % 4] = mix(lane[w % 4], v);
+    }
+    h = mix(mix(mix(lane[0], lane[1]), lane[2]), lane[3]);
     if (n % 2 == 1) {
         std::uint32_t last;
         std::memcpy(&last, &data[n - 1], sizeof last);
-        h = (h ^ last) * 0x100000001b3ULL;
+        h = mix(h, last);
     }
     return h;
 }
@@ -121,8 +142,9 @@ Status save_luts(const std::string& path, const AtmosphereLuts& l) {
 
 Status load_luts(const std::string& path, const AtmosphereSettings& settings, AtmosphereLuts& out) {
     if (!std::filesystem::exists(path)) return Status::bad_input(path + ": not in the cache");
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) return Status::bad_input(path + ": unreadable cache file (" + OIIO::geterror() + ")");
+    // Read through OpenEXR directly, straight into our arrays: OIIO's generic path converts
+    // per scanline through its own buffers and read the 26 MB of the default tables at about
+    // 140 MB/s; a frame buffer aimed at our storage is a plain copy of the uncompressed lines.
     const Shapes sh = shapes(settings);
     const std::string key = hex(settings_hash(settings));
     AtmosphereLuts l;
@@ -132,21 +154,44 @@ Status load_luts(const std::string& path, const AtmosphereSettings& settings, At
     const int want[kParts][3] = {{sh.tw, sh.th, kBands}, {sh.sw, sh.sh, 3}, {sh.sw, sh.sh, 3}, {sh.iw, sh.ih, 3}};
     LargeFloatVector* parts[kParts] = {&l.transmittance, &l.scattering, &l.single_mie, &l.irradiance};
     std::string stored_sum;
-    for (int i = 0; i < kParts; ++i) {
-        if (!in->seek_subimage(i, 0)) return Status::bad_input(path + ": cache file lacks part " + std::to_string(i));
-        const OIIO::ImageSpec& spec = in->spec();
-        if (spec.get_string_attribute("sunshift:lut_key") != key)
-            return Status::bad_input(path + ": cache key does not match the settings");
-        if (spec.width != want[i][0] || spec.height != want[i][1] || spec.nchannels != want[i][2] ||
-            spec.channelnames != channel_names(want[i][2]))
-            return Status::bad_input(path + ": cache table sizes do not match the settings");
-        stored_sum = spec.get_string_attribute("sunshift:checksum");
-        parts[i]->resize(std::size_t(spec.width) * spec.height * spec.nchannels);
-        if (!in->read_image(i, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, parts[i]->data()) ||
-            in->has_error())
-            return Status::bad_input(path + ": corrupt cache file (" + in->geterror() + ")");
+    try {
+        // One thread: the parts are uncompressed, so decoding is a copy and a pool only adds
+        // hand-offs.
+        Imf::MultiPartInputFile file(path.c_str(), 1);
+        if (file.parts() != kParts) return Status::bad_input(path + ": cache file does not have 4 parts");
+        for (int i = 0; i < kParts; ++i) {
+            const Imf::Header& header = file.header(i);
+            const auto* key_attr = header.findTypedAttribute<Imf::StringAttribute>("sunshift:lut_key");
+            const auto* sum_attr = header.findTypedAttribute<Imf::StringAttribute>("sunshift:checksum");
+            if (!key_attr || key_attr->value() != key || !sum_attr)
+                return Status::bad_input(path + ": cache key does not match the settings");
+            const Imath::Box2i dw = header.dataWindow();
+            const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+            const int nch = want[i][2];
+            const std::vector<std::string> names = channel_names(nch);
+            int found = 0;
+            for (auto c = header.channels().begin(); c != header.channels().end(); ++c, ++found)
+                if (found >= nch || names[found] != c.name() || c.channel().type != Imf::FLOAT)
+                    return Status::bad_input(path + ": cache table sizes do not match the settings");
+            if (w != want[i][0] || h != want[i][1] || found != nch)
+                return Status::bad_input(path + ": cache table sizes do not match the settings");
+            stored_sum = sum_attr->value();
+            parts[i]->resize(std::size_t(w) * h * nch);
+            // Slices address pixel (x, y) at base + x * xStride + y * yStride, data window
+            // origin included.
+            char* base = reinterpret_cast<char*>(parts[i]->data());
+            const std::size_t xs = sizeof(float) * nch, ys = xs * w;
+            base -= dw.min.x * std::ptrdiff_t(xs) + dw.min.y * std::ptrdiff_t(ys);
+            Imf::FrameBuffer fb;
+            for (int c = 0; c < nch; ++c)
+                fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
+            Imf::InputPart part(file, i);
+            part.setFrameBuffer(fb);
+            part.readPixels(dw.min.y, dw.max.y);
+        }
+    } catch (const std::exception& e) {
+        return Status::bad_input(path + ": corrupt cache file (" + e.what() + ")");
     }
-    in->close();
     if (hex(checksum(l)) != stored_sum)
         return Status::bad_input(path + ": cache checksum mismatch (corrupt file)");
     out = std::move(l);

@@ -10,7 +10,7 @@ namespace sunshift::atmosphere {
 namespace {
 
 // Bump when the LUT layout or the precompute changes: old cache files then miss.
-constexpr int kLutFormatVersion = 3;
+constexpr int kLutFormatVersion = 5;
 
 // One table of (name, pointer) drives JSON in both directions.
 template <class Fn>

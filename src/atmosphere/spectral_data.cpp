@@ -1,5 +1,13 @@
-// Measured spectral data, on 10 nm bins starting at 360 nm (48 bins, to 830 nm), then
-// averaged three bins at a time into the 30 nm bands of spectrum.h.
+// Measured spectral data, 48 values at 10 nm steps from 360 to 830 nm, averaged into the
+// 30 nm bands of spectrum.h.
+//
+// Each value is the average of its source over [l, l + 10) nm, but Bruneton's reference model
+// (whose sky we are checked against) reads value i as the sample at l = 360 + 10 i of a
+// piecewise-linear spectrum. We read them the same way: a band [a, a + 30) then averages that
+// piecewise-linear function, (v(a)/2 + v(a+10) + v(a+20) + v(a+30)/2) / 3 (the last point
+// held constant past 830 nm). Reading them as bin averages instead shifts the data by 5 nm,
+// which lowered our blue by 2.5 % against the reference (solar irradiance climbs steeply
+// from 390 to 440 nm).
 //
 // Sources (numeric data, the same binned values used by Bruneton's 2017 demo):
 //  - solar irradiance: ASTM G-173-03 extraterrestrial spectrum, each value the bin average;
@@ -28,12 +36,15 @@ constexpr double kOzoneCrossSection[kBins] = {
     1.209e-25, 9.423e-26, 7.455e-26, 6.566e-26, 5.105e-26, 4.15e-26,  4.228e-26, 3.237e-26,
     2.451e-26, 2.801e-26, 2.534e-26, 1.624e-26, 1.465e-26, 2.078e-26, 1.383e-26, 7.105e-27};
 
-static_assert(kBins == 3 * kBands, "each band holds three 10 nm bins");
+static_assert(kBins == 3 * kBands, "each band spans three 10 nm steps");
 
-Spectrum band_average(const double (&bins)[kBins]) {
+Spectrum band_average(const double (&v)[kBins]) {
     Spectrum s{};
-    for (int k = 0; k < kBands; ++k)
-        s[std::size_t(k)] = float((bins[3 * k] + bins[3 * k + 1] + bins[3 * k + 2]) / 3.0);
+    for (int k = 0; k < kBands; ++k) {
+        const int i = 3 * k;
+        const double end = i + 3 < kBins ? v[i + 3] : v[kBins - 1];
+        s[std::size_t(k)] = float((0.5 * v[i] + v[i + 1] + v[i + 2] + 0.5 * end) / 3.0);
+    }
     return s;
 }
 

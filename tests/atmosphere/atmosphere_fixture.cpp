@@ -5,6 +5,10 @@
 #include <mutex>
 #include <stdexcept>
 
+#include <sunshift/atmosphere/cache.h>
+
+#include "support/test_env.h"
+
 namespace sunshift::test {
 
 atmosphere::AtmosphereSettings small_atmosphere(int orders) {
@@ -33,6 +37,20 @@ const atmosphere::AtmosphereLuts& small_luts(int orders) {
         it = cache.emplace(orders, std::move(luts)).first;
     }
     return it->second;
+}
+
+const atmosphere::AtmosphereLuts& default_luts() {
+    static std::mutex mutex;
+    static atmosphere::AtmosphereLuts luts;
+    static bool ready = false;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!ready) {
+        const atmosphere::CacheSettings cache{output_dir("atmosphere-cache").string()};
+        if (!atmosphere::get_luts(luts, atmosphere::AtmosphereSettings{}, cache, ExecContext()).is_ok())
+            throw std::runtime_error("default LUT build failed");
+        ready = true;
+    }
+    return luts;
 }
 
 }  // namespace sunshift::test

@@ -11,4 +11,9 @@ atmosphere::AtmosphereSettings small_atmosphere(int orders = 2);
 /// The LUTs of small_atmosphere(orders), built on first use.
 const atmosphere::AtmosphereLuts& small_luts(int orders = 2);
 
+/// The LUTs at the default settings (Bruneton's sizes, 4 orders), through the on-disk cache
+/// in build/test-output/atmosphere-cache: computed once per build tree (about 10 s), then
+/// loaded.
+const atmosphere::AtmosphereLuts& default_luts();
+
 }  // namespace sunshift::test
