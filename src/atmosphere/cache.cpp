@@ -2,6 +2,7 @@
 #include <sunshift/atmosphere/cache.h>
 
 #include <algorithm>
+#include <bit>
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
@@ -10,10 +11,17 @@
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfInputPart.h>
 #include <OpenEXR/ImfMultiPartInputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenImageIO/imageio.h>
+
+#include <Iex.h>
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "io/atomic_file.h"
 
@@ -65,6 +73,48 @@ std::string hex(std::uint64_t v) {
     std::snprintf(buf, sizeof buf, "%016" PRIx64, v);
     return buf;
 }
+
+// A read-only memory map of a whole file as an OpenEXR input stream. OpenEXR reads an
+// uncompressed scanline file one line per chunk; through its default stream that is a seek
+// and a read system call per line (about 12 000 for the default tables, half the load time).
+// Mapped, a line is a pointer into the page cache.
+class MappedStream final : public Imf::IStream {
+public:
+    explicit MappedStream(const std::string& path) : Imf::IStream(path.c_str()) {
+        const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd < 0) throw Iex::InputExc("cannot open");
+        struct stat st {};
+        if (::fstat(fd, &st) != 0 || st.st_size <= 0) {
+            ::close(fd);
+            throw Iex::InputExc("cannot stat, or empty");
+        }
+        m_size = std::uint64_t(st.st_size);
+        void* p = ::mmap(nullptr, m_size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+        ::close(fd);
+        if (p == MAP_FAILED) throw Iex::InputExc("cannot map");
+        m_data = static_cast<char*>(p);
+    }
+    ~MappedStream() override { ::munmap(m_data, m_size); }
+    bool isMemoryMapped() const override { return true; }
+    bool read(char c[], int n) override {
+        std::memcpy(c, take(n), std::size_t(n));
+        return m_pos < m_size;
+    }
+    char* readMemoryMapped(int n) override { return take(n); }
+    std::uint64_t tellg() override { return m_pos; }
+    void seekg(std::uint64_t pos) override { m_pos = pos; }
+
+private:
+    char* take(int n) {
+        if (n < 0 || m_pos > m_size || std::uint64_t(n) > m_size - m_pos)
+            throw Iex::InputExc("unexpected end of file");
+        char* p = m_data + m_pos;
+        m_pos += std::uint64_t(n);
+        return p;
+    }
+    char* m_data = nullptr;
+    std::uint64_t m_size = 0, m_pos = 0;
+};
 
 struct Shapes {
     int tw, th, sw, sh, iw, ih;
@@ -157,7 +207,8 @@ Status load_luts(const std::string& path, const AtmosphereSettings& settings, At
     try {
         // One thread: the parts are uncompressed, so decoding is a copy and a pool only adds
         // hand-offs.
-        Imf::MultiPartInputFile file(path.c_str(), 1);
+        MappedStream stream(path);
+        Imf::MultiPartInputFile file(stream, 1);
         if (file.parts() != kParts) return Status::bad_input(path + ": cache file does not have 4 parts");
         for (int i = 0; i < kParts; ++i) {
             const Imf::Header& header = file.header(i);
@@ -182,12 +233,32 @@ Status load_luts(const std::string& path, const AtmosphereSettings& settings, At
             char* base = reinterpret_cast<char*>(parts[i]->data());
             const std::size_t xs = sizeof(float) * nch, ys = xs * w;
             base -= dw.min.x * std::ptrdiff_t(xs) + dw.min.y * std::ptrdiff_t(ys);
-            Imf::FrameBuffer fb;
-            for (int c = 0; c < nch; ++c)
-                fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
             Imf::InputPart part(file, i);
-            part.setFrameBuffer(fb);
-            part.readPixels(dw.min.y, dw.max.y);
+            if (header.compression() == Imf::NO_COMPRESSION && std::endian::native == std::endian::little) {
+                // Our own files: each chunk is one scanline stored channel by channel
+                // (little-endian floats). Interleave it straight into the table; OpenEXR's
+                // generic strided copy was a third of the load time.
+                const std::size_t line_bytes = std::size_t(w) * nch * sizeof(float);
+                float* dst = parts[i]->data();
+                for (int y = dw.min.y; y <= dw.max.y; ++y, dst += std::size_t(w) * nch) {
+                    const char* raw = nullptr;
+                    int raw_size = 0;
+                    part.rawPixelData(y, raw, raw_size);
+                    if (raw_size < 0 || std::size_t(raw_size) != line_bytes)
+                        return Status::bad_input(path + ": corrupt cache file (bad scanline size)");
+                    for (int c = 0; c < nch; ++c) {
+                        const char* src = raw + std::size_t(c) * w * sizeof(float);
+                        for (int x = 0; x < w; ++x)
+                            std::memcpy(dst + std::size_t(x) * nch + c, src + std::size_t(x) * sizeof(float), sizeof(float));
+                    }
+                }
+            } else {
+                Imf::FrameBuffer fb;
+                for (int c = 0; c < nch; ++c)
+                    fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
+                part.setFrameBuffer(fb);
+                part.readPixels(dw.min.y, dw.max.y);
+            }
         }
     } catch (const std::exception& e) {
         return Status::bad_input(path + ": corrupt cache file (" + e.what() + ")");

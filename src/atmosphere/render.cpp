@@ -87,6 +87,11 @@ SkyViewTable::SkyViewTable(const Sky& sky, const glm::dvec3& camera, const glm::
     if (glm::length(h) < 1e-9) h = glm::cross(m_up, glm::dvec3(0, 1, 0));
     m_sun_h = glm::normalize(h);
     m_side = glm::cross(m_up, m_sun_h);
+    for (int i = 0; i < 3; ++i) {
+        m_upf[i] = float(m_up[i]);
+        m_sun_hf[i] = float(m_sun_h[i]);
+        m_sidef[i] = float(m_side[i]);
+    }
     m_table.assign(std::size_t(width) * height * 3, 0.0f);
     parallel_tiles(TileGrid(Roi{0, 0, width, height}, 16), ctx, [&](const Tile& t) {
         for (int y = t.roi.y0; y < t.roi.y1; ++y)
@@ -161,6 +166,38 @@ Rgb SkyViewTable::radiance(const glm::dvec3& v) const {
     return out;
 }
 
+void SkyViewTable::radiance(const float v[3], float out[3]) const {
+    // coords() and the bilinear fetch of radiance(), in float.
+    const int half = m_height / 2;
+    const float sh = float(m_sin_horizon);
+    const float s = v[0] * m_upf[0] + v[1] * m_upf[1] + v[2] * m_upf[2];
+    const float hx = v[0] * m_sun_hf[0] + v[1] * m_sun_hf[1] + v[2] * m_sun_hf[2];
+    const float hy = v[0] * m_sidef[0] + v[1] * m_sidef[1] + v[2] * m_sidef[2];
+    const float hl2 = hx * hx + hy * hy;
+    const float cos_phi = hl2 > 1e-20f ? hx / std::sqrt(hl2) : 1.0f;
+    float fx = std::sqrt(std::max(0.0f, 0.5f * (1.0f - cos_phi))) * float(m_width - 1);
+    float fy;
+    int lo, hi;
+    if (s > sh) {
+        fy = (1.0f - std::sqrt((s - sh) / (1.0f - sh))) * float(half - 1);
+        lo = 0;
+        hi = half - 1;
+    } else {
+        fy = float(half) + std::sqrt(std::min(1.0f, (sh - s) / (1.0f + sh))) * float(half - 1);
+        lo = half;
+        hi = m_height - 1;
+    }
+    fy = std::min(std::max(fy, float(lo)), float(hi));
+    fx = std::min(fx, float(m_width - 1));
+    const int x0 = std::min(int(fx), m_width - 2), y0 = std::min(int(fy), hi - 1);
+    const float tx = fx - float(x0), ty = fy - float(y0);
+    const float* p00 = m_table.data() + (std::size_t(y0) * m_width + x0) * 3;
+    const float* p01 = p00 + std::size_t(m_width) * 3;
+    for (int c = 0; c < 3; ++c)
+        out[c] = (1.0f - ty) * ((1.0f - tx) * p00[c] + tx * p00[3 + c]) +
+                 ty * ((1.0f - tx) * p01[c] + tx * p01[3 + c]);
+}
+
 Status render_sky(ImageF& out, const Sky& sky, const SkyRenderSettings& s, const ExecContext& ctx) {
     SUNSHIFT_RETURN_IF_ERROR(validate(s));
     const AtmosphereModel& m = sky.luts().model;
@@ -174,6 +211,41 @@ Status render_sky(ImageF& out, const Sky& sky, const SkyRenderSettings& s, const
     std::optional<SkyViewTable> table;
     if (!s.exact) table.emplace(sky, camera, sun, 128, 128, ctx);
     const double cos_sun = std::cos(m.sun_angular_radius * s.sun_size_scale);
+    if (table && s.projection == Projection::pinhole) {
+        // Fast path: the unnormalised ray is affine in the pixel position,
+        // d = forward + x' right + y' up, so a row is one vector plus a step per pixel.
+        const double aspect = double(s.width) / s.height;
+        const double tan_half = std::tan(0.5 * s.camera.vfov_deg * kDeg);
+        const glm::dvec3 step = cam.right() * (2.0 / s.width * tan_half * aspect);
+        const glm::dvec3 left = cam.forward() - cam.right() * (tan_half * aspect);
+        parallel_tiles(out.roi(), ctx, [&](const Tile& t) {
+            for (int y = t.roi.y0; y < t.roi.y1; ++y) {
+                const glm::dvec3 row = left + cam.up() * ((1.0 - 2.0 * (y + 0.5) / s.height) * tan_half);
+                const float r0[3] = {float(row.x), float(row.y), float(row.z)};
+                const float st[3] = {float(step.x), float(step.y), float(step.z)};
+                for (int x = t.roi.x0; x < t.roi.x1; ++x) {
+                    const float k = float(x) + 0.5f;
+                    float v[3] = {r0[0] + k * st[0], r0[1] + k * st[1], r0[2] + k * st[2]};
+                    const float inv = 1.0f / std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+                    v[0] *= inv;
+                    v[1] *= inv;
+                    v[2] *= inv;
+                    float* p = out.pixel(x, y);
+                    table->radiance(v, p);
+                    if (s.sun_disk) {
+                        const glm::dvec3 vd(v[0], v[1], v[2]);
+                        if (glm::dot(vd, sun) >= cos_sun) {
+                            const Rgb l = sky.sun_radiance(camera, glm::normalize(vd), sun, s.sun_size_scale);
+                            p[0] += float(l.x);
+                            p[1] += float(l.y);
+                            p[2] += float(l.z);
+                        }
+                    }
+                }
+            }
+        });
+        return Status::ok();
+    }
     parallel_tiles(out.roi(), ctx, [&](const Tile& t) {
         for (int y = t.roi.y0; y < t.roi.y1; ++y)
             for (int x = t.roi.x0; x < t.roi.x1; ++x) {

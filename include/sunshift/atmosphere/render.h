@@ -48,6 +48,9 @@ public:
                  int height = 256, const ExecContext& ctx = {});
     /// Radiance along unit direction `view` (bilinear in the table).
     Rgb radiance(const glm::dvec3& view) const;
+    /// The same lookup in single precision (the per-pixel path of render_sky: the table
+    /// holds floats, and float square roots and divisions are about twice as fast).
+    void radiance(const float view[3], float out[3]) const;
 
 private:
     void coords(const glm::dvec3& view, double& fx, double& fy) const;
@@ -56,6 +59,7 @@ private:
     int m_width, m_height;
     double m_sin_horizon;       // sine of the geometric horizon elevation (<= 0)
     glm::dvec3 m_up, m_sun_h, m_side;  // zenith, horizontal towards the sun, and across
+    float m_upf[3], m_sun_hf[3], m_sidef[3];  // the same in float
     std::vector<float> m_table;  // [row][column][rgb]
 };
 
