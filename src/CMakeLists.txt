@@ -11,6 +11,16 @@ configure_file("${PROJECT_SOURCE_DIR}/include/sunshift/version.h.in"
                "${PROJECT_BINARY_DIR}/include/sunshift/version.h" @ONLY)
 
 add_library(sunshift_lib STATIC
+    analysis/analyze.cpp
+    analysis/bundle.cpp
+    analysis/clouds.cpp
+    analysis/depth.cpp
+    analysis/display.cpp
+    analysis/filters.cpp
+    analysis/horizon.cpp
+    analysis/sky_border.cpp
+    analysis/sky_mask.cpp
+    analysis/sun.cpp
     atmosphere/cache.cpp
     atmosphere/luts.cpp
     atmosphere/model.cpp
@@ -48,11 +58,12 @@ target_include_directories(sunshift_lib
 target_compile_features(sunshift_lib PUBLIC cxx_std_20)
 target_link_libraries(sunshift_lib
     PUBLIC TBB::tbb glm::glm
-    PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR opencv_core nlohmann_json::nlohmann_json)
+    PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR opencv_core opencv_imgproc opencv_dnn nlohmann_json::nlohmann_json)
 sunshift_target_flags(sunshift_lib)
 
 add_executable(sunshift
     cli/args.cpp
+    cli/cmd_analyze.cpp
     cli/atmosphere_options.cpp
     cli/cmd_precompute.cpp
     cli/cmd_sky.cpp

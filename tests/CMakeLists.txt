@@ -8,6 +8,13 @@ add_executable(sunshift_tests
     support/bad_files.cpp
     support/image_compare.cpp
     support/test_env.cpp
+    analysis/analysis_fixture.cpp
+    analysis/bundle_test.cpp
+    analysis/clouds_test.cpp
+    analysis/horizon_test.cpp
+    analysis/photos_test.cpp
+    analysis/sky_border_test.cpp
+    analysis/sun_test.cpp
     atmosphere/atmosphere_fixture.cpp
     atmosphere/bruneton_test.cpp
     atmosphere/cache_test.cpp

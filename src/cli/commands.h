@@ -17,6 +17,8 @@ RunFn add_info_command(CLI::App& app);
 RunFn add_convert_command(CLI::App& app, const std::string& command_line);
 /// `sunshift sky -o OUT`: render the sky with no photo.
 RunFn add_sky_command(CLI::App& app, const std::string& command_line);
+/// `sunshift analyze PHOTO -o SCENE`: analyse a photo into a scene bundle.
+RunFn add_analyze_command(CLI::App& app);
 /// `sunshift precompute`: fill the atmosphere LUT cache.
 RunFn add_precompute_command(CLI::App& app);
 

@@ -37,4 +37,48 @@ const float* srgb16_to_linear_table() {
     return table.data();
 }
 
+namespace {
+// Reinhard et al. 2001, equation 4 (RGB -> LMS). The inverse is computed from it (their
+// printed inverse has 4 digits, which would not round-trip).
+constexpr double kRgbToLms[9] = {0.3811, 0.5783, 0.0402, 0.1967, 0.7244,
+                                 0.0782, 0.0241, 0.1288, 0.8444};
+struct Inverse3 {
+    double m[9];
+    explicit Inverse3(const double* c) {
+        const double d = c[0] * (c[4] * c[8] - c[5] * c[7]) - c[1] * (c[3] * c[8] - c[5] * c[6]) +
+                         c[2] * (c[3] * c[7] - c[4] * c[6]);
+        m[0] = (c[4] * c[8] - c[5] * c[7]) / d;
+        m[1] = (c[2] * c[7] - c[1] * c[8]) / d;
+        m[2] = (c[1] * c[5] - c[2] * c[4]) / d;
+        m[3] = (c[5] * c[6] - c[3] * c[8]) / d;
+        m[4] = (c[0] * c[8] - c[2] * c[6]) / d;
+        m[5] = (c[2] * c[3] - c[0] * c[5]) / d;
+        m[6] = (c[3] * c[7] - c[4] * c[6]) / d;
+        m[7] = (c[1] * c[6] - c[0] * c[7]) / d;
+        m[8] = (c[0] * c[4] - c[1] * c[3]) / d;
+    }
+};
+}  // namespace
+
+void rgb_to_lab(const double rgb[3], double lab[3]) {
+    double lms[3];
+    for (int i = 0; i < 3; ++i) {
+        const double v = kRgbToLms[3 * i] * rgb[0] + kRgbToLms[3 * i + 1] * rgb[1] +
+                         kRgbToLms[3 * i + 2] * rgb[2];
+        lms[i] = std::log10(std::max(v, 1e-6));
+    }
+    lab[0] = (lms[0] + lms[1] + lms[2]) / std::sqrt(3.0);
+    lab[1] = (lms[0] + lms[1] - 2.0 * lms[2]) / std::sqrt(6.0);
+    lab[2] = (lms[0] - lms[1]) / std::sqrt(2.0);
+}
+
+void lab_to_rgb(const double lab[3], double rgb[3]) {
+    const double a = lab[0] / std::sqrt(3.0), b = lab[1] / std::sqrt(6.0), c = lab[2] / std::sqrt(2.0);
+    const double lms[3] = {std::pow(10.0, a + b + c), std::pow(10.0, a + b - c),
+                           std::pow(10.0, a - 2.0 * b)};
+    static const Inverse3 inv(kRgbToLms);  // constant, built once (thread-safe static init)
+    for (int i = 0; i < 3; ++i)
+        rgb[i] = inv.m[3 * i] * lms[0] + inv.m[3 * i + 1] * lms[1] + inv.m[3 * i + 2] * lms[2];
+}
+
 }  // namespace sunshift

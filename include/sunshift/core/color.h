@@ -36,4 +36,11 @@ inline float luminance(const float* rgb) {
     return float(kLumR) * rgb[0] + float(kLumG) * rgb[1] + float(kLumB) * rgb[2];
 }
 
+/// Reinhard et al. (2001) l-alpha-beta of linear RGB (Ruderman et al. 1998): LMS cone
+/// responses by Reinhard's RGB->LMS matrix, their log10, then the decorrelating rotation
+/// l = (L+M+S)/sqrt3, alpha = (L+M-2S)/sqrt6, beta = (L-M)/sqrt2. LMS is floored at 1e-6
+/// (log of black). lab_to_rgb inverts it exactly up to that floor.
+void rgb_to_lab(const double rgb[3], double lab[3]);
+void lab_to_rgb(const double lab[3], double rgb[3]);
+
 }  // namespace sunshift

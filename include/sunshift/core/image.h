@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include <sunshift/core/allocator.h>
 #include <sunshift/core/roi.h>
 
 namespace sunshift {
@@ -44,7 +45,7 @@ private:
     int m_width = 0;
     int m_height = 0;
     int m_channels = 0;
-    std::vector<float> m_data;
+    LargeFloatVector m_data;  // huge pages: whole images fault 2 MiB at a time
 };
 
 /// Apply an EXIF orientation (1..8, TIFF tag 274) so that the result is upright: 1 is the

@@ -1,0 +1,134 @@
+// Scene: everything the analysis of one photograph gives to rendering, and its on-disk bundle.
+//
+// The bundle is a folder anyone can open and hand-edit: scene.json (schema in the README,
+// versioned by kSceneSchemaVersion) and the maps as ordinary images (sky_mask.png,
+// sky_alpha.png, cloud_mask.png, depth.exr, depth_refined.exr) plus overlay.png for people.
+// load_scene() reads them back, so a painted cloud mask is honoured; it refuses a bundle
+// whose photo changed (content hash) or whose maps have the wrong size.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include <sunshift/analysis/settings.h>
+#include <sunshift/core/exec.h>
+#include <sunshift/core/image.h>
+#include <sunshift/core/status.h>
+
+namespace sunshift::analysis {
+
+inline constexpr int kSceneSchemaVersion = 1;
+
+/// The sun as seen in the photo.
+struct SunObservation {
+    bool present = false;       ///< a sun (disc or glare) was found or clicked
+    std::string source;         ///< "click", "auto" or "none"
+    double x = 0.0, y = 0.0;    ///< centroid, pixels
+    double radius_px = 0.0;     ///< apparent radius sqrt(area / pi)
+    std::int64_t area_px = 0;   ///< pixels in the sun mask
+    bool clipped = false;       ///< more than half of its pixels are saturated
+    double clipped_fraction = 0.0;
+    double confidence = 0.0;    ///< 1 for a click; detector score for auto
+    double peak_luminance = 0.0;  ///< display luminance of the brightest pixel, [0, 1]
+};
+
+/// The horizon as the paper parameterises it, plus the equivalent crossings.
+struct Horizon {
+    /// Angle of the line with the image x-axis, degrees, positive when it descends to the
+    /// right (image y grows downwards).
+    double theta_deg = 0.0;
+    /// Signed distance of the line from the image centre, pixels, positive below it.
+    double rho_px = 0.0;
+    double y_left_px = 0.0;   ///< where the line crosses x = 0
+    double y_right_px = 0.0;  ///< where the line crosses x = width
+    /// "override", "line" (a straight sky border: sea, plain), "skyline" (lowest sky of an
+    /// irregular border, assumed level), "none" (no sky: at the top edge) or "sky_only".
+    std::string method;
+    double support = 0.0;     ///< fraction of border columns on the line (method "line")
+};
+
+/// Camera orientation and field of view derived from the horizon (paper 4.3).
+struct CameraEstimate {
+    double roll_deg = 0.0;
+    double pitch_deg = 0.0;
+    double vfov_deg = 80.0;
+    std::string vfov_source;  ///< "flag", "exif" or "default"
+};
+
+/// Sky segmentation outcome (besides the maps).
+struct SkyStats {
+    double threshold = 0.0;      ///< chosen gradient threshold t
+    double energy = 0.0;         ///< J_t at the optimum
+    double sky_fraction = 0.0;   ///< of the image, binary mask
+    std::string status;          ///< "ok", "no_sky" or "all_sky"
+    std::int64_t refined_to_ground = 0;  ///< pixels above the border made ground
+    std::int64_t refined_to_sky = 0;     ///< pixels below the border made sky
+};
+
+struct CloudStats {
+    double threshold = 0.0;      ///< tau used
+    std::string method;          ///< "unimodal", "mce" or "flag"
+    double ratio_std = 0.0;      ///< std(lambda_N) over sky pixels
+    double cloud_fraction = 0.0; ///< of the sky pixels
+};
+
+/// Colour statistics for recolouring (paper 6.1, 6.2), linear Rec.709.
+struct ColorStats {
+    std::array<double, 3> sky_mean{};         ///< mean linear RGB over sky (alpha-weighted)
+    std::array<double, 3> foreground_mean{};  ///< over foreground
+    std::array<double, 3> sky_lab_mean{};     ///< l alpha beta means over sky (Reinhard 2001)
+    std::array<double, 3> sky_lab_std{};      ///< ... and standard deviations
+    double sun_power = 0.0;  ///< sum of linear luminance over the sun mask / image pixels
+};
+
+struct DepthInfo {
+    std::string source;   ///< "classical", "file", "model"
+    double near_m = 0.0;  ///< foreground depth range, metres
+    double far_m = 0.0;
+};
+
+struct Scene {
+    // The photo.
+    std::string photo_path;     ///< as given
+    std::string photo_hash;     ///< content hash of the file (16 hex digits)
+    int width = 0, height = 0;  ///< upright size
+
+    SunObservation sun;
+    Horizon horizon;
+    CameraEstimate camera;
+    SkyStats sky;
+    CloudStats clouds;
+    ColorStats stats;
+    DepthInfo depth_info;
+    AnalysisSettings settings;  ///< every threshold used (the chosen ones are above)
+
+    // Maps, all width x height, 1 channel.
+    ImageF sky_mask;       ///< binary: 1 = sky
+    ImageF sky_alpha;      ///< soft sky alpha in [0, 1]
+    ImageF sun_mask;       ///< binary: 1 = sun pixel
+    ImageF cloud_binary;   ///< HYTA: 1 = cloud (sky pixels only)
+    ImageF cloud_mask;     ///< soft cloud mask in [0, 1]
+    ImageF depth;          ///< metric depth, metres (sky = DepthSettings::sky_distance_m)
+    ImageF depth_refined;  ///< paper figure 10: normalised, inverted (far = high)
+};
+
+/// Hash of a file's bytes (64-bit, 16 hex digits); bad_input if it cannot be read.
+Status file_content_hash(const std::string& path, std::string& hash);
+
+/// Write the bundle into `dir` (created if needed), with overlay.png drawn over
+/// `linear_photo` (skipped when it is empty). Every file is written atomically, scene.json
+/// last.
+Status save_scene(const std::string& dir, const Scene& scene, const ImageF& linear_photo,
+                  const ExecContext& ctx = {});
+
+/// Read a bundle back. The photo is re-hashed when `check_photo` and must match; maps must
+/// have the scene's size; a missing map is an error naming it.
+Status load_scene(const std::string& dir, Scene& scene, bool check_photo = true,
+                  const ExecContext& ctx = {});
+
+/// An RGB picture for people: the photo with sky tinted blue, clouds tinted white, the sun
+/// mask yellow and the horizon in red.
+ImageF debug_overlay(const ImageF& linear_photo, const Scene& scene);
+
+}  // namespace sunshift::analysis

@@ -1,0 +1,153 @@
+// Settings of the analysis stage (paper section 4, 5.2.1 and 5.3): one struct per step,
+// gathered in AnalysisSettings and passed down by const reference.
+//
+// Thresholds that the paper defines on 8-bit display values (the sky border's gradient
+// threshold t, the blue reset threshold) keep those units here, so the flags read as in the
+// paper; internally every step works on display-encoded floats in [0, 1].
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <sunshift/core/status.h>
+
+namespace sunshift::analysis {
+
+/// How the sun is found.
+enum class SunMode {
+    automatic,  ///< detect a compact near-saturated blob in the sky (default)
+    click,      ///< flood-fill from a user click (SunSettings::click_x/y)
+    none,       ///< the photo has no visible sun (--no-sun)
+};
+
+struct SunSettings {
+    SunMode mode = SunMode::automatic;
+    double click_x = 0.0;  ///< click, pixels of the upright image (mode click)
+    double click_y = 0.0;
+    /// A click searches this far (fraction of the image diagonal) for the brightest pixel,
+    /// so a click a little off the disc still finds it. (0, 0.5]
+    double search_radius = 0.03;
+    /// Flood fill keeps connected pixels whose display luminance is at least this fraction
+    /// of the seed's: "near the clicked brightness". Low enough for JPEG ringing and the
+    /// soft limb of a clipped sun. (0, 1)
+    double fill_fraction = 0.96;
+    /// The seed must be at least this bright (display luminance, [0, 1]) to be a sun; a click
+    /// on a darker region is an error.
+    double min_seed_luminance = 0.75;
+    /// A display sample at or above this is clipped (8-bit 254.5/255).
+    double clip_level = 254.5 / 255.0;
+    /// Automatic detection reports a sun only above this confidence. [0, 1]
+    double min_confidence = 0.5;
+};
+
+/// Horizon line and camera orientation (paper 4.1, 4.3).
+struct HorizonSettings {
+    /// Override: the horizon through two image points (pixels).
+    std::optional<double> x1, y1, x2, y2;
+    /// Override: the horizon's angle (degrees, positive when it descends to the right) and
+    /// the height where it crosses the image's centre column (pixels from the top).
+    std::optional<double> angle_deg, height_px;
+    /// A straight horizon is accepted when this fraction of the sky border's columns lie
+    /// within `line_tolerance` of one line. (0, 1]
+    double min_line_support = 0.6;
+    /// Inlier distance of the line fit, as a fraction of the image height. (0, 0.2]
+    double line_tolerance = 0.006;
+    /// Largest |roll| (degrees) the line fit may return; steeper lines are skylines.
+    double max_roll_deg = 35.0;
+};
+
+/// Camera intrinsics.
+struct CameraIntrinsicsSettings {
+    /// Vertical field of view override (degrees); otherwise EXIF, otherwise `default_vfov_deg`.
+    std::optional<double> vfov_deg;
+    double default_vfov_deg = 80.0;  ///< the paper's fixed value
+};
+
+/// Sky segmentation (paper 4.4; Shen & Wang 2013 with the paper's two changes).
+struct SkySegmentSettings {
+    double t_min = 5.0;     ///< first gradient threshold (Sobel magnitude, 8-bit units)
+    double t_max = 600.0;   ///< last threshold
+    double t_step = 5.0;    ///< threshold step
+    double gamma = 2.0;     ///< weight of the sky terms in J_t
+    /// Gradients are reset to 0 where the blue channel exceeds this (8-bit display value),
+    /// so cloud edges do not stop the border; > 255 disables the reset.
+    double blue_reset = 128.0;
+    int median_size = 3;    ///< median filter of the border, columns (odd, 1 = off)
+    /// Beyond the paper: the chosen sky side must be smoother than the ground side (mean
+    /// gradient ratio at most this), else the photo is taken to have no sky.
+    double max_texture_ratio = 0.6;
+    /// Beyond the paper: reclassify pixels by colour against the sky's colour model (a
+    /// Gaussian in RGB fitted to the pixels above the border): branches/wires above the
+    /// border become ground, sky seen through gaps below it (and above the horizon) becomes
+    /// sky.
+    bool refine = true;
+    /// Mahalanobis distance (in sigmas) beyond which a pixel above the border is not sky.
+    double not_sky_sigma = 6.0;
+    /// Mahalanobis distance within which a pixel below the border is sky.
+    double is_sky_sigma = 2.0;
+    /// Soft alpha edge: guided filter (He et al. 2010) of the binary mask with the photo's
+    /// luminance as guide; radius in pixels at 1000 px image height (scaled with the image).
+    double alpha_radius = 6.0;
+    double alpha_epsilon = 1e-3;  ///< guided filter regulariser (display units squared)
+};
+
+/// Cloud detection (paper 4.5; HYTA, Li et al. 2011) and the soft mask of 5.2.1.
+struct CloudSettings {
+    /// Fixed threshold on the normalised B/R ratio (overrides the HYTA choice).
+    std::optional<double> threshold;
+    double unimodal_std = 0.03;     ///< T_s: std(lambda_N) at or below this -> unimodal
+    double unimodal_tau = 0.250;    ///< tau for unimodal histograms
+    int histogram_bins = 256;       ///< bins of lambda_N over [-1, 1] for MCE
+    /// Soft mask: Gaussian sigma as a fraction of the image diagonal ("a large Gaussian").
+    double blur_sigma = 0.01;
+    /// Perlin noise feature size, fraction of the image diagonal.
+    double noise_scale = 0.02;
+    int noise_octaves = 3;
+};
+
+/// Where the depth comes from (paper 4.2; our classical default needs no model).
+enum class DepthSource { classical, file, model };
+/// What a user depth file holds.
+enum class DepthKind {
+    metric,    ///< metres
+    inverse,   ///< 1 / distance (e.g. disparity-like network output), larger = nearer
+    relative,  ///< any increasing function of distance, rescaled to the scene's range
+};
+
+struct DepthSettings {
+    DepthSource source = DepthSource::classical;
+    std::string file;        ///< --depth FILE
+    DepthKind kind = DepthKind::metric;
+    std::string model;       ///< --depth-model FILE (ONNX, through OpenCV dnn)
+    int model_input = 256;   ///< square input size of the model (pixels)
+    double camera_height_m = 2.0;  ///< ground-plane prior: eye height above the ground
+    double max_distance_m = 20000.0;  ///< farthest foreground (the horizon's distance cap)
+    /// Haze cue (dark channel prior, He et al. 2009): patch radius in pixels at 1000 px
+    /// height, and the extinction coefficient turning -ln(transmission) into metres.
+    double haze_patch = 7.0;
+    double haze_beta_per_m = 1.0 / 8000.0;
+    double smooth_radius = 8.0;  ///< edge-aware smoothing radius at 1000 px height
+    /// Refined depth (paper figure 10), normalised: foreground in [0, f_end], clouds in
+    /// [c_start, c_end], sky at 1 - (sky below sun), the sun at 1.
+    double f_end = 0.6;
+    double c_start = 0.7;
+    double c_end = 0.85;
+    double sky_value = 0.95;
+    double cloud_distance_m = 3000.0;  ///< metric depth given to clouds (nearest edge)
+    double cloud_depth_m = 5000.0;     ///< ... and its spread through the cloud mask
+    double sky_distance_m = 1.0e6;     ///< metric "infinity" for clear sky
+};
+
+struct AnalysisSettings {
+    SunSettings sun;
+    HorizonSettings horizon;
+    CameraIntrinsicsSettings camera;
+    SkySegmentSettings sky;
+    CloudSettings clouds;
+    DepthSettings depth;
+};
+
+/// Range checks of every field; invalid_argument names the field.
+Status validate(const AnalysisSettings& settings);
+
+}  // namespace sunshift::analysis

@@ -1,0 +1,229 @@
+// The sky border of Shen & Wang (2013) as the paper uses it (section 4.4).
+//
+// For a gradient threshold t the border b_t(x) is the first row of column x whose gradient
+// magnitude exceeds t; pixels above it are sky, the rest ground. The chosen t maximises
+//     J_t = 1 / (gamma |S_s| + |S_g| + gamma l1_s + l1_g),
+// |S| the determinant and l1 the largest eigenvalue of a class's RGB covariance (8-bit
+// display units), gamma = 2 favouring a homogeneous sky. The paper's changes: gradients are
+// reset to 0 where blue > 128 (clouds then do not stop the border) and the border is
+// median-filtered.
+//
+// One pass, not one per threshold: walking down a column, the running maximum of the
+// gradient only grows, so the thresholds it passes are assigned in increasing order, each
+// exactly once, at the row where it is first exceeded. The colour sums (count, RGB, the six
+// second moments) of the rows above are known at that moment, so every threshold's sky sums
+// accumulate in the same walk; ground sums are the totals minus the sky's. Columns are
+// processed in fixed blocks of 64 whose partials are added in block order (deterministic).
+#include <sunshift/analysis/analyze.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "analysis/filters.h"
+
+namespace sunshift::analysis {
+namespace {
+
+constexpr int kMoments = 10;  // n, r, g, b, rr, rg, rb, gg, gb, bb
+using Moments = std::array<double, kMoments>;
+
+void add_pixel(Moments& m, double r, double g, double b) {
+    m[0] += 1.0;
+    m[1] += r; m[2] += g; m[3] += b;
+    m[4] += r * r; m[5] += r * g; m[6] += r * b;
+    m[7] += g * g; m[8] += g * b; m[9] += b * b;
+}
+
+// Covariance (row-major 3x3) of the pixels summed in m (m[0] > 0).
+void covariance(const Moments& m, double c[9]) {
+    const double n = m[0], mr = m[1] / n, mg = m[2] / n, mb = m[3] / n;
+    c[0] = m[4] / n - mr * mr;
+    c[1] = c[3] = m[5] / n - mr * mg;
+    c[2] = c[6] = m[6] / n - mr * mb;
+    c[4] = m[7] / n - mg * mg;
+    c[5] = c[7] = m[8] / n - mg * mb;
+    c[8] = m[9] / n - mb * mb;
+}
+
+double det3(const double c[9]) {
+    return c[0] * (c[4] * c[8] - c[5] * c[7]) - c[1] * (c[3] * c[8] - c[5] * c[6]) +
+           c[2] * (c[3] * c[7] - c[4] * c[6]);
+}
+
+// Largest eigenvalue of a symmetric 3x3 matrix: the trigonometric solution of the
+// characteristic cubic (Smith 1961).
+double largest_eigenvalue(const double c[9]) {
+    const double p1 = c[1] * c[1] + c[2] * c[2] + c[5] * c[5];
+    const double q = (c[0] + c[4] + c[8]) / 3.0;
+    if (p1 <= 1e-300) return std::max({c[0], c[4], c[8]});
+    const double p2 = (c[0] - q) * (c[0] - q) + (c[4] - q) * (c[4] - q) +
+                      (c[8] - q) * (c[8] - q) + 2.0 * p1;
+    const double p = std::sqrt(p2 / 6.0);
+    double b[9];
+    for (int i = 0; i < 9; ++i) b[i] = (c[i] - (i % 4 == 0 ? q : 0.0)) / p;
+    const double r = std::clamp(det3(b) / 2.0, -1.0, 1.0);
+    const double phi = std::acos(r) / 3.0;
+    return q + 2.0 * p * std::cos(phi);
+}
+
+// Sobel gradient magnitude of the grey image at (x, y), borders clamped; 8-bit units.
+inline float sobel(const ImageF& g, int x, int y) {
+    const int w = g.width(), h = g.height();
+    const int xm = std::max(0, x - 1), xp = std::min(w - 1, x + 1);
+    const float* rm = g.row(std::max(0, y - 1));
+    const float* r0 = g.row(y);
+    const float* rp = g.row(std::min(h - 1, y + 1));
+    const float gx = (rm[xp] + 2.0f * r0[xp] + rp[xp]) - (rm[xm] + 2.0f * r0[xm] + rp[xm]);
+    const float gy = (rp[xm] + 2.0f * rp[x] + rp[xp]) - (rm[xm] + 2.0f * rm[x] + rm[xp]);
+    return std::sqrt(gx * gx + gy * gy);
+}
+
+}  // namespace
+
+double border_energy(const double sky_cov[9], const double ground_cov[9], double gamma) {
+    const double d = gamma * std::fabs(det3(sky_cov)) + std::fabs(det3(ground_cov)) +
+                     gamma * std::fabs(largest_eigenvalue(sky_cov)) +
+                     std::fabs(largest_eigenvalue(ground_cov));
+    return d > 0.0 ? 1.0 / d : 0.0;
+}
+
+SkyBorder find_sky_border(const ImageF& display, const SkySegmentSettings& s,
+                          const ExecContext& ctx) {
+    const int w = display.width(), h = display.height();
+    SkyBorder out;
+    out.rows.assign(std::size_t(w), 0);
+    if (w == 0 || h == 0) return out;
+    int nt = int(std::floor((s.t_max - s.t_min) / s.t_step + 1e-9)) + 1;
+    nt = std::max(nt, 1);
+    std::vector<double> thresholds(static_cast<std::size_t>(nt));
+    for (int k = 0; k < nt; ++k) thresholds[std::size_t(k)] = s.t_min + k * s.t_step;
+
+    // Grey in 8-bit units, the image the gradient is taken of.
+    ImageF grey = detail::grey_of(display, ctx);
+    for (float& v : grey.data()) v *= 255.0f;
+    const float blue_reset = float(s.blue_reset / 255.0);
+
+    // borders[k * w + x] = b_{t_k}(x).
+    std::vector<int> borders(std::size_t(nt) * std::size_t(w), h);
+    constexpr int kBlock = 64;
+    const int blocks = (w + kBlock - 1) / kBlock;
+    // Per block: sky moments per threshold, then the block's totals.
+    std::vector<Moments> partial(std::size_t(blocks) * std::size_t(nt + 1), Moments{});
+    detail::parallel_ranges(blocks, ctx, [&](int b0, int b1) {
+        std::vector<Moments> col(kBlock);
+        std::vector<int> next(kBlock);
+        for (int b = b0; b < b1; ++b) {
+            const int x0 = b * kBlock, x1 = std::min(w, x0 + kBlock), n = x1 - x0;
+            std::fill(col.begin(), col.end(), Moments{});
+            std::fill(next.begin(), next.end(), 0);
+            Moments* sky = &partial[std::size_t(b) * std::size_t(nt + 1)];
+            for (int y = 0; y < h; ++y) {
+                const float* p = display.row(y);
+                for (int i = 0; i < n; ++i) {
+                    const int x = x0 + i;
+                    int& k = next[std::size_t(i)];
+                    if (k < nt) {
+                        const float blue = p[3 * x + 2];
+                        const float g = blue > blue_reset ? 0.0f : sobel(grey, x, y);
+                        if (g > thresholds[std::size_t(k)]) {
+                            // Rows above y are sky for every threshold below g.
+                            const Moments& m = col[std::size_t(i)];
+                            while (k < nt && g > thresholds[std::size_t(k)]) {
+                                borders[std::size_t(k) * w + x] = y;
+                                for (int j = 0; j < kMoments; ++j) sky[k][j] += m[j];
+                                ++k;
+                            }
+                        }
+                    }
+                    add_pixel(col[std::size_t(i)], 255.0 * p[3 * x], 255.0 * p[3 * x + 1],
+                              255.0 * p[3 * x + 2]);
+                }
+            }
+            for (int i = 0; i < n; ++i) {
+                const Moments& m = col[std::size_t(i)];
+                for (int k = next[std::size_t(i)]; k < nt; ++k)
+                    for (int j = 0; j < kMoments; ++j) sky[k][j] += m[j];
+                for (int j = 0; j < kMoments; ++j) sky[nt][j] += m[j];
+            }
+        }
+    });
+    std::vector<Moments> sky(std::size_t(nt + 1), Moments{});
+    for (int b = 0; b < blocks; ++b)
+        for (int k = 0; k <= nt; ++k)
+            for (int j = 0; j < kMoments; ++j)
+                sky[std::size_t(k)][j] += partial[std::size_t(b) * (nt + 1) + k][j];
+    const Moments& total = sky[std::size_t(nt)];
+
+    // Each class must hold at least 4 % of the pixels: a sliver has a near-zero covariance
+    // and would win J_t without being a sky (seen on real photos at 1 %).
+    const double min_count = 0.04 * total[0];
+    int best = -1;
+    for (int k = 0; k < nt; ++k) {
+        const Moments& ms = sky[std::size_t(k)];
+        Moments mg;
+        for (int j = 0; j < kMoments; ++j) mg[j] = total[j] - ms[j];
+        if (ms[0] < min_count || mg[0] < min_count) continue;
+        double cs[9], cg[9];
+        covariance(ms, cs);
+        covariance(mg, cg);
+        const double e = border_energy(cs, cg, s.gamma);
+        if (best < 0 || e > out.energy) {
+            best = k;
+            out.energy = e;
+        }
+    }
+    if (best < 0) {
+        // No threshold splits the image: all sky if the largest threshold leaves nearly
+        // every column open, else no sky.
+        const int* last = &borders[std::size_t(nt - 1) * w];
+        double mean = 0.0;
+        for (int x = 0; x < w; ++x) mean += last[x];
+        mean /= double(w) * h;
+        std::fill(out.rows.begin(), out.rows.end(), mean > 0.5 ? h : 0);
+        out.threshold = thresholds[std::size_t(nt - 1)];
+        return out;
+    }
+    const int* b = &borders[std::size_t(best) * w];
+    // Beyond the paper: the sweep always splits the image, even one without sky. A sky is
+    // smooth, so the "sky" side must have a clearly lower mean gradient (un-reset) than the
+    // ground side; otherwise there is no sky.
+    {
+        struct G { double sky = 0, ground = 0, ns = 0, ng = 0; };
+        std::vector<G> part(static_cast<std::size_t>(blocks));
+        detail::parallel_ranges(blocks, ctx, [&](int b0, int b1) {
+            for (int blk = b0; blk < b1; ++blk) {
+                G g;
+                for (int x = blk * kBlock; x < std::min(w, (blk + 1) * kBlock); ++x)
+                    for (int y = 0; y < h; ++y) {
+                        const double v = sobel(grey, x, y);
+                        if (y < b[x]) { g.sky += v; g.ns += 1; } else { g.ground += v; g.ng += 1; }
+                    }
+                part[std::size_t(blk)] = g;
+            }
+        });
+        G t;
+        for (const G& g : part) { t.sky += g.sky; t.ground += g.ground; t.ns += g.ns; t.ng += g.ng; }
+        const double sky_mean = t.sky / std::max(1.0, t.ns), ground_mean = t.ground / std::max(1.0, t.ng);
+        out.texture_ratio = ground_mean > 0 ? sky_mean / ground_mean : 1.0;
+        if (out.texture_ratio > s.max_texture_ratio) {
+            out.threshold = thresholds[std::size_t(best)];
+            std::fill(out.rows.begin(), out.rows.end(), 0);
+            return out;
+        }
+    }
+    out.found = true;
+    out.threshold = thresholds[std::size_t(best)];
+    // Median filter of the border (odd size; the window is clipped at the image sides).
+    const int half = std::max(0, s.median_size / 2);
+    std::vector<int> window;
+    for (int x = 0; x < w; ++x) {
+        window.clear();
+        for (int k = std::max(0, x - half); k <= std::min(w - 1, x + half); ++k) window.push_back(b[k]);
+        std::nth_element(window.begin(), window.begin() + window.size() / 2, window.end());
+        out.rows[std::size_t(x)] = window[window.size() / 2];
+    }
+    return out;
+}
+
+}  // namespace sunshift::analysis

@@ -1,0 +1,177 @@
+// Sky mask: the binary mask below Shen & Wang's border, two refinements beyond the paper,
+// and a soft alpha edge.
+//
+// Refinements (settings.refine). A Gaussian colour model (mean m, covariance S, display RGB)
+// is fitted to the pixels above the border; d(p) = sqrt((p - m)^T S^-1 (p - m)) is a pixel's
+// Mahalanobis distance to it.
+//  - Above the border, a pixel is ground when d > not_sky_sigma AND it is darker than the
+//    sky's mean luminance by more than 3 of the sky's luminance deviations (branches, wires
+//    and poles in front of the sky are dark; dark cloud bases inside a bright sky are rarely
+//    that far out in both tests).
+//  - Below the border and above the horizon line, a pixel is sky when d < is_sky_sigma and
+//    it belongs to a small connected patch of such pixels (under 0.2 % of the image: sky
+//    seen through gaps in a tree line) or to a patch that touches the border from below
+//    (the border stopped early on a cloud edge in that column). Other large sky-coloured
+//    regions are usually hazy mountains or water and stay ground; nothing below the horizon
+//    becomes sky (a lake's reflection is the sky's colour).
+// Soft alpha: the guided filter (He et al. 2010) of the binary mask with the grey image as
+// guide gives a fractional edge that follows the photo's edges (no halo when blending).
+#include <sunshift/analysis/analyze.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <opencv2/imgproc.hpp>
+
+#include "analysis/filters.h"
+
+namespace sunshift::analysis {
+namespace {
+
+struct ColourModel {
+    double mean[3] = {0, 0, 0};
+    double inv[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    double lum_mean = 0.0, lum_std = 0.0;
+    bool valid = false;
+};
+
+bool invert3(const double c[9], double out[9]) {
+    const double d = c[0] * (c[4] * c[8] - c[5] * c[7]) - c[1] * (c[3] * c[8] - c[5] * c[6]) +
+                     c[2] * (c[3] * c[7] - c[4] * c[6]);
+    if (!(std::fabs(d) > 1e-18)) return false;
+    out[0] = (c[4] * c[8] - c[5] * c[7]) / d;
+    out[1] = (c[2] * c[7] - c[1] * c[8]) / d;
+    out[2] = (c[1] * c[5] - c[2] * c[4]) / d;
+    out[3] = (c[5] * c[6] - c[3] * c[8]) / d;
+    out[4] = (c[0] * c[8] - c[2] * c[6]) / d;
+    out[5] = (c[2] * c[3] - c[0] * c[5]) / d;
+    out[6] = (c[3] * c[7] - c[4] * c[6]) / d;
+    out[7] = (c[1] * c[6] - c[0] * c[7]) / d;
+    out[8] = (c[0] * c[4] - c[1] * c[3]) / d;
+    return true;
+}
+
+ColourModel fit_model(const ImageF& display, const ImageF& mask) {
+    ColourModel m;
+    double n = 0, s[3] = {0, 0, 0}, ss[9] = {0}, sl = 0, sll = 0;
+    for (int y = 0; y < display.height(); ++y) {
+        const float* p = display.row(y);
+        const float* k = mask.row(y);
+        for (int x = 0; x < display.width(); ++x) {
+            if (k[x] < 0.5f) continue;
+            const double v[3] = {p[3 * x], p[3 * x + 1], p[3 * x + 2]};
+            for (int i = 0; i < 3; ++i) {
+                s[i] += v[i];
+                for (int j = 0; j < 3; ++j) ss[3 * i + j] += v[i] * v[j];
+            }
+            const double l = 0.299 * v[0] + 0.587 * v[1] + 0.114 * v[2];
+            sl += l;
+            sll += l * l;
+            n += 1;
+        }
+    }
+    if (n < 16) return m;
+    double cov[9];
+    for (int i = 0; i < 3; ++i) m.mean[i] = s[i] / n;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            cov[3 * i + j] = ss[3 * i + j] / n - m.mean[i] * m.mean[j] + (i == j ? 1e-6 : 0.0);
+    m.valid = invert3(cov, m.inv);
+    m.lum_mean = sl / n;
+    m.lum_std = std::sqrt(std::max(0.0, sll / n - m.lum_mean * m.lum_mean));
+    return m;
+}
+
+double mahalanobis(const ColourModel& m, const float* p) {
+    const double d[3] = {p[0] - m.mean[0], p[1] - m.mean[1], p[2] - m.mean[2]};
+    double q = 0.0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) q += d[i] * m.inv[3 * i + j] * d[j];
+    return std::sqrt(std::max(0.0, q));
+}
+
+}  // namespace
+
+void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizon& horizon,
+                    const SkySegmentSettings& s, const ExecContext& ctx, ImageF& mask,
+                    ImageF& alpha, SkyStats& stats) {
+    const int w = display.width(), h = display.height();
+    mask = ImageF(w, h, 1, 0.0f);
+    for (int y = 0; y < h; ++y) {
+        float* m = mask.row(y);
+        for (int x = 0; x < w; ++x) m[x] = y < border.rows[std::size_t(x)] ? 1.0f : 0.0f;
+    }
+    stats.threshold = border.threshold;
+    stats.energy = border.energy;
+    stats.refined_to_ground = stats.refined_to_sky = 0;
+
+    const ColourModel model = s.refine ? fit_model(display, mask) : ColourModel{};
+    if (model.valid) {
+        const double t = horizon.theta_deg * std::numbers::pi / 180.0;
+        const auto horizon_y = [&](double x) {
+            return 0.5 * h + (horizon.rho_px + std::sin(t) * (x - 0.5 * w)) / std::cos(t);
+        };
+        // Candidates: 1 = becomes ground (above the border), 2 = may become sky (below).
+        cv::Mat to_sky(h, w, CV_8U, cv::Scalar(0));
+        std::vector<std::int64_t> ground_counts(std::size_t(h), 0);
+        detail::parallel_ranges(h, ctx, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                const float* p = display.row(y);
+                float* m = mask.row(y);
+                std::uint8_t* c = to_sky.ptr<std::uint8_t>(y);
+                for (int x = 0; x < w; ++x) {
+                    const float* px = p + 3 * x;
+                    const double d = mahalanobis(model, px);
+                    if (m[x] > 0.5f) {
+                        const double l = 0.299 * px[0] + 0.587 * px[1] + 0.114 * px[2];
+                        if (d > s.not_sky_sigma && l < model.lum_mean - 3.0 * model.lum_std) {
+                            m[x] = 0.0f;
+                            ++ground_counts[std::size_t(y)];
+                        }
+                    } else if (d < s.is_sky_sigma && y + 0.5 < horizon_y(x + 0.5)) {
+                        c[x] = 255;
+                    }
+                }
+            }
+        });
+        for (std::int64_t c : ground_counts) stats.refined_to_ground += c;
+        cv::Mat labels, cc_stats, centroids;
+        const int n = cv::connectedComponentsWithStats(to_sky, labels, cc_stats, centroids, 8, CV_32S);
+        const double max_area = 0.002 * double(w) * h;
+        std::vector<char> keep(std::size_t(std::max(n, 1)), 0);
+        for (int i = 1; i < n; ++i) keep[std::size_t(i)] = cc_stats.at<int>(i, cv::CC_STAT_AREA) <= max_area;
+        // Patches touching the sky just below the border (columns where a cloud edge stopped
+        // the border early) join the sky whatever their size.
+        for (int x = 0; x < w; ++x) {
+            const int b = border.rows[std::size_t(x)];
+            if (b > 0 && b < h) {
+                const int l = labels.at<int>(b, x);
+                if (l > 0) keep[std::size_t(l)] = 1;
+            }
+        }
+        for (int y = 0; y < h; ++y) {
+            const int* l = labels.ptr<int>(y);
+            float* m = mask.row(y);
+            for (int x = 0; x < w; ++x)
+                if (l[x] > 0 && keep[std::size_t(l[x])]) {
+                    m[x] = 1.0f;
+                    ++stats.refined_to_sky;
+                }
+        }
+    }
+
+    double sky = 0.0;
+    for (float v : mask.data()) sky += v;
+    stats.sky_fraction = sky / (double(w) * h);
+    stats.status = stats.sky_fraction < 0.005 ? "no_sky" : stats.sky_fraction > 0.98 ? "all_sky" : "ok";
+
+    const int r = std::max(1, int(std::lround(s.alpha_radius * h / 1000.0)));
+    const ImageF grey = detail::grey_of(display, ctx);
+    // Fast guided filter: coefficients at 1/4 resolution when the radius allows it.
+    const int factor = std::clamp(r / 2, 1, 4);
+    alpha = detail::fast_guided_filter(grey, mask, r, s.alpha_epsilon, factor, ctx);
+    for (float& v : alpha.data()) v = std::clamp(v, 0.0f, 1.0f);
+}
+
+}  // namespace sunshift::analysis

@@ -1,0 +1,197 @@
+// The sun in the photo: flood fill from a click, or automatic detection.
+//
+// Brightness is display luminance Y' = 0.299 R' + 0.587 G' + 0.114 B' of the sRGB-encoded
+// values in [0, 1] (what the eye and the camera's clipping see).
+//
+// Click: the brightest pixel within search_radius (fraction of the diagonal) of the click is
+// the seed; it must reach min_seed_luminance. The fill keeps 8-connected pixels with
+// Y' >= fill_fraction * Y'(seed), within a disc of 10 % of the diagonal around the seed
+// (a clipped sun inside a clipped white cloud would otherwise take the cloud). JPEG ringing
+// leaves pinholes and a ragged rim: a 2-pixel morphological closing and a hole fill repair
+// them. Centroid, area, radius sqrt(area / pi) and the clipped fraction (pixels with a
+// channel at clip_level) follow from the mask.
+//
+// Automatic: connected components of near-saturated sky pixels (Y' >= 0.95) are scored by
+// roundness (bounding-box aspect), fill (area over the inscribed ellipse of the box) and
+// size (a sun or its glare covers 0.001 % to 3 % of the frame; large white clouds do not
+// stay round and filled). The best score is the confidence; above min_confidence its
+// component's brightest pixel seeds the same fill as a click.
+#include <sunshift/analysis/analyze.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+namespace sunshift::analysis {
+namespace {
+
+inline float luma(const float* p) { return 0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2]; }
+
+void fill_from_seed(const ImageF& display, int sx, int sy, const SunSettings& s,
+                    SunObservation& obs, ImageF& sun_mask) {
+    const int w = display.width(), h = display.height();
+    const float peak = luma(display.pixel(sx, sy));
+    const float level = float(s.fill_fraction) * peak;
+    const double max_r = 0.1 * std::hypot(double(w), double(h));
+    cv::Mat m(h, w, CV_8U, cv::Scalar(0));
+    std::vector<std::pair<int, int>> stack{{sx, sy}};
+    m.at<std::uint8_t>(sy, sx) = 255;
+    while (!stack.empty()) {
+        const auto [x, y] = stack.back();
+        stack.pop_back();
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int nx = x + dx, ny = y + dy;
+                if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+                std::uint8_t& v = m.at<std::uint8_t>(ny, nx);
+                if (v) continue;
+                if (std::hypot(double(nx - sx), double(ny - sy)) > max_r) continue;
+                if (luma(display.pixel(nx, ny)) < level) continue;
+                v = 255;
+                stack.emplace_back(nx, ny);
+            }
+    }
+    // Closing (radius 2) then hole fill: background not reachable from the mask's bounding
+    // box border is a hole.
+    const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
+    cv::morphologyEx(m, m, cv::MORPH_CLOSE, k);
+    const cv::Rect box = cv::boundingRect(m);
+    cv::Mat sub = m(box).clone();
+    cv::Mat padded;
+    cv::copyMakeBorder(sub, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::floodFill(padded, cv::Point(0, 0), cv::Scalar(128));
+    for (int y = 0; y < sub.rows; ++y)
+        for (int x = 0; x < sub.cols; ++x)
+            if (padded.at<std::uint8_t>(y + 1, x + 1) == 0) sub.at<std::uint8_t>(y, x) = 255;
+    sub.copyTo(m(box));
+
+    sun_mask = ImageF(w, h, 1, 0.0f);
+    double sx_sum = 0, sy_sum = 0;
+    std::int64_t area = 0, clipped = 0;
+    float brightest = 0.0f;
+    for (int y = box.y; y < box.y + box.height; ++y)
+        for (int x = box.x; x < box.x + box.width; ++x) {
+            if (!m.at<std::uint8_t>(y, x)) continue;
+            sun_mask.at(x, y, 0) = 1.0f;
+            sx_sum += x + 0.5;
+            sy_sum += y + 0.5;
+            ++area;
+            const float* p = display.pixel(x, y);
+            if (std::max({p[0], p[1], p[2]}) >= float(s.clip_level)) ++clipped;
+            brightest = std::max(brightest, luma(p));
+        }
+    obs.present = true;
+    obs.area_px = area;
+    obs.x = sx_sum / double(area);
+    obs.y = sy_sum / double(area);
+    obs.radius_px = std::sqrt(double(area) / std::numbers::pi);
+    obs.clipped_fraction = double(clipped) / double(area);
+    obs.clipped = obs.clipped_fraction > 0.5;
+    obs.peak_luminance = brightest;
+}
+
+}  // namespace
+
+Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettings& s,
+                  const ExecContext& /*ctx*/, SunObservation& obs, ImageF& sun_mask) {
+    const int w = display.width(), h = display.height();
+    obs = SunObservation{};
+    sun_mask = ImageF(w, h, 1, 0.0f);
+    if (s.mode == SunMode::none) {
+        obs.source = "none";
+        return Status::ok();
+    }
+    if (s.mode == SunMode::click) {
+        if (!(s.click_x >= 0.0 && s.click_x < w && s.click_y >= 0.0 && s.click_y < h))
+            return Status::invalid_argument("--sun " + std::to_string(s.click_x) + "," +
+                                            std::to_string(s.click_y) + ": outside the " +
+                                            std::to_string(w) + "x" + std::to_string(h) + " image");
+        const double r = s.search_radius * std::hypot(double(w), double(h));
+        const int cx = int(s.click_x), cy = int(s.click_y);
+        int bx = cx, by = cy;
+        float best = -1.0f;
+        for (int y = std::max(0, int(cy - r)); y <= std::min(h - 1, int(cy + r)); ++y)
+            for (int x = std::max(0, int(cx - r)); x <= std::min(w - 1, int(cx + r)); ++x) {
+                if (std::hypot(double(x - cx), double(y - cy)) > r) continue;
+                const float l = luma(display.pixel(x, y));
+                if (l > best) {
+                    best = l;
+                    bx = x;
+                    by = y;
+                }
+            }
+        if (best < float(s.min_seed_luminance)) {
+            char buf[160];
+            std::snprintf(buf, sizeof buf,
+                          "--sun %.0f,%.0f: no bright sun near the click (brightest pixel within "
+                          "%.0f px has luminance %.2f < %.2f); use --no-sun if the sun is not visible",
+                          s.click_x, s.click_y, r, best, s.min_seed_luminance);
+            return Status::invalid_argument(buf);
+        }
+        fill_from_seed(display, bx, by, s, obs, sun_mask);
+        obs.source = "click";
+        obs.confidence = 1.0;
+        return Status::ok();
+    }
+
+    // Automatic.
+    cv::Mat bright(h, w, CV_8U, cv::Scalar(0));
+    const bool use_mask = !sky_mask.empty() && [&] {
+        for (float v : sky_mask.data())
+            if (v > 0.5f) return true;
+        return false;
+    }();
+    for (int y = 0; y < h; ++y) {
+        std::uint8_t* b = bright.ptr<std::uint8_t>(y);
+        for (int x = 0; x < w; ++x)
+            if ((!use_mask || sky_mask.at(x, y, 0) > 0.5f) && luma(display.pixel(x, y)) >= 0.95f) b[x] = 255;
+    }
+    cv::Mat labels, st, centroids;
+    const int n = cv::connectedComponentsWithStats(bright, labels, st, centroids, 8, CV_32S);
+    const double npx = double(w) * h;
+    int best = -1;
+    double best_score = 0.0;
+    for (int i = 1; i < n; ++i) {
+        const double area = st.at<int>(i, cv::CC_STAT_AREA);
+        const double bw = st.at<int>(i, cv::CC_STAT_WIDTH), bh = st.at<int>(i, cv::CC_STAT_HEIGHT);
+        if (area < 4) continue;
+        const double aspect = std::min(bw, bh) / std::max(bw, bh);
+        const double fill = std::min(1.0, area / (0.25 * std::numbers::pi * bw * bh));
+        const double frac = area / npx;
+        double size = 1.0;
+        if (frac < 1e-5) size = frac / 1e-5;
+        if (frac > 0.03) size = 0.03 / frac;
+        const double score = std::sqrt(aspect) * std::min(1.0, fill / 0.7) * size;
+        if (score > best_score) {
+            best_score = score;
+            best = i;
+        }
+    }
+    obs.confidence = best_score;
+    if (best < 0 || best_score < s.min_confidence) {
+        obs.source = "none";
+        return Status::ok();
+    }
+    int bx = 0, by = 0;
+    float peak = -1.0f;
+    const int x0 = st.at<int>(best, cv::CC_STAT_LEFT), y0 = st.at<int>(best, cv::CC_STAT_TOP);
+    for (int y = y0; y < y0 + st.at<int>(best, cv::CC_STAT_HEIGHT); ++y)
+        for (int x = x0; x < x0 + st.at<int>(best, cv::CC_STAT_WIDTH); ++x)
+            if (labels.at<int>(y, x) == best) {
+                const float l = luma(display.pixel(x, y));
+                if (l > peak) {
+                    peak = l;
+                    bx = x;
+                    by = y;
+                }
+            }
+    fill_from_seed(display, bx, by, s, obs, sun_mask);
+    obs.source = "auto";
+    obs.confidence = best_score;
+    return Status::ok();
+}
+
+}  // namespace sunshift::analysis

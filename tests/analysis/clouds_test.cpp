@@ -1,0 +1,100 @@
+// HYTA cloud detection and the soft cloud mask.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include <sunshift/analysis/analyze.h>
+
+using namespace sunshift;
+using namespace sunshift::analysis;
+
+TEST_CASE("MCE threshold of a bimodal histogram falls between the modes", "[analysis][clouds]") {
+    // Two Gaussian modes at bins 60 and 180 (widths 10): the threshold lies between them,
+    // nearer the midpoint than either mode.
+    std::vector<double> hist(256, 0.0);
+    for (int i = 0; i < 256; ++i)
+        hist[std::size_t(i)] = 1000 * std::exp(-0.5 * std::pow((i - 60) / 10.0, 2)) +
+                               600 * std::exp(-0.5 * std::pow((i - 180) / 10.0, 2));
+    const int k = mce_threshold_bin(hist);
+    CHECK(k > 85);
+    CHECK(k < 160);
+    // Closed form check of the criterion: at the chosen k, eta is no larger than at k +- 10.
+    const auto eta = [&](int t) {
+        double n0 = 0, m0 = 0, n1 = 0, m1 = 0;
+        for (int i = 0; i < 256; ++i) (i < t ? n0 : n1) += hist[std::size_t(i)], (i < t ? m0 : m1) += (i + 1) * hist[std::size_t(i)];
+        return -m0 * std::log(m0 / n0) - m1 * std::log(m1 / n1);
+    };
+    CHECK(eta(k) <= eta(k - 10));
+    CHECK(eta(k) <= eta(k + 10));
+}
+
+namespace {
+// Sky of B/R lambda_N chosen per pixel: a clear blue sky, with a disc of grey-white cloud.
+ImageF sky_with_cloud(bool with_cloud, double clear_rn) {
+    ImageF img(64, 64, 3);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) {
+            const bool cloud = with_cloud && std::hypot(x - 32.0, y - 32.0) < 14.0;
+            // lambda = (1 + r_n) / (1 - r_n): blue = lambda * red.
+            const double rn = cloud ? 0.02 : clear_rn + 0.005 * ((x * 7 + y * 3) % 5 - 2);
+            const double red = cloud ? 200.0 : 80.0;
+            const double blue = std::min(255.0, red * (1 + rn) / (1 - rn));
+            float* p = img.pixel(x, y);
+            p[0] = float(std::round(red) / 255.0);
+            p[1] = float(std::round(0.5 * (red + blue)) / 255.0);
+            p[2] = float(std::round(blue) / 255.0);
+        }
+    return img;
+}
+}  // namespace
+
+TEST_CASE("HYTA switches between the fixed and the MCE threshold", "[analysis][clouds]") {
+    const ImageF sky_mask(64, 64, 1, 1.0f);
+    const ExecContext ctx;
+    ImageF bin;
+    // Clear sky only: std(lambda_N) is tiny -> unimodal, tau = 0.25, no clouds (lambda_N ~ 0.4).
+    const CloudStats clear = detect_clouds(sky_with_cloud(false, 0.4), sky_mask, CloudSettings{}, ctx, bin);
+    CHECK(clear.method == "unimodal");
+    CHECK(clear.threshold == 0.25);
+    CHECK(clear.ratio_std <= 0.03);
+    CHECK(clear.cloud_fraction == 0.0);
+    // Clear sky plus a grey cloud: bimodal -> MCE; the cloud disc is found.
+    const CloudStats cloudy = detect_clouds(sky_with_cloud(true, 0.4), sky_mask, CloudSettings{}, ctx, bin);
+    CHECK(cloudy.method == "mce");
+    CHECK(cloudy.threshold > 0.02);
+    CHECK(cloudy.threshold < 0.4);
+    const double disc = M_PI * 14 * 14 / (64.0 * 64.0);
+    CHECK(cloudy.cloud_fraction == Approx(disc).epsilon(0.1));
+    CHECK(bin.at(32, 32, 0) == 1.0f);
+    CHECK(bin.at(2, 2, 0) == 0.0f);
+    // The flag wins.
+    CloudSettings fixed;
+    fixed.threshold = 0.5;
+    const CloudStats all = detect_clouds(sky_with_cloud(true, 0.4), sky_mask, fixed, ctx, bin);
+    CHECK(all.method == "flag");
+    CHECK(all.cloud_fraction == 1.0);
+}
+
+TEST_CASE("soft cloud mask: hard inside, zero far away, noisy soft edge, seeded", "[analysis][clouds][determinism]") {
+    ImageF m(200, 200, 1, 0.0f);
+    for (int y = 0; y < 200; ++y)
+        for (int x = 0; x < 200; ++x) m.at(x, y, 0) = std::hypot(x - 100.0, y - 100.0) < 50 ? 1.0f : 0.0f;
+    const ImageF alpha(200, 200, 1, 1.0f);
+    CloudSettings s;
+    const ImageF a = soft_cloud_mask(m, alpha, s, ExecContext(ExecSettings{1, 64, 7}));
+    const ImageF b = soft_cloud_mask(m, alpha, s, ExecContext(ExecSettings{2, 16, 7}));
+    const ImageF c = soft_cloud_mask(m, alpha, s, ExecContext(ExecSettings{2, 64, 8}));
+    CHECK(a == b);   // threads and tiles do not matter
+    CHECK(!(a == c));  // the seed does
+    CHECK(a.at(100, 100, 0) == Approx(1.0f).margin(1e-3));
+    CHECK(a.at(2, 2, 0) == 0.0f);
+    int soft = 0;
+    for (float v : a.data()) {
+        CHECK((v >= 0.0f && v <= 1.0f));
+        soft += v > 0.05f && v < 0.95f;
+    }
+    CHECK(soft > 200);  // a real transition band, not a step
+    // Multiplied by the sky alpha: no cloud on the ground.
+    const ImageF none = soft_cloud_mask(m, ImageF(200, 200, 1, 0.0f), s, ExecContext());
+    for (float v : none.data()) CHECK(v == 0.0f);
+}

@@ -1,0 +1,90 @@
+// Horizon estimation and the camera that reproduces it.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include <sunshift/analysis/analyze.h>
+#include <sunshift/core/camera.h>
+
+using namespace sunshift;
+using namespace sunshift::analysis;
+
+namespace {
+SkyBorder border_from(int w, const std::function<double(double)>& f) {
+    SkyBorder b;
+    b.found = true;
+    for (int x = 0; x < w; ++x) b.rows.push_back(int(std::lround(f(x + 0.5))));
+    return b;
+}
+}  // namespace
+
+TEST_CASE("a straight tilted sky border is the horizon; its angle is recovered", "[analysis][horizon]") {
+    const int w = 640, h = 480;
+    for (const double deg : {-12.0, -2.5, 0.0, 7.0, 20.0}) {
+        INFO("theta " << deg);
+        const double a = std::tan(deg * M_PI / 180.0);
+        const SkyBorder b = border_from(w, [&](double x) { return 240.0 + a * (x - 320.0); });
+        const Horizon hz = estimate_horizon(b, w, h, HorizonSettings{});
+        CHECK(hz.method == "line");
+        CHECK(hz.theta_deg == Approx(deg).margin(0.15));
+        // rho: the line passes through the image centre here.
+        CHECK(hz.rho_px == Approx(0.0).margin(1.0));
+        CHECK(hz.y_left_px == Approx(240.0 - a * 320.0).margin(1.0));
+        CHECK(hz.y_right_px == Approx(240.0 + a * 320.0).margin(1.0));
+    }
+}
+
+TEST_CASE("an irregular skyline gives a level horizon through its lowest sky", "[analysis][horizon]") {
+    const int w = 640, h = 480;
+    const SkyBorder b = border_from(w, [](double x) { return 150.0 + 60.0 * std::fabs(std::sin(x / 50.0)); });
+    const Horizon hz = estimate_horizon(b, w, h, HorizonSettings{});
+    CHECK(hz.method == "skyline");
+    CHECK(hz.theta_deg == 0.0);
+    CHECK(hz.y_left_px >= 200.0);
+    CHECK(hz.y_left_px <= 211.0);
+}
+
+TEST_CASE("horizon overrides: two points, or angle and height", "[analysis][horizon]") {
+    const int w = 800, h = 600;
+    HorizonSettings s;
+    s.x1 = 0.0; s.y1 = 300.0; s.x2 = 800.0; s.y2 = 350.0;
+    const Horizon a = estimate_horizon(SkyBorder{}, w, h, s);
+    CHECK(a.method == "override");
+    CHECK(a.theta_deg == Approx(std::atan2(50.0, 800.0) * 180 / M_PI));
+    CHECK(a.y_left_px == Approx(300.0));
+    CHECK(a.y_right_px == Approx(350.0));
+    CHECK(a.rho_px == Approx(25.0 * std::cos(std::atan2(50.0, 800.0))));
+    HorizonSettings t;
+    t.angle_deg = -5.0;
+    t.height_px = 200.0;
+    const Horizon b = estimate_horizon(SkyBorder{}, w, h, t);
+    CHECK(b.theta_deg == Approx(-5.0));
+    CHECK(0.5 * (b.y_left_px + b.y_right_px) == Approx(200.0));
+}
+
+TEST_CASE("the camera from the horizon renders the horizon on the same line", "[analysis][horizon]") {
+    // Project horizontal world directions through the derived camera: they must land on
+    // the horizon line (perpendicular distance under 0.05 px).
+    const int w = 1200, h = 800;
+    for (const double theta : {-15.0, 0.0, 4.0})
+        for (const double height : {150.0, 400.0, 700.0}) {
+            const double t = theta * M_PI / 180;
+            const Horizon hz = horizon_from_points(0, height - 600 * std::tan(t), w, height + 600 * std::tan(t), w, h);
+            const CameraEstimate c = camera_from_horizon(hz, w, h, 60.0);
+            CameraSettings cs;
+            cs.vfov_deg = 60.0;
+            cs.roll_deg = c.roll_deg;
+            cs.pitch_deg = c.pitch_deg;
+            const PinholeCamera cam(cs, w, h);
+            int projected = 0;
+            for (double az = -40; az <= 40; az += 5) {
+                double px, py;
+                if (!cam.project(direction_from_az_el(az, 0.0), px, py)) continue;
+                const double d = -std::sin(t) * (px - 0.5 * w) + std::cos(t) * (py - 0.5 * h) - hz.rho_px;
+                INFO("theta " << theta << " height " << height << " az " << az);
+                CHECK(std::fabs(d) < 0.05);
+                ++projected;
+            }
+            CHECK(projected > 5);
+        }
+}

@@ -1,0 +1,189 @@
+// Analysis of real photographs from ../shared/photos: sensible masks, horizon and sun (bounds
+// stated per photo, from looking at them), determinism, depth inputs, and the CLI's errors.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include <OpenImageIO/imageio.h>
+
+#include <sunshift/analysis/analyze.h>
+#include <sunshift/io/image_io.h>
+
+#include "support/test_env.h"
+
+using namespace sunshift;
+using namespace sunshift::analysis;
+namespace fs = std::filesystem;
+
+namespace {
+Scene analyse(const std::string& name, const AnalysisSettings& s = {}, const ExecContext& ctx = {}) {
+    io::LoadedImage img;
+    REQUIRE(io::read_image(test::photo(name).string(), img).is_ok());
+    Scene sc;
+    REQUIRE(analyze(img.rgb, img.info, s, ctx, sc).is_ok());
+    return sc;
+}
+}  // namespace
+
+TEST_CASE("real photos: sky fraction, horizon and roll are sensible", "[analysis][photos]") {
+    struct Case {
+        const char* name;
+        double sky_lo, sky_hi;       // sky fraction of the image
+        double horizon_lo, horizon_hi;  // horizon height at the centre column, fraction of height
+        double max_abs_roll;
+    };
+    // Bounds from looking at each photo (SOURCES.md describes them; these are level photos).
+    const Case cases[] = {
+        {"cumulus_rocky_mountains_01.jpg", 0.15, 0.45, 0.30, 0.60, 3.0},
+        {"dusk_bridge_city_lights_bay_01.jpg", 0.30, 0.60, 0.40, 0.65, 3.0},
+        {"cumulus_sea_palm_island_01.png", 0.20, 0.45, 0.35, 0.60, 2.0},
+        {"sun_visible_partly_cloudy_sea_rocks_01.jpg", 0.35, 0.60, 0.40, 0.60, 2.0},
+        {"dawn_snow_peaks_dark_sky_01.jpg", 0.45, 0.75, 0.55, 0.85, 3.0},
+    };
+    for (const Case& c : cases) {
+        INFO(c.name);
+        const Scene sc = analyse(c.name);
+        INFO("sky " << sc.sky.sky_fraction << " horizon " << sc.horizon.method << " y "
+                    << 0.5 * (sc.horizon.y_left_px + sc.horizon.y_right_px) / sc.height << " roll "
+                    << sc.camera.roll_deg);
+        CHECK(sc.sky.status == "ok");
+        CHECK(sc.sky.sky_fraction >= c.sky_lo);
+        CHECK(sc.sky.sky_fraction <= c.sky_hi);
+        const double hy = 0.5 * (sc.horizon.y_left_px + sc.horizon.y_right_px) / sc.height;
+        CHECK(hy >= c.horizon_lo);
+        CHECK(hy <= c.horizon_hi);
+        CHECK(std::fabs(sc.camera.roll_deg) <= c.max_abs_roll);
+        CHECK(sc.camera.vfov_deg > 10.0);
+    }
+}
+
+TEST_CASE("real photos: a tilted UAV horizon is found as a tilted line", "[analysis][photos]") {
+    const Scene sc = analyse("tilted_horizon_uav_haze_01.jpg");
+    CHECK(sc.horizon.method == "line");
+    CHECK(std::fabs(sc.horizon.theta_deg) >= 10.0);
+    CHECK(sc.camera.roll_deg == Approx(sc.horizon.theta_deg));
+}
+
+TEST_CASE("real photos: the sun of the example photo is found without a click", "[analysis][photos][sun]") {
+    io::LoadedImage img;
+    REQUIRE(io::read_image(test::example_photo().string(), img).is_ok());
+    Scene sc;
+    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(), sc).is_ok());
+    CHECK(sc.sun.present);
+    CHECK(sc.sun.source == "auto");
+    CHECK(sc.sun.x / sc.width == Approx(0.5).margin(0.08));
+    CHECK(sc.sun.y / sc.height == Approx(0.4).margin(0.1));
+    CHECK(sc.sun.clipped);
+    // The sun is never a cloud.
+    for (std::size_t i = 0; i < sc.sun_mask.size(); ++i)
+        if (sc.sun_mask.data()[i] > 0.5f) REQUIRE(sc.cloud_binary.data()[i] == 0.0f);
+    CHECK(sc.stats.sun_power > 0.0);
+}
+
+TEST_CASE("real photos: a grey-scale photo is analysed", "[analysis][photos][bad]") {
+    const Scene sc = analyse("grayscale_fog_pier_01.jpg");
+    CHECK(sc.width > 0);
+    // Grey: B/R = 1 everywhere, so HYTA sees no blue sky at all.
+    CHECK(sc.clouds.ratio_std <= 0.03);
+}
+
+TEST_CASE("analysis is bit-identical for 1 and 2 threads and any tile size", "[analysis][determinism]") {
+    io::LoadedImage img;
+    REQUIRE(io::read_image(test::photo("cumulus_sea_palm_island_01.png").string(), img).is_ok());
+    Scene a, b;
+    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(ExecSettings{1, 64, 3}), a).is_ok());
+    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(ExecSettings{2, 16, 3}), b).is_ok());
+    CHECK(a.sky_mask == b.sky_mask);
+    CHECK(a.sky_alpha == b.sky_alpha);
+    CHECK(a.cloud_mask == b.cloud_mask);
+    CHECK(a.depth == b.depth);
+    CHECK(a.depth_refined == b.depth_refined);
+    CHECK(a.stats.sky_mean == b.stats.sky_mean);
+    CHECK(a.horizon.rho_px == b.horizon.rho_px);
+}
+
+namespace {
+void write_depth(const fs::path& p, int w, int h, float value, bool with_nan = false) {
+    auto out = OIIO::ImageOutput::create("openexr");
+    OIIO::ImageSpec spec(w, h, 1, OIIO::TypeDesc::FLOAT);
+    std::vector<float> px(std::size_t(w) * h, value);
+    if (with_nan) px[7] = std::numeric_limits<float>::quiet_NaN();
+    REQUIRE(out->open(p.string(), spec));
+    REQUIRE(out->write_image(OIIO::TypeDesc::FLOAT, px.data()));
+    out->close();
+}
+}  // namespace
+
+TEST_CASE("depth from a user file: honoured, resampled; NaN and wrong shape refused", "[analysis][depth][bad]") {
+    test::TempDir tmp;
+    io::LoadedImage img;
+    REQUIRE(io::read_image(test::photo("cumulus_sea_palm_island_01.png").string(), img).is_ok());  // 768x512
+    AnalysisSettings s;
+    s.depth.source = DepthSource::file;
+    s.depth.kind = DepthKind::metric;
+    s.depth.file = (tmp / "d.exr").string();
+    write_depth(tmp / "d.exr", 384, 256, 123.0f);  // half size, same aspect
+    Scene sc;
+    REQUIRE(analyze(img.rgb, img.info, s, ExecContext(), sc).is_ok());
+    CHECK(sc.depth_info.source == "file");
+    CHECK(sc.depth.at(400, 500, 0) == Approx(123.0f));  // ground pixel keeps the file's depth
+    write_depth(tmp / "d.exr", 384, 256, 5.0f, true);
+    Status st = analyze(img.rgb, img.info, s, ExecContext(), sc);
+    CHECK(st.code() == StatusCode::bad_input);
+    CHECK(st.message().find("NaN") != std::string::npos);
+    write_depth(tmp / "d.exr", 300, 300, 5.0f);
+    st = analyze(img.rgb, img.info, s, ExecContext(), sc);
+    CHECK(st.code() == StatusCode::bad_input);
+    CHECK(st.message().find("aspect") != std::string::npos);
+}
+
+TEST_CASE("classical depth grows toward the horizon and orders the layers as figure 10", "[analysis][depth]") {
+    const Scene sc = analyse("cumulus_sea_palm_island_01.png");
+    // Below the horizon, ground distance increases upward (toward the horizon).
+    const int x = sc.width / 2;
+    CHECK(sc.depth.at(x, sc.height - 5, 0) < sc.depth.at(x, int(0.75 * sc.height), 0));
+    // Refined map: foreground <= f_end < clouds <= c_end < sky; sun (if any) = 1.
+    const DepthSettings d;
+    for (int y = 0; y < sc.height; y += 7)
+        for (int xx = 0; xx < sc.width; xx += 7) {
+            const float a = sc.sky_alpha.at(xx, y, 0), v = sc.depth_refined.at(xx, y, 0);
+            if (a == 0.0f) REQUIRE(v <= d.f_end + 1e-6);
+            if (a == 1.0f) REQUIRE(v >= d.c_start - 1e-6);
+        }
+}
+
+TEST_CASE("sunshift analyze: bundle written; bad inputs give clear errors", "[analysis][cli][bad]") {
+    test::TempDir tmp;
+    const std::string ex = test::example_photo().string();
+    auto r = test::run_cli("analyze '" + ex + "' -o '" + (tmp / "scene").string() + "' --timings");
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(fs::exists(tmp / "scene" / "scene.json"));
+    CHECK(r.out.find("Sky border sweep") != std::string::npos);
+    // Click outside the image: usage error.
+    r = test::run_cli("analyze '" + ex + "' --sun 5000,10 -o '" + (tmp / "s2").string() + "'");
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("outside") != std::string::npos);
+    CHECK(!fs::exists(tmp / "s2" / "scene.json"));
+    // --sun and --no-sun together.
+    r = test::run_cli("analyze '" + ex + "' --sun 10,10 --no-sun -o '" + (tmp / "s3").string() + "'");
+    CHECK(r.exit_code == 1);
+    // A photo too large for --max-megapixels: refused before decoding.
+    r = test::run_cli("analyze '" + ex + "' --max-megapixels 1 -o '" + (tmp / "s4").string() + "'");
+    CHECK(r.exit_code == 2);
+    // Tiny photo.
+    io::WriteSettings ws;
+    REQUIRE(io::write_image((tmp / "tiny.png").string(), ImageF(20, 20, 3, 0.5f), nullptr, ws).is_ok());
+    r = test::run_cli("analyze '" + (tmp / "tiny.png").string() + "' -o '" + (tmp / "s5").string() + "'");
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("32x32") != std::string::npos);
+    // Extreme aspect ratio: works.
+    REQUIRE(io::write_image((tmp / "wide.png").string(), ImageF(2000, 40, 3, 0.5f), nullptr, ws).is_ok());
+    r = test::run_cli("analyze '" + (tmp / "wide.png").string() + "' -o '" + (tmp / "s6").string() + "'");
+    CHECK(r.exit_code == 0);
+    // Missing photo.
+    r = test::run_cli("analyze '" + (tmp / "none.jpg").string() + "' -o '" + (tmp / "s7").string() + "'");
+    CHECK(r.exit_code == 2);
+}

@@ -1,0 +1,158 @@
+// Shen & Wang's sky border: closed-form energy, the one-pass sweep against a brute-force
+// sweep, and borders/masks on synthetic landscapes with a known skyline.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <sunshift/analysis/analyze.h>
+#include <sunshift/core/rng.h>
+
+#include "analysis/analysis_fixture.h"
+
+using namespace sunshift;
+using namespace sunshift::analysis;
+
+TEST_CASE("border energy J_t has its closed form for diagonal covariances", "[analysis][sky]") {
+    // Diagonal covariances: |S| is the product, l1 the largest entry.
+    const double s[9] = {4, 0, 0, 0, 9, 0, 0, 0, 1};
+    const double g[9] = {2, 0, 0, 0, 3, 0, 0, 0, 5};
+    const double gamma = 2.0;
+    const double expected = 1.0 / (gamma * 36.0 + 30.0 + gamma * 9.0 + 5.0);
+    CHECK(border_energy(s, g, gamma) == Approx(expected).epsilon(1e-12));
+    // A rotated covariance keeps its determinant and eigenvalues.
+    const double c = std::cos(0.3), sn = std::sin(0.3);
+    // R diag(4, 9, 1) R^T for a rotation about z.
+    const double r[9] = {4 * c * c + 9 * sn * sn, (4 - 9) * c * sn, 0, (4 - 9) * c * sn,
+                         4 * sn * sn + 9 * c * c, 0, 0, 0, 1};
+    CHECK(border_energy(r, g, gamma) == Approx(expected).epsilon(1e-9));
+}
+
+namespace {
+
+// Brute force: for every t, walk every column for its first gradient above t, build both
+// classes' covariances from scratch, keep the best J_t. Same gradient definition.
+double brute_force_threshold(const ImageF& d, const SkySegmentSettings& s) {
+    const int w = d.width(), h = d.height();
+    std::vector<float> grey(std::size_t(w) * h), grad(std::size_t(w) * h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float* p = d.pixel(x, y);
+            grey[std::size_t(y) * w + x] = 255.0f * (0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2]);
+        }
+    const auto g = [&](int x, int y) {
+        x = std::clamp(x, 0, w - 1);
+        y = std::clamp(y, 0, h - 1);
+        return grey[std::size_t(y) * w + x];
+    };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float gx = (g(x + 1, y - 1) + 2 * g(x + 1, y) + g(x + 1, y + 1)) -
+                             (g(x - 1, y - 1) + 2 * g(x - 1, y) + g(x - 1, y + 1));
+            const float gy = (g(x - 1, y + 1) + 2 * g(x, y + 1) + g(x + 1, y + 1)) -
+                             (g(x - 1, y - 1) + 2 * g(x, y - 1) + g(x + 1, y - 1));
+            grad[std::size_t(y) * w + x] = d.pixel(x, y)[2] > float(s.blue_reset / 255.0) ? 0.0f : std::sqrt(gx * gx + gy * gy);
+        }
+    double best_t = -1, best_j = -1;
+    for (double t = s.t_min; t <= s.t_max + 1e-9; t += s.t_step) {
+        double m[2][10] = {};
+        for (int x = 0; x < w; ++x) {
+            int b = h;
+            for (int y = 0; y < h; ++y)
+                if (grad[std::size_t(y) * w + x] > t) { b = y; break; }
+            for (int y = 0; y < h; ++y) {
+                const float* p = d.pixel(x, y);
+                const double r = 255.0 * p[0], gg = 255.0 * p[1], bb = 255.0 * p[2];
+                double* k = m[y < b ? 0 : 1];
+                k[0] += 1; k[1] += r; k[2] += gg; k[3] += bb;
+                k[4] += r * r; k[5] += r * gg; k[6] += r * bb; k[7] += gg * gg; k[8] += gg * bb; k[9] += bb * bb;
+            }
+        }
+        if (m[0][0] < 0.01 * w * h || m[1][0] < 0.01 * w * h) continue;
+        double cov[2][9];
+        for (int c = 0; c < 2; ++c) {
+            const double n = m[c][0], mr = m[c][1] / n, mg = m[c][2] / n, mb = m[c][3] / n;
+            const double v[9] = {m[c][4] / n - mr * mr, m[c][5] / n - mr * mg, m[c][6] / n - mr * mb,
+                                 m[c][5] / n - mr * mg, m[c][7] / n - mg * mg, m[c][8] / n - mg * mb,
+                                 m[c][6] / n - mr * mb, m[c][8] / n - mg * mb, m[c][9] / n - mb * mb};
+            std::copy(v, v + 9, cov[c]);
+        }
+        const double j = border_energy(cov[0], cov[1], s.gamma);
+        if (j > best_j) { best_j = j; best_t = t; }
+    }
+    return best_t;
+}
+
+}  // namespace
+
+TEST_CASE("one-pass border sweep chooses the same threshold as a brute-force sweep", "[analysis][sky]") {
+    // Random smooth-ish images (a sky gradient over a random skyline with clouds of mixed
+    // blue), several seeds; both must pick the same t.
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+        Rng rng(hash_key(seed, StageId::test, 7, 7, 0, 0));
+        const double a = 20 + 20 * rng.uniform_double(), f = 0.02 + 0.05 * rng.uniform_double();
+        ImageF img = test::synthetic_landscape(96, 72, [&](double x) { return a + 8 * std::sin(f * x); }, seed);
+        SkySegmentSettings s;
+        s.blue_reset = seed % 2 ? 128.0 : 256.0;  // with and without the reset
+        const SkyBorder b = find_sky_border(img, s, ExecContext(ExecSettings{2, 16, 0}));
+        REQUIRE(b.found);
+        CHECK(b.threshold == Approx(brute_force_threshold(img, s)));
+    }
+}
+
+TEST_CASE("sky border and mask of a synthetic landscape with a known skyline", "[analysis][sky]") {
+    const int w = 320, h = 240;
+    const auto skyline = [](double x) { return 110.0 + 25.0 * std::sin(x / 37.0) + 10.0 * std::sin(x / 11.0); };
+    const ImageF img = test::synthetic_landscape(w, h, skyline);
+    const ExecContext ctx(ExecSettings{2, 64, 0});
+    SkySegmentSettings s;
+    const SkyBorder b = find_sky_border(img, s, ctx);
+    REQUIRE(b.found);
+    std::vector<double> err;
+    for (int x = 0; x < w; ++x) {
+        const double truth = std::ceil(skyline(x + 0.5) - 0.5);  // first ground row
+        err.push_back(std::fabs(b.rows[std::size_t(x)] - truth));
+    }
+    std::sort(err.begin(), err.end());
+    INFO("median border error " << err[err.size() / 2] << " px, p95 " << err[err.size() * 95 / 100]);
+    CHECK(err[err.size() / 2] <= 1.0);
+    CHECK(err[err.size() * 95 / 100] <= 3.0);
+
+    const Horizon hz = estimate_horizon(b, w, h, HorizonSettings{});
+    ImageF mask, alpha;
+    SkyStats st;
+    build_sky_mask(img, b, hz, s, ctx, mask, alpha, st);
+    double inter = 0, uni = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const bool truth = y + 0.5 < skyline(x + 0.5), got = mask.at(x, y, 0) > 0.5f;
+            inter += truth && got;
+            uni += truth || got;
+            CHECK((alpha.at(x, y, 0) >= 0.0f && alpha.at(x, y, 0) <= 1.0f));
+        }
+    INFO("IoU " << inter / uni);
+    CHECK(inter / uni >= 0.98);
+    CHECK(st.status == "ok");
+    // The soft alpha is 1 deep in the sky and 0 deep in the ground.
+    CHECK(alpha.at(w / 2, 5, 0) > 0.99f);
+    CHECK(alpha.at(w / 2, h - 5, 0) < 0.01f);
+}
+
+TEST_CASE("an image with no sky and an all-sky image are reported and give usable masks", "[analysis][sky]") {
+    const ExecContext ctx;
+    SkySegmentSettings s;
+    for (const bool sky_only : {false, true}) {
+        INFO((sky_only ? "all sky" : "no sky"));
+        const ImageF img = test::synthetic_landscape(128, 96, [&](double) { return sky_only ? 1e9 : -1.0; });
+        const SkyBorder b = find_sky_border(img, s, ctx);
+        const Horizon hz = estimate_horizon(b, 128, 96, HorizonSettings{});
+        ImageF mask, alpha;
+        SkyStats st;
+        build_sky_mask(img, b, hz, s, ctx, mask, alpha, st);
+        CHECK(st.status == (sky_only ? "all_sky" : "no_sky"));
+        CHECK(hz.method == (sky_only ? "sky_only" : "none"));
+        REQUIRE(mask.width() == 128);
+        CHECK(st.sky_fraction == Approx(sky_only ? 1.0 : 0.0).margin(0.02));
+    }
+}

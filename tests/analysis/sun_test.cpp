@@ -1,0 +1,96 @@
+// The sun: flood fill from a click, automatic detection, bad clicks.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include <sunshift/analysis/analyze.h>
+#include <sunshift/core/rng.h>
+
+using namespace sunshift;
+using namespace sunshift::analysis;
+
+namespace {
+// A sky with a clipped sun disc of radius r at (cx, cy), a soft glow, and +-3 code values
+// of JPEG-like ringing noise.
+ImageF sky_with_sun(int w, int h, double cx, double cy, double r) {
+    ImageF img(w, h, 3);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            Rng rng(hash_key(3, StageId::test, x, y, 0, 0));
+            const double n = (rng.uniform_double() - 0.5) * 6.0 / 255.0;
+            const double d = std::hypot(x + 0.5 - cx, y + 0.5 - cy);
+            const double glow = 0.25 * std::exp(-(d - r) / (2 * r));
+            float* p = img.pixel(x, y);
+            if (d <= r) {
+                p[0] = p[1] = p[2] = float(std::min(1.0, 1.0 + n));
+            } else {
+                p[0] = float(std::clamp(0.35 + glow + n, 0.0, 1.0));
+                p[1] = float(std::clamp(0.55 + glow + n, 0.0, 1.0));
+                p[2] = float(std::clamp(0.90 + glow * 0.3 + n, 0.0, 1.0));
+            }
+        }
+    return img;
+}
+}  // namespace
+
+TEST_CASE("a click floods the sun disc: centroid, radius, clipping", "[analysis][sun]") {
+    const ImageF img = sky_with_sun(400, 300, 150.3, 120.7, 18.0);
+    SunSettings s;
+    s.mode = SunMode::click;
+    s.click_x = 156;  // a little off centre
+    s.click_y = 118;
+    SunObservation o;
+    ImageF mask;
+    REQUIRE(detect_sun(img, ImageF(), s, ExecContext(), o, mask).is_ok());
+    CHECK(o.present);
+    CHECK(o.source == "click");
+    CHECK(o.x == Approx(150.3).margin(0.5));
+    CHECK(o.y == Approx(120.7).margin(0.5));
+    CHECK(o.radius_px == Approx(18.0).epsilon(0.05));
+    CHECK(o.clipped);
+    CHECK(mask.at(150, 120, 0) == 1.0f);
+    CHECK(mask.at(150, 160, 0) == 0.0f);
+}
+
+TEST_CASE("automatic detection finds a compact saturated disc and rejects none", "[analysis][sun]") {
+    const ImageF img = sky_with_sun(400, 300, 300.0, 80.0, 12.0);
+    const ImageF sky(400, 300, 1, 1.0f);
+    SunObservation o;
+    ImageF mask;
+    REQUIRE(detect_sun(img, sky, SunSettings{}, ExecContext(), o, mask).is_ok());
+    CHECK(o.present);
+    CHECK(o.source == "auto");
+    CHECK(o.confidence >= 0.5);
+    CHECK(o.x == Approx(300.0).margin(1.0));
+    CHECK(o.y == Approx(80.0).margin(1.0));
+    // A sky without any bright blob: no sun.
+    ImageF plain(200, 100, 3, 0.5f);
+    REQUIRE(detect_sun(plain, ImageF(200, 100, 1, 1.0f), SunSettings{}, ExecContext(), o, mask).is_ok());
+    CHECK(!o.present);
+    // --no-sun: none, whatever the image holds.
+    SunSettings none;
+    none.mode = SunMode::none;
+    REQUIRE(detect_sun(img, sky, none, ExecContext(), o, mask).is_ok());
+    CHECK(!o.present);
+    CHECK(o.source == "none");
+}
+
+TEST_CASE("bad clicks: outside the image, or far from any bright blob", "[analysis][sun][bad]") {
+    const ImageF img = sky_with_sun(400, 300, 100.0, 100.0, 10.0);
+    SunObservation o;
+    ImageF mask;
+    SunSettings s;
+    s.mode = SunMode::click;
+    for (const auto& [x, y] : {std::pair{-1.0, 10.0}, {400.0, 10.0}, {10.0, 300.0}, {NAN, 5.0}}) {
+        s.click_x = x;
+        s.click_y = y;
+        const Status st = detect_sun(img, ImageF(), s, ExecContext(), o, mask);
+        CHECK(st.code() == StatusCode::invalid_argument);
+        CHECK(st.message().find("outside") != std::string::npos);
+    }
+    s.click_x = 350;
+    s.click_y = 250;
+    const Status far = detect_sun(img, ImageF(), s, ExecContext(), o, mask);
+    CHECK(far.code() == StatusCode::invalid_argument);
+    CHECK(far.message().find("no bright sun") != std::string::npos);
+}
