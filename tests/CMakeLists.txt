@@ -11,6 +11,7 @@ add_executable(sunshift_tests
     analysis/analysis_fixture.cpp
     analysis/bundle_test.cpp
     analysis/clouds_test.cpp
+    analysis/depth_model_test.cpp
     analysis/horizon_test.cpp
     analysis/photos_test.cpp
     analysis/sky_border_test.cpp
