@@ -2,6 +2,7 @@
 find_package(benchmark CONFIG REQUIRED)
 add_executable(sunshift_bench
     main.cpp
+    analysis_bench.cpp
     atmosphere_bench.cpp
     core_bench.cpp
     io_bench.cpp
