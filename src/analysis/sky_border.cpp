@@ -207,8 +207,22 @@ SkyBorder find_sky_border(const ImageF& display, const SkySegmentSettings& s,
         const double sky_mean = t.sky / std::max(1.0, t.ns), ground_mean = t.ground / std::max(1.0, t.ng);
         out.texture_ratio = ground_mean > 0 ? sky_mean / ground_mean : 1.0;
         if (out.texture_ratio > s.max_texture_ratio) {
+            // No smooth sky above a textured ground: the photo is all sky (clouds split by
+            // the sweep) or has none. Sky-coloured pixels decide: blue-dominant, or bright
+            // and unsaturated (cloud); 70 % of them means all sky.
+            double sky_like = 0.0;
+            for (int y = 0; y < h; ++y) {
+                const float* p = display.row(y);
+                for (int x = 0; x < w; ++x) {
+                    const float r = p[3 * x], g = p[3 * x + 1], bl = p[3 * x + 2];
+                    const float mx = std::max({r, g, bl}), mn = std::min({r, g, bl});
+                    const bool blue = bl > r && bl >= 0.9f * g;
+                    const bool cloud = 0.299f * r + 0.587f * g + 0.114f * bl > 0.55f && mx - mn < 0.15f * mx;
+                    sky_like += blue || cloud;
+                }
+            }
             out.threshold = thresholds[std::size_t(best)];
-            std::fill(out.rows.begin(), out.rows.end(), 0);
+            std::fill(out.rows.begin(), out.rows.end(), sky_like > 0.7 * double(w) * h ? h : 0);
             return out;
         }
     }

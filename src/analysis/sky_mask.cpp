@@ -108,6 +108,31 @@ void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizo
 
     const ColourModel model = s.refine ? fit_model(display, mask) : ColourModel{};
     if (model.valid) {
+        // Narrow spikes of the per-column border: a cloud edge that stopped one column early,
+        // or white surf/snow (blue > 128, gradients reset) that let one run deep. Against the
+        // border's median over 2 % of the width, the rows in between become sky when they are
+        // not clearly non-sky (spike up), or ground when they are not sky-like (spike down).
+        const int half = std::max(1, w / 100);
+        std::vector<int> wide(static_cast<std::size_t>(w));
+        std::vector<int> window;
+        for (int x = 0; x < w; ++x) {
+            window.assign(border.rows.begin() + std::max(0, x - half), border.rows.begin() + std::min(w, x + half + 1));
+            std::nth_element(window.begin(), window.begin() + window.size() / 2, window.end());
+            wide[std::size_t(x)] = window[window.size() / 2];
+        }
+        for (int x = 0; x < w; ++x) {
+            const int b = border.rows[std::size_t(x)], m = wide[std::size_t(x)];
+            for (int y = b; y < m; ++y)
+                if (mahalanobis(model, display.pixel(x, y)) < s.not_sky_sigma) {
+                    mask.at(x, y, 0) = 1.0f;
+                    ++stats.refined_to_sky;
+                }
+            for (int y = std::max(m, 0); y < b; ++y)
+                if (mahalanobis(model, display.pixel(x, y)) > s.is_sky_sigma) {
+                    mask.at(x, y, 0) = 0.0f;
+                    ++stats.refined_to_ground;
+                }
+        }
         const double t = horizon.theta_deg * std::numbers::pi / 180.0;
         const auto horizon_y = [&](double x) {
             return 0.5 * h + (horizon.rho_px + std::sin(t) * (x - 0.5 * w)) / std::cos(t);

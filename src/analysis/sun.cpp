@@ -14,7 +14,8 @@
 // Automatic: connected components of near-saturated sky pixels (Y' >= 0.95) are scored by
 // roundness (bounding-box aspect), fill (area over the inscribed ellipse of the box) and
 // size (a sun or its glare covers 0.001 % to 3 % of the frame; large white clouds do not
-// stay round and filled). The best score is the confidence; above min_confidence its
+// stay round and filled), halved for blobs touching the frame. The best score is the
+// confidence; above min_confidence its
 // component's brightest pixel seeds the same fill as a click.
 #include <sunshift/analysis/analyze.h>
 
@@ -164,7 +165,10 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
         double size = 1.0;
         if (frac < 1e-5) size = frac / 1e-5;
         if (frac > 0.03) size = 0.03 / frac;
-        const double score = std::sqrt(aspect) * std::min(1.0, fill / 0.7) * size;
+        // A blob cut by the frame is more often a clipped cloud than the sun.
+        const int bx0 = st.at<int>(i, cv::CC_STAT_LEFT), by0 = st.at<int>(i, cv::CC_STAT_TOP);
+        const bool edge = bx0 == 0 || by0 == 0 || bx0 + int(bw) == w || by0 + int(bh) == h;
+        const double score = std::sqrt(aspect) * std::min(1.0, fill / 0.7) * size * (edge ? 0.5 : 1.0);
         if (score > best_score) {
             best_score = score;
             best = i;
