@@ -46,6 +46,8 @@ add_library(sunshift_lib STATIC
     io/settings.cpp
     pipeline/convert.cpp
     post/exposure.cpp
+    render/blend_tonemap.cpp
+    render/relight.cpp
 )
 add_library(sunshift::sunshift ALIAS sunshift_lib)
 set_target_properties(sunshift_lib PROPERTIES OUTPUT_NAME sunshift EXPORT_NAME sunshift
@@ -66,6 +68,7 @@ add_executable(sunshift
     cli/cmd_analyze.cpp
     cli/atmosphere_options.cpp
     cli/cmd_precompute.cpp
+    cli/cmd_render.cpp
     cli/cmd_sky.cpp
     cli/cmd_convert.cpp
     cli/cmd_info.cpp

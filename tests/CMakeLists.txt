@@ -37,6 +37,7 @@ add_executable(sunshift_tests
     io/read_test.cpp
     io/write_test.cpp
     pipeline/convert_test.cpp
+    render/relight_test.cpp
 )
 # src/ too: white-box tests of private mappings (atmosphere/lut_coords.h).
 target_include_directories(sunshift_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"

@@ -1,6 +1,9 @@
 // Common CLI options, execution context, error reporting.
 #include "args.h"
 
+#include <cmath>
+#include <sstream>
+
 #include <cstdio>
 #include <iostream>
 
@@ -70,6 +73,24 @@ int report(const Status& status) {
     if (status.is_ok()) return kExitOk;
     std::fprintf(stderr, "sunshift: error: %s\n", status.message().c_str());
     return exit_code(status.code());
+}
+
+bool parse_numbers(const std::string& text, int n, double* out) {
+    std::stringstream ss(text);
+    std::string item;
+    int k = 0;
+    while (std::getline(ss, item, ',')) {
+        if (k >= n) return false;
+        try {
+            std::size_t used = 0;
+            out[k] = std::stod(item, &used);
+            if (used != item.size() || !std::isfinite(out[k])) return false;
+        } catch (...) {
+            return false;
+        }
+        ++k;
+    }
+    return k == n;
 }
 
 }  // namespace sunshift::cli

@@ -34,6 +34,9 @@ void add_common_options(CLI::App& cmd, CommonOptions& options);
 /// count to the same number, since OpenCV keeps its own pool).
 Status make_context(const CommonOptions& options, ExecContext& ctx);
 
+/// Parse "a,b[,...]" into exactly n numbers; false on anything else.
+bool parse_numbers(const std::string& text, int n, double* out);
+
 /// The command line as one shell-quoted string, for output metadata.
 std::string command_line(int argc, char** argv);
 

@@ -3,7 +3,6 @@
 // scene bundle.
 #include <cstdio>
 #include <memory>
-#include <sstream>
 
 #include <sunshift/analysis/analyze.h>
 #include <sunshift/io/image_io.h>
@@ -34,25 +33,6 @@ struct AnalyzeOptions {
     io::ReadSettings read;
     analysis::AnalysisSettings settings;
 };
-
-// Parse "a,b[,c,d]" into exactly n numbers.
-bool parse_numbers(const std::string& text, int n, double* out) {
-    std::stringstream ss(text);
-    std::string item;
-    int k = 0;
-    while (std::getline(ss, item, ',')) {
-        if (k >= n) return false;
-        try {
-            std::size_t used = 0;
-            out[k] = std::stod(item, &used);
-            if (used != item.size()) return false;
-        } catch (...) {
-            return false;
-        }
-        ++k;
-    }
-    return k == n;
-}
 
 int run_analyze(AnalyzeOptions& o) {
     ExecContext ctx;

@@ -19,6 +19,8 @@ RunFn add_convert_command(CLI::App& app, const std::string& command_line);
 RunFn add_sky_command(CLI::App& app, const std::string& command_line);
 /// `sunshift analyze PHOTO -o SCENE`: analyse a photo into a scene bundle.
 RunFn add_analyze_command(CLI::App& app);
+/// `sunshift render INPUT -o OUT`: relight a photo or bundle for a new sun.
+RunFn add_render_command(CLI::App& app, const std::string& command_line);
 /// `sunshift precompute`: fill the atmosphere LUT cache.
 RunFn add_precompute_command(CLI::App& app);
 

@@ -1,0 +1,91 @@
+// The relit photograph (paper sections 3, 6, 6.3): the photo's sky re-rendered for a new sun,
+// colour transfer, foreground recolouring with the Hunt effect, Laplacian blending and
+// photographic tone mapping.
+//
+// Frame assembly works in linear light in the photo's own (relative) units. Layers are kept
+// as AOVs so later effects (clouds, shadows, shafts, flare) slot in between: see Frame.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+
+#include <sunshift/analysis/scene.h>
+#include <sunshift/atmosphere/sky.h>
+#include <sunshift/core/exec.h>
+#include <sunshift/core/image.h>
+#include <sunshift/core/timer.h>
+
+namespace sunshift::render {
+
+/// Where the new sun goes.
+enum class SunPlacement {
+    original,   ///< where the photo's sun is (or the default sun of a sunless photo)
+    pixel,      ///< --sun-to X,Y: through that image point (may lie outside the frame)
+    angles,     ///< --sun-elevation / --sun-azimuth relative to the camera (azimuth 0 = view)
+    delta,      ///< --sun-delta dEl,dAz from the original sun
+};
+
+struct RelightSettings {
+    SunPlacement placement = SunPlacement::original;
+    double sun_x = 0.0, sun_y = 0.0;            ///< pixel
+    double elevation_deg = 0.0, azimuth_deg = 0.0;  ///< angles, or deltas
+    /// Sun of a photo analysed with --no-sun (its "original" position): behind the camera,
+    /// high, so the visible sky is lit as on a clear afternoon.
+    double default_elevation_deg = 45.0, default_azimuth_deg = 180.0;
+    double sun_size = 1.0;         ///< disc size scale
+    double altitude_m = 10.0;      ///< camera above the ground
+    bool transfer = true;          ///< colour transfer (6.1); off = rendered sky only
+    /// t = 1 - exp(-(angle / transfer_scale_deg)^2): how far the sky moves from the photo's
+    /// (t = 0) to the rendered one (t = 1) as the sun moves by `angle`.
+    double transfer_scale_deg = 25.0;
+    bool hunt = true;              ///< Hunt-effect desaturation (eq. 14)
+    /// Foreground gain: "irradiance" (sun + sky light on the ground, new / original, per
+    /// channel) or "sky" (eq. 13's colour, irradiance luminance). See relight.cpp.
+    std::string foreground_gain = "irradiance";
+    bool sun_disk = true;
+    std::string tonemap = "reinhard";  ///< reinhard | none
+    double exposure_ev = 0.0;
+};
+
+/// Range checks; invalid_argument names the field.
+Status validate(const RelightSettings& settings);
+
+/// One relit frame and its layers (all linear, photo-relative units).
+struct Frame {
+    ImageF image;    ///< final, tone mapped (linear, [0, 1]) unless tonemap none
+    ImageF hdr;      ///< final before tone mapping
+    std::map<std::string, ImageF> aovs;  ///< sky_render_original, sky_render, sky, foreground, sun, ...
+    double transfer_t = 0.0;   ///< t of the colour transfer
+    double hunt_s = 1.0;       ///< s of eq. 14
+    double sun_elevation_deg = 0.0, sun_azimuth_deg = 0.0;  ///< new sun, camera-relative
+    double sun_visible = 0.0;  ///< visible fraction of the new sun disc
+};
+
+/// Reinhard et al. 2001 colour transfer in lαβ: f(c) = lab^-1((lab(c) - mu_src) * sd_tgt /
+/// sd_src + mu_tgt) per axis.
+struct LabTransfer {
+    double src_mean[3] = {0, 0, 0}, src_std[3] = {1, 1, 1};
+    double tgt_mean[3] = {0, 0, 0}, tgt_std[3] = {1, 1, 1};
+    void apply(const float in[3], float out[3]) const;
+};
+
+/// Alpha-weighted lαβ mean and standard deviation of `rgb` (deterministic reduction).
+void lab_statistics(const ImageF& rgb, const ImageF& alpha, const ExecContext& ctx, double mean[3],
+                    double stdev[3]);
+
+/// Burt & Adelson Laplacian-pyramid blend: out = a * mask + b * (1 - mask) band by band,
+/// the mask's Gaussian pyramid weighting each band. Levels from the size (coarsest >= 8 px).
+ImageF laplacian_blend(const ImageF& a, const ImageF& b, const ImageF& mask, const ExecContext& ctx);
+
+/// Reinhard et al. 2002 global photographic operator with key scale `k` (scene luminance is
+/// multiplied by k) and white point `white`: Ld = L (1 + L / white^2) / (1 + L), colour
+/// ratios kept. white = 1 is the identity on [0, 1].
+void tonemap_reinhard(ImageF& rgb, double k, double white, const ExecContext& ctx);
+
+/// Relight `photo` (linear, as read) for the new sun. `sky` is the atmosphere.
+Status relight(const ImageF& photo, const analysis::Scene& scene, const atmosphere::Sky& sky,
+               const RelightSettings& settings, const ExecContext& ctx, Frame& frame,
+               StageTimings* timings = nullptr);
+
+}  // namespace sunshift::render

@@ -1,0 +1,212 @@
+// `sunshift render INPUT -o OUT`: the main job. INPUT is a photo (analysed inline) or a
+// scene bundle folder; the sun goes where the placement flags say; the relit photo is
+// written tone mapped (PNG/JPEG/TIFF) or linear (--hdr, EXR), with every layer in --aovs.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include <sunshift/analysis/analyze.h>
+#include <sunshift/io/image_io.h>
+#include <sunshift/render/relight.h>
+
+#include "args.h"
+#include "atmosphere_options.h"
+#include "commands.h"
+
+namespace sunshift::cli {
+namespace {
+
+struct RenderOptions {
+    CommonOptions common;
+    AtmosphereOptions atmosphere;
+    std::string input, output, aovs, strip;
+    std::string sun_click;  // analysis: --sun X,Y
+    bool no_sun = false;
+    std::string sun_to, sun_delta;
+    double sun_elevation = 0.0, sun_azimuth = 0.0;
+    bool elevation_given = false, azimuth_given = false;
+    bool no_transfer = false, no_hunt = false, hdr = false, timings = false;
+    render::RelightSettings relight;
+};
+
+Status write_linear(const std::string& path, const ImageF& img, const std::string& cmd) {
+    io::WriteSettings ws;
+    ws.exr_type = io::ExrType::float32;
+    ws.command_line = cmd;
+    if (img.channels() == 3) return io::write_image(path, img, nullptr, ws);
+    ImageF rgb(img.width(), img.height(), 3);
+    for (std::size_t i = 0; i < img.size(); ++i)
+        for (int c = 0; c < 3; ++c) rgb.data()[3 * i + std::size_t(c)] = img.data()[i];
+    return io::write_image(path, rgb, nullptr, ws);
+}
+
+int run_render(RenderOptions& o, const std::string& command_line) {
+    namespace fs = std::filesystem;
+    ExecContext ctx;
+    if (int rc = report(make_context(o.common, ctx))) return rc;
+    if (int rc = report(io::check_output_path(o.output))) return rc;
+    render::RelightSettings& rs = o.relight;
+    const int given = int(!o.sun_to.empty()) + int(!o.sun_delta.empty()) + int(o.elevation_given || o.azimuth_given);
+    if (given > 1) return report(Status::invalid_argument("use one of --sun-to, --sun-delta, --sun-elevation/--sun-azimuth"));
+    if (!o.sun_to.empty()) {
+        double xy[2];
+        if (!parse_numbers(o.sun_to, 2, xy)) return report(Status::invalid_argument("--sun-to takes X,Y in pixels"));
+        rs.placement = render::SunPlacement::pixel;
+        rs.sun_x = xy[0];
+        rs.sun_y = xy[1];
+    } else if (!o.sun_delta.empty()) {
+        double d[2];
+        if (!parse_numbers(o.sun_delta, 2, d)) return report(Status::invalid_argument("--sun-delta takes dEl,dAz in degrees"));
+        rs.placement = render::SunPlacement::delta;
+        rs.elevation_deg = d[0];
+        rs.azimuth_deg = d[1];
+    } else if (o.elevation_given || o.azimuth_given) {
+        if (!(o.elevation_given && o.azimuth_given))
+            return report(Status::invalid_argument("--sun-elevation and --sun-azimuth go together"));
+        rs.placement = render::SunPlacement::angles;
+        rs.elevation_deg = o.sun_elevation;
+        rs.azimuth_deg = o.sun_azimuth;
+    }
+    rs.transfer = !o.no_transfer;
+    rs.hunt = !o.no_hunt;
+    if (int rc = report(render::validate(rs))) return rc;
+
+    StageTimings timings;
+    analysis::Scene scene;
+    io::LoadedImage photo;
+    const bool bundle = fs::is_directory(o.input);
+    if (bundle) {
+        ScopedTimer t(&timings, "Load scene bundle");
+        if (int rc = report(analysis::load_scene(o.input, scene, true, ctx))) return rc;
+        fs::path p(scene.photo_path);
+        if (p.is_relative() && !fs::exists(p)) p = fs::path(o.input) / p;
+        if (int rc = report(io::read_image(p.string(), photo, {}, ctx))) return rc;
+    } else {
+        {
+            ScopedTimer t(&timings, "Decode + linearise");
+            if (int rc = report(io::read_image(o.input, photo, {}, ctx))) return rc;
+        }
+        analysis::AnalysisSettings as;
+        if (!o.sun_click.empty() && o.no_sun) return report(Status::invalid_argument("--sun and --no-sun exclude each other"));
+        if (!o.sun_click.empty()) {
+            double xy[2];
+            if (!parse_numbers(o.sun_click, 2, xy)) return report(Status::invalid_argument("--sun takes X,Y in pixels"));
+            as.sun.mode = analysis::SunMode::click;
+            as.sun.click_x = xy[0];
+            as.sun.click_y = xy[1];
+        } else if (o.no_sun) {
+            as.sun.mode = analysis::SunMode::none;
+        }
+        StageTimings analysis_t;
+        if (int rc = report(analysis::analyze(photo.rgb, photo.info, as, ctx, scene, &analysis_t))) return rc;
+        timings.add("Analysis (inline)", analysis_t.total_ms());
+    }
+    atmosphere::AtmosphereLuts luts;
+    {
+        ScopedTimer t(&timings, "Atmosphere LUTs");
+        if (int rc = report(load_atmosphere(o.atmosphere, o.common.quiet, ctx, luts))) return rc;
+    }
+    const atmosphere::Sky sky(luts);
+    render::Frame frame;
+    if (int rc = report(render::relight(photo.rgb, scene, sky, rs, ctx, frame, &timings))) return rc;
+
+    io::OutputFormat format;
+    (void)io::output_format_for(o.output, format);
+    io::WriteSettings ws;
+    ws.command_line = command_line;
+    ws.exr_type = io::ExrType::float32;
+    ws.metadata = {{"input", fs::path(o.input).filename().string()},
+                   {"sun_elevation_deg", std::to_string(frame.sun_elevation_deg)},
+                   {"sun_azimuth_deg", std::to_string(frame.sun_azimuth_deg)},
+                   {"sun_size", std::to_string(rs.sun_size)},
+                   {"transfer", rs.transfer ? "1" : "0"},
+                   {"transfer_t", std::to_string(frame.transfer_t)},
+                   {"transfer_scale_deg", std::to_string(rs.transfer_scale_deg)},
+                   {"hunt_s", std::to_string(frame.hunt_s)},
+                   {"tonemap", rs.tonemap},
+                   {"exposure_ev", std::to_string(rs.exposure_ev)},
+                   {"camera", "roll " + std::to_string(scene.camera.roll_deg) + " pitch " +
+                                  std::to_string(scene.camera.pitch_deg) + " vfov " + std::to_string(scene.camera.vfov_deg)},
+                   {"atmosphere", atmosphere::to_json(luts.settings)}};
+    {
+        ScopedTimer t(&timings, "Encode + write");
+        const bool linear = o.hdr || format == io::OutputFormat::exr;
+        if (int rc = report(io::write_image(o.output, linear ? frame.hdr : frame.image, nullptr, ws, ctx))) return rc;
+    }
+    if (!o.aovs.empty()) {
+        ScopedTimer t(&timings, "AOVs");
+        std::error_code ec;
+        fs::create_directories(o.aovs, ec);
+        for (const auto& [name, img] : frame.aovs)
+            if (!img.empty())
+                if (int rc = report(write_linear((fs::path(o.aovs) / (name + ".exr")).string(), img, command_line))) return rc;
+    }
+    if (!o.strip.empty()) {
+        // Side-by-side strip: the photo, then the sun lowered through the sky to below the
+        // horizon at the new azimuth, each frame 320 px high.
+        ScopedTimer t(&timings, "Strip");
+        const double elevations[] = {frame.sun_elevation_deg, 20.0, 8.0, 2.0, -3.0};
+        const int th = std::min(320, photo.rgb.height());
+        const int tw = std::max(1, photo.rgb.width() * th / photo.rgb.height());
+        ImageF strip(tw * 5, th, 3);
+        for (int k = 0; k < 5; ++k) {
+            render::RelightSettings ks = rs;
+            ks.placement = render::SunPlacement::angles;
+            ks.elevation_deg = elevations[k];
+            ks.azimuth_deg = frame.sun_azimuth_deg;
+            render::Frame f;
+            if (int rc = report(render::relight(photo.rgb, scene, sky, ks, ctx, f))) return rc;
+            for (int y = 0; y < th; ++y)
+                for (int x = 0; x < tw; ++x) {
+                    const int sx = x * photo.rgb.width() / tw, sy = y * photo.rgb.height() / th;
+                    for (int c = 0; c < 3; ++c) strip.at(k * tw + x, y, c) = f.image.at(sx, sy, c);
+                }
+        }
+        if (int rc = report(io::write_image(o.strip, strip, nullptr, ws, ctx))) return rc;
+    }
+    if (!o.common.quiet)
+        std::printf("wrote %s (%dx%d; sun at %.1f deg elevation, %.1f deg azimuth; transfer t %.2f, Hunt s %.2f)\n",
+                    o.output.c_str(), photo.rgb.width(), photo.rgb.height(), frame.sun_elevation_deg,
+                    frame.sun_azimuth_deg, frame.transfer_t, frame.hunt_s);
+    if (o.timings) std::printf("%s", timings.table().c_str());
+    return kExitOk;
+}
+
+}  // namespace
+
+RunFn add_render_command(CLI::App& app, const std::string& command_line) {
+    auto o = std::make_shared<RenderOptions>();
+    CLI::App* cmd = app.add_subcommand("render", "Relight a photo (or a scene bundle) for a new sun position");
+    cmd->add_option("input", o->input, "A photo (analysed inline) or a scene bundle folder")->required();
+    cmd->add_option("-o,--output", o->output, "Output: .png/.jpg/.tif tone mapped, .exr linear")->required();
+    cmd->add_option("--sun-to", o->sun_to, "New sun through image point X,Y (may be outside the frame)");
+    cmd->add_option("--sun-elevation", o->sun_elevation, "New sun elevation, degrees")
+        ->each([o](const std::string&) { o->elevation_given = true; });
+    cmd->add_option("--sun-azimuth", o->sun_azimuth, "New sun azimuth from the view direction, degrees")
+        ->each([o](const std::string&) { o->azimuth_given = true; });
+    cmd->add_option("--sun-delta", o->sun_delta, "Move the sun by dEl,dAz degrees");
+    cmd->add_option("--sun", o->sun_click, "Photo input: the photo's sun at X,Y (a click)");
+    cmd->add_flag("--no-sun", o->no_sun, "Photo input: the photo shows no sun");
+    cmd->add_option("--sun-size", o->relight.sun_size, "Sun disc size scale")->capture_default_str();
+    cmd->add_flag("--no-transfer", o->no_transfer, "No colour transfer: the rendered sky as is");
+    cmd->add_option("--transfer-scale", o->relight.transfer_scale_deg,
+                    "Sun move (degrees) over which the sky goes from the photo's to the rendered one")
+        ->capture_default_str();
+    cmd->add_flag("--no-hunt", o->no_hunt, "No Hunt-effect desaturation of the foreground");
+    cmd->add_option("--foreground-gain", o->relight.foreground_gain,
+                    "irradiance (light on the ground) or sky (the paper's eq. 13 colour)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"irradiance", "sky"}));
+    cmd->add_option("--tonemap", o->relight.tonemap, "reinhard or none")->capture_default_str()
+        ->check(CLI::IsMember({"reinhard", "none"}));
+    cmd->add_option("--exposure", o->relight.exposure_ev, "Exposure change, stops")->capture_default_str();
+    cmd->add_flag("--hdr", o->hdr, "Write the linear frame before tone mapping (use an .exr output)");
+    cmd->add_option("--aovs", o->aovs, "Folder for every layer as linear EXR");
+    cmd->add_option("--strip", o->strip, "Also write a strip of 5 sun elevations (this one, 20, 8, 2, -3)");
+    cmd->add_flag("--timings", o->timings, "Print the time of each stage in ms");
+    add_atmosphere_options(*cmd, o->atmosphere);
+    add_common_options(*cmd, o->common);
+    return [o, command_line] { return run_render(*o, command_line); };
+}
+
+}  // namespace sunshift::cli

@@ -1,0 +1,187 @@
+// Laplacian blending (Burt & Adelson 1983), Reinhard 2001 colour transfer, Reinhard 2002
+// tone mapping.
+#include <sunshift/render/relight.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include <sunshift/core/color.h>
+#include <sunshift/core/parallel.h>
+
+#include "analysis/filters.h"
+
+namespace sunshift::render {
+namespace {
+
+// REDUCE: 5-tap binomial [1 4 6 4 1] / 16 blur, then every other pixel (borders clamped).
+ImageF reduce(const ImageF& in, const ExecContext& ctx) {
+    const int w = in.width(), h = in.height(), c = in.channels();
+    const int ow = (w + 1) / 2, oh = (h + 1) / 2;
+    constexpr float k[5] = {1 / 16.f, 4 / 16.f, 6 / 16.f, 4 / 16.f, 1 / 16.f};
+    ImageF tmp(ow, h, c), out(ow, oh, c);
+    analysis::detail::parallel_ranges(h, ctx, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            const float* r = in.row(y);
+            float* o = tmp.row(y);
+            for (int x = 0; x < ow; ++x)
+                for (int ch = 0; ch < c; ++ch) {
+                    float acc = 0;
+                    for (int i = -2; i <= 2; ++i) acc += k[i + 2] * r[std::clamp(2 * x + i, 0, w - 1) * c + ch];
+                    o[x * c + ch] = acc;
+                }
+        }
+    });
+    analysis::detail::parallel_ranges(oh, ctx, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            const float* rows[5];
+            for (int i = -2; i <= 2; ++i) rows[i + 2] = tmp.row(std::clamp(2 * y + i, 0, h - 1));
+            float* o = out.row(y);
+            for (int j = 0; j < ow * c; ++j)
+                o[j] = k[0] * rows[0][j] + k[1] * rows[1][j] + k[2] * rows[2][j] + k[3] * rows[3][j] + k[4] * rows[4][j];
+        }
+    });
+    return out;
+}
+
+// EXPAND to (w, h): bilinear interpolation of the coarse level (pixel centres of level l+1
+// sit at 2x + 0.5 of level l).
+ImageF expand(const ImageF& in, int w, int h, const ExecContext& ctx) {
+    const int iw = in.width(), ih = in.height(), c = in.channels();
+    ImageF out(w, h, c);
+    analysis::detail::parallel_ranges(h, ctx, [&](int ya, int yb) {
+        for (int y = ya; y < yb; ++y) {
+            const float fy = std::clamp((y + 0.5f) * 0.5f - 0.5f, 0.0f, float(ih - 1));
+            const int y0 = std::min(int(fy), std::max(0, ih - 2)), y1 = std::min(y0 + 1, ih - 1);
+            const float ty = fy - y0;
+            const float* r0 = in.row(y0);
+            const float* r1 = in.row(y1);
+            float* o = out.row(y);
+            for (int x = 0; x < w; ++x) {
+                const float fx = std::clamp((x + 0.5f) * 0.5f - 0.5f, 0.0f, float(iw - 1));
+                const int x0 = std::min(int(fx), std::max(0, iw - 2)), x1 = std::min(x0 + 1, iw - 1);
+                const float tx = fx - x0;
+                for (int ch = 0; ch < c; ++ch) {
+                    const float a = r0[x0 * c + ch] + tx * (r0[x1 * c + ch] - r0[x0 * c + ch]);
+                    const float b = r1[x0 * c + ch] + tx * (r1[x1 * c + ch] - r1[x0 * c + ch]);
+                    o[x * c + ch] = a + ty * (b - a);
+                }
+            }
+        }
+    });
+    return out;
+}
+
+}  // namespace
+
+ImageF laplacian_blend(const ImageF& a, const ImageF& b, const ImageF& mask, const ExecContext& ctx) {
+    const int w = a.width(), h = a.height(), c = a.channels();
+    int levels = 1;
+    for (int s = std::min(w, h); s >= 16 && levels < 8; s /= 2) ++levels;
+    std::vector<ImageF> ga{a}, gb{b}, gm{mask};
+    for (int l = 1; l < levels; ++l) {
+        ga.push_back(reduce(ga.back(), ctx));
+        gb.push_back(reduce(gb.back(), ctx));
+        gm.push_back(reduce(gm.back(), ctx));
+    }
+    // Collapse from the coarsest level: out_l = blend(L_a, L_b) + EXPAND(out_l+1), with
+    // L = G_l - EXPAND(G_l+1), i.e. out_l = m (G_a - E_a) + (1 - m)(G_b - E_b) + E(out_l+1).
+    ImageF out;
+    for (int l = levels - 1; l >= 0; --l) {
+        const ImageF& xa = ga[std::size_t(l)];
+        const ImageF& xb = gb[std::size_t(l)];
+        const ImageF& m = gm[std::size_t(l)];
+        const int lw = xa.width(), lh = xa.height();
+        ImageF ea, eb, eo;
+        if (l < levels - 1) {
+            ea = expand(ga[std::size_t(l) + 1], lw, lh, ctx);
+            eb = expand(gb[std::size_t(l) + 1], lw, lh, ctx);
+            eo = expand(out, lw, lh, ctx);
+        }
+        const bool top = l == levels - 1;
+        ImageF band(lw, lh, c);
+        analysis::detail::parallel_ranges(lh, ctx, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                const float* pa = xa.row(y);
+                const float* pb = xb.row(y);
+                const float* pm = m.row(y);
+                float* o = band.row(y);
+                for (int x = 0; x < lw; ++x) {
+                    const float t = pm[x];
+                    for (int ch = 0; ch < c; ++ch) {
+                        const int i = x * c + ch;
+                        if (top) {
+                            o[i] = t * pa[i] + (1.0f - t) * pb[i];
+                        } else {
+                            o[i] = t * (pa[i] - ea.row(y)[i]) + (1.0f - t) * (pb[i] - eb.row(y)[i]) + eo.row(y)[i];
+                        }
+                    }
+                }
+            }
+        });
+        out = std::move(band);
+    }
+    return out;
+}
+
+void LabTransfer::apply(const float in[3], float out[3]) const {
+    const double rgb[3] = {in[0], in[1], in[2]};
+    double lab[3], res[3];
+    rgb_to_lab(rgb, lab);
+    for (int i = 0; i < 3; ++i)
+        lab[i] = (lab[i] - src_mean[i]) * (src_std[i] > 1e-9 ? tgt_std[i] / src_std[i] : 1.0) + tgt_mean[i];
+    lab_to_rgb(lab, res);
+    for (int i = 0; i < 3; ++i) out[i] = float(std::max(0.0, res[i]));
+}
+
+void lab_statistics(const ImageF& rgb, const ImageF& alpha, const ExecContext& ctx, double mean[3],
+                    double stdev[3]) {
+    using Sums = std::array<double, 7>;
+    const Sums s = deterministic_reduce(
+        rgb.roi(), ctx, Sums{},
+        [&](const Roi& r) {
+            Sums p{};
+            for (int y = r.y0; y < r.y1; ++y)
+                for (int x = r.x0; x < r.x1; ++x) {
+                    const double a = alpha.at(x, y, 0);
+                    if (a <= 0.0) continue;
+                    const float* px = rgb.pixel(x, y);
+                    const double c[3] = {px[0], px[1], px[2]};
+                    double lab[3];
+                    rgb_to_lab(c, lab);
+                    p[0] += a;
+                    for (int i = 0; i < 3; ++i) {
+                        p[1 + std::size_t(i)] += a * lab[i];
+                        p[4 + std::size_t(i)] += a * lab[i] * lab[i];
+                    }
+                }
+            return p;
+        },
+        [](Sums x, const Sums& y) {
+            for (std::size_t i = 0; i < x.size(); ++i) x[i] += y[i];
+            return x;
+        });
+    for (int i = 0; i < 3; ++i) {
+        mean[i] = s[0] > 0 ? s[1 + std::size_t(i)] / s[0] : 0.0;
+        stdev[i] = s[0] > 0 ? std::sqrt(std::max(0.0, s[4 + std::size_t(i)] / s[0] - mean[i] * mean[i])) : 0.0;
+    }
+}
+
+void tonemap_reinhard(ImageF& rgb, double k, double white, const ExecContext& ctx) {
+    const double w2 = white * white;
+    parallel_tiles(rgb.roi(), ctx, [&](const Tile& t) {
+        for (int y = t.roi.y0; y < t.roi.y1; ++y)
+            for (int x = t.roi.x0; x < t.roi.x1; ++x) {
+                float* p = rgb.pixel(x, y);
+                const double lw = luminance(p);
+                if (lw <= 0.0) continue;
+                const double l = k * lw;
+                const double ld = l * (1.0 + l / w2) / (1.0 + l);
+                const double g = ld / lw;
+                for (int c = 0; c < 3; ++c) p[c] = float(std::min(1.0, p[c] * g));
+            }
+    });
+}
+
+}  // namespace sunshift::render

@@ -1,0 +1,235 @@
+// The relit photograph: identity at the original sun, monotone darkening and reddening as
+// the sun sets, sideways moves, occlusion of the disc, colour transfer and blending in
+// closed form, the Hunt effect, determinism.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include <sunshift/analysis/analyze.h>
+#include <sunshift/core/color.h>
+#include <sunshift/core/rng.h>
+#include <sunshift/io/image_io.h>
+#include <sunshift/render/relight.h>
+
+#include "atmosphere/atmosphere_fixture.h"
+#include "support/test_env.h"
+
+using namespace sunshift;
+using namespace sunshift::render;
+
+namespace {
+
+struct Photo {
+    io::LoadedImage img;
+    analysis::Scene scene;
+};
+
+const Photo& palm_island() {
+    static const Photo p = [] {
+        Photo q;
+        REQUIRE(io::read_image(test::photo("cumulus_sea_palm_island_01.png").string(), q.img).is_ok());
+        REQUIRE(analysis::analyze(q.img.rgb, q.img.info, analysis::AnalysisSettings{}, ExecContext(), q.scene).is_ok());
+        return q;
+    }();
+    return p;
+}
+
+Frame render_at(const Photo& p, const RelightSettings& s, const ExecContext& ctx = {}) {
+    const atmosphere::Sky sky(test::default_luts());
+    Frame f;
+    REQUIRE(relight(p.img.rgb, p.scene, sky, s, ctx, f).is_ok());
+    return f;
+}
+
+// PSNR in display (sRGB) values over pixels where `sky` (alpha > 0.5) is as asked.
+double psnr(const ImageF& a, const ImageF& b, const ImageF& alpha, bool sky) {
+    double se = 0, n = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x) {
+            if ((alpha.at(x, y, 0) > 0.5f) != sky) continue;
+            for (int c = 0; c < 3; ++c) {
+                const double d = linear_to_srgb(std::clamp(double(a.at(x, y, c)), 0.0, 1.0)) -
+                                 linear_to_srgb(std::clamp(double(b.at(x, y, c)), 0.0, 1.0));
+                se += d * d;
+                n += 1;
+            }
+        }
+    return 10.0 * std::log10(1.0 / std::max(se / n, 1e-12));
+}
+
+double mean_luminance(const ImageF& img, const ImageF& alpha, bool sky) {
+    double s = 0, n = 0;
+    for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x)
+            if ((alpha.at(x, y, 0) > 0.5f) == sky) {
+                s += luminance(img.pixel(x, y));
+                n += 1;
+            }
+    return s / n;
+}
+
+double red_over_blue(const ImageF& img, const ImageF& alpha) {
+    double r = 0, b = 0;
+    for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x)
+            if (alpha.at(x, y, 0) > 0.5f) {
+                r += img.at(x, y, 0);
+                b += img.at(x, y, 2);
+            }
+    return r / b;
+}
+
+}  // namespace
+
+TEST_CASE("relight at the original sun position reproduces the photo", "[render]") {
+    const Photo& p = palm_island();
+    const Frame f = render_at(p, RelightSettings{});
+    CHECK(f.transfer_t == 0.0);
+    const double fg = psnr(f.image, p.img.rgb, p.scene.sky_alpha, false);
+    const double sky = psnr(f.image, p.img.rgb, p.scene.sky_alpha, true);
+    INFO("PSNR foreground " << fg << " dB, sky " << sky << " dB");
+    CHECK(fg >= 35.0);
+    CHECK(sky >= 28.0);
+}
+
+TEST_CASE("a setting sun darkens the foreground and reddens the sky, monotonically", "[render]") {
+    const Photo& p = palm_island();
+    // Monotone down to the horizon; after sunset (-2 deg) the sky turns bluer again (ozone,
+    // as in real twilight) but stays redder than at 50 degrees, and the ground keeps darkening.
+    double last_fg = 1e9, last_rb = 0.0, noon_rb = 0.0;
+    for (const double el : {50.0, 30.0, 15.0, 6.0, 2.0, 0.0, -2.0}) {
+        RelightSettings s;
+        s.placement = SunPlacement::angles;
+        s.elevation_deg = el;
+        s.azimuth_deg = 10.0;
+        const Frame f = render_at(p, s);
+        const double fg = mean_luminance(f.hdr, p.scene.sky_alpha, false);
+        const double rb = red_over_blue(f.aovs.at("sky"), p.scene.sky_alpha);
+        INFO("elevation " << el << ": foreground " << fg << ", sky R/B " << rb);
+        CHECK(fg <= last_fg * 1.0001);
+        if (el >= 0.0) CHECK(rb >= last_rb * 0.9999);
+        if (el == 50.0) noon_rb = rb;
+        if (el < 0.0) CHECK(rb > 1.3 * noon_rb);
+        last_fg = fg;
+        last_rb = rb;
+    }
+}
+
+TEST_CASE("moving the sun sideways at constant elevation changes the foreground little", "[render]") {
+    const Photo& p = palm_island();
+    RelightSettings s;
+    s.placement = SunPlacement::angles;
+    s.elevation_deg = 30.0;
+    std::vector<std::array<double, 3>> chroma;
+    for (const double az : {-40.0, 0.0, 40.0, 120.0}) {
+        s.azimuth_deg = az;
+        const Frame f = render_at(p, s);
+        double m[3] = {0, 0, 0};
+        for (int y = 0; y < f.hdr.height(); ++y)
+            for (int x = 0; x < f.hdr.width(); ++x)
+                if (p.scene.sky_alpha.at(x, y, 0) < 0.5f)
+                    for (int c = 0; c < 3; ++c) m[c] += f.hdr.at(x, y, c);
+        const double sum = m[0] + m[1] + m[2];
+        chroma.push_back({m[0] / sum, m[1] / sum, m[2] / sum});
+    }
+    for (const auto& c : chroma) {
+        INFO("r g b fractions " << c[0] << " " << c[1] << " " << c[2] << " vs " << chroma[0][0] << " "
+                                << chroma[0][1] << " " << chroma[0][2]);
+        for (int k = 0; k < 3; ++k) CHECK(std::fabs(c[std::size_t(k)] - chroma[0][std::size_t(k)]) < 0.03);
+    }
+}
+
+TEST_CASE("a sun moved behind the foreground shows no disc", "[render]") {
+    const Photo& p = palm_island();
+    RelightSettings s;
+    s.placement = SunPlacement::pixel;
+    s.sun_x = 200;  // on the sea, below the horizon
+    s.sun_y = 450;
+    const Frame f = render_at(p, s);
+    CHECK(f.sun_visible == 0.0);
+    CHECK(f.sun_elevation_deg < 0.0);
+    for (float v : f.hdr.data()) REQUIRE(v < 50.0f);  // no sun-disc radiance anywhere
+    // In the open sky the disc is there and very bright.
+    s.sun_x = 150;
+    s.sun_y = 60;
+    const Frame g = render_at(p, s);
+    CHECK(g.sun_visible > 0.5);
+    CHECK(luminance(g.hdr.pixel(150, 60)) > 10.0f);
+}
+
+TEST_CASE("Hunt effect: a sun below the horizon leaves a grey foreground (s = 0)", "[render]") {
+    const Photo& p = palm_island();
+    RelightSettings s;
+    s.placement = SunPlacement::angles;
+    s.elevation_deg = -5.0;
+    const Frame f = render_at(p, s);
+    CHECK(f.hunt_s == 0.0);
+    const ImageF& fg = f.aovs.at("foreground");
+    for (int y = 0; y < fg.height(); y += 13)
+        for (int x = 0; x < fg.width(); x += 13) {
+            const float* c = fg.pixel(x, y);
+            REQUIRE(c[0] == Approx(c[1]).margin(1e-5));
+            REQUIRE(c[1] == Approx(c[2]).margin(1e-5));
+        }
+}
+
+TEST_CASE("colour transfer reproduces the target lab means and deviations", "[render][transfer]") {
+    ImageF img(64, 48, 3);
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x) {
+            Rng r(hash_key(5, StageId::test, x, y, 0, 0));
+            for (int c = 0; c < 3; ++c) img.at(x, y, c) = float(0.05 + 0.6 * r.uniform_double());
+        }
+    const ImageF ones(64, 48, 1, 1.0f);
+    LabTransfer f;
+    lab_statistics(img, ones, ExecContext(), f.src_mean, f.src_std);
+    const double tm[3] = {-0.4, 0.05, -0.02}, ts[3] = {0.1, 0.03, 0.02};
+    for (int i = 0; i < 3; ++i) {
+        f.tgt_mean[i] = tm[i];
+        f.tgt_std[i] = ts[i];
+    }
+    ImageF out(64, 48, 3);
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x) f.apply(img.pixel(x, y), out.pixel(x, y));
+    double m[3], sd[3];
+    lab_statistics(out, ones, ExecContext(), m, sd);
+    for (int i = 0; i < 3; ++i) {
+        CHECK(m[i] == Approx(tm[i]).margin(2e-3));
+        CHECK(sd[i] == Approx(ts[i]).epsilon(0.02));
+    }
+}
+
+TEST_CASE("Laplacian blend: constants stay constant; a hard mask leaves no seam", "[render][blend]") {
+    const ImageF a(200, 150, 3, 0.7f), b(200, 150, 3, 0.7f);
+    ImageF mask(200, 150, 1, 0.0f);
+    for (int y = 0; y < 150; ++y)
+        for (int x = 0; x < 100; ++x) mask.at(x, y, 0) = 1.0f;
+    const ImageF same = laplacian_blend(a, b, mask, ExecContext());
+    for (float v : same.data()) REQUIRE(v == Approx(0.7f).margin(1e-5));
+    // Two different constants: the result stays between them and changes smoothly across
+    // the seam (largest step between neighbours under a quarter of the jump).
+    const ImageF c(200, 150, 3, 0.2f);
+    const ImageF mixed = laplacian_blend(a, c, mask, ExecContext());
+    float max_step = 0.0f;
+    for (int y = 0; y < 150; ++y)
+        for (int x = 1; x < 200; ++x) {
+            REQUIRE(mixed.at(x, y, 0) >= 0.2f - 1e-4f);
+            REQUIRE(mixed.at(x, y, 0) <= 0.7f + 1e-4f);
+            max_step = std::max(max_step, std::fabs(mixed.at(x, y, 0) - mixed.at(x - 1, y, 0)));
+        }
+    CHECK(max_step < 0.25f * 0.5f);
+    CHECK(mixed.at(5, 75, 0) == Approx(0.7f).margin(0.01));
+    CHECK(mixed.at(195, 75, 0) == Approx(0.2f).margin(0.01));
+}
+
+TEST_CASE("relight is bit-identical for 1 and 2 threads", "[render][determinism]") {
+    const Photo& p = palm_island();
+    RelightSettings s;
+    s.placement = SunPlacement::angles;
+    s.elevation_deg = 8.0;
+    s.azimuth_deg = -20.0;
+    const Frame a = render_at(p, s, ExecContext(ExecSettings{1, 64, 0}));
+    const Frame b = render_at(p, s, ExecContext(ExecSettings{2, 16, 0}));
+    CHECK(a.image == b.image);
+    CHECK(a.hdr == b.hdr);
+}
