@@ -6,6 +6,7 @@ add_executable(sunshift_bench
     atmosphere_bench.cpp
     core_bench.cpp
     io_bench.cpp
+    render_bench.cpp
 )
 target_link_libraries(sunshift_bench PRIVATE sunshift::sunshift benchmark::benchmark)
 target_compile_definitions(sunshift_bench PRIVATE

@@ -125,6 +125,8 @@ int run_render(RenderOptions& o, const std::string& command_line) {
                    {"hunt_s", std::to_string(frame.hunt_s)},
                    {"tonemap", rs.tonemap},
                    {"exposure_ev", std::to_string(rs.exposure_ev)},
+                   {"adaptation", std::to_string(rs.adaptation)},
+                   {"key_scale", std::to_string(frame.key_scale)},
                    {"camera", "roll " + std::to_string(scene.camera.roll_deg) + " pitch " +
                                   std::to_string(scene.camera.pitch_deg) + " vfov " + std::to_string(scene.camera.vfov_deg)},
                    {"atmosphere", atmosphere::to_json(luts.settings)}};
@@ -200,6 +202,9 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line) {
     cmd->add_option("--tonemap", o->relight.tonemap, "reinhard or none")->capture_default_str()
         ->check(CLI::IsMember({"reinhard", "none"}));
     cmd->add_option("--exposure", o->relight.exposure_ev, "Exposure change, stops")->capture_default_str();
+    cmd->add_option("--adaptation", o->relight.adaptation,
+                    "Tone map re-exposure for the brightness change, 0 (none) to 1 (full)")
+        ->capture_default_str();
     cmd->add_flag("--hdr", o->hdr, "Write the linear frame before tone mapping (use an .exr output)");
     cmd->add_option("--aovs", o->aovs, "Folder for every layer as linear EXR");
     cmd->add_option("--strip", o->strip, "Also write a strip of 5 sun elevations (this one, 20, 8, 2, -3)");

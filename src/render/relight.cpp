@@ -27,8 +27,9 @@
 // disc x direct solar illuminance on the ground (the cosine-weighted sun power).
 //
 // Blend (6.3): Laplacian pyramids of C's and C''f, weighted by the soft sky alpha's Gaussian
-// pyramid. Tone mapping: Reinhard 2002 with k = 1 (the photo's own units; --exposure
-// scales) and white point max(1, 99.9th percentile luminance off the sun disc): white 1 is
+// pyramid. Tone mapping: Reinhard 2002 with key scale k = (log-average of the photo / of the
+// frame)^adaptation (a camera partly re-exposing; 1 is Reinhard's own normalisation) and
+// white point max(1, k x 99.9th percentile luminance off the sun disc): white 1 and k 1 are
 // the identity on [0, 1], so an unmoved sun gives back the input.
 #include <sunshift/render/relight.h>
 
@@ -43,6 +44,8 @@
 #include <sunshift/core/color.h>
 #include <sunshift/core/parallel.h>
 
+#include "analysis/filters.h"
+
 namespace sunshift::render {
 namespace {
 
@@ -53,8 +56,9 @@ void az_el(const glm::dvec3& d, double& az, double& el) {
     az = std::atan2(d.x, d.y) / kDeg;
 }
 
-// Alpha-weighted mean RGB (deterministic).
-std::array<double, 4> weighted_mean(const ImageF& rgb, const ImageF& w, const ExecContext& ctx) {
+}  // namespace
+
+std::array<double, 4> weighted_mean_rgb(const ImageF& rgb, const ImageF& w, const ExecContext& ctx) {
     using S = std::array<double, 4>;
     return deterministic_reduce(
         rgb.roi(), ctx, S{},
@@ -77,6 +81,8 @@ std::array<double, 4> weighted_mean(const ImageF& rgb, const ImageF& w, const Ex
         });
 }
 
+namespace {
+
 double luminance_of(const atmosphere::Rgb& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
 
 // Direct solar illuminance on a horizontal ground (lux-like, luminance of the irradiance).
@@ -97,6 +103,7 @@ Status validate(const RelightSettings& s) {
         return Status::invalid_argument("--sun-elevation must be in [-90, 90]");
     if (s.foreground_gain != "irradiance" && s.foreground_gain != "sky")
         return Status::invalid_argument("--foreground-gain must be irradiance or sky");
+    if (!(s.adaptation >= 0.0 && s.adaptation <= 1.0)) return Status::invalid_argument("--adaptation must be in [0, 1]");
     if (s.tonemap != "reinhard" && s.tonemap != "none")
         return Status::invalid_argument("--tonemap must be reinhard or none");
     if (!std::isfinite(s.exposure_ev) || std::fabs(s.exposure_ev) > 30)
@@ -160,8 +167,8 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
     std::array<double, 4> photo_sky{}, r0_sky{};
     {
         ScopedTimer tm(timings, "Sky means");
-        photo_sky = weighted_mean(photo, alpha, ctx);
-        r0_sky = weighted_mean(cr0, alpha, ctx);
+        photo_sky = weighted_mean_rgb(photo, alpha, ctx);
+        r0_sky = weighted_mean_rgb(cr0, alpha, ctx);
         sky_weight = photo_sky[3];
     }
     const bool has_sky = sky_weight > 1e-3 * w * h;
@@ -170,7 +177,7 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
     double e = 0.0;
     if (has_sky && lum3(r0_sky) > 0) e = lum3(photo_sky) / lum3(r0_sky);
     else {
-        const auto all = weighted_mean(cr0, ImageF(), ctx);
+        const auto all = weighted_mean_rgb(cr0, ImageF(), ctx);
         e = 0.18 * all[3] / std::max(1e-9, lum3(all));
     }
     for (float& v : cr0.data()) v *= float(e);
@@ -218,8 +225,16 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
     const glm::dvec3 camera_pos(0.0, 0.0, sky.luts().model.bottom_radius + std::max(s.altitude_m, 0.5));
     {
         ScopedTimer tm(timings, "Sun disc");
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
+        // Only the disc's bounding box when its centre projects into (or near) the frame;
+        // a disc whose centre is off-frame by more than its radius is not drawn.
+        double px = 0, py = 0;
+        const bool in_view = cam.project(sun1, px, py);
+        const double rad = 0.5 * h * sky.luts().model.sun_angular_radius * s.sun_size /
+                               std::tan(0.5 * cs.vfov_deg * kDeg) + 2.0;
+        const int bx0 = in_view ? std::max(0, int(px - rad)) : 0, bx1 = in_view ? std::min(w, int(px + rad) + 1) : 0;
+        const int by0 = in_view ? std::max(0, int(py - rad)) : 0, by1 = in_view ? std::min(h, int(py + rad) + 1) : 0;
+        for (int y = by0; y < by1; ++y)
+            for (int x = bx0; x < bx1; ++x) {
                 const glm::dvec3 v = cam.direction(x + 0.5, y + 0.5);
                 if (glm::dot(v, sun1) < cos_disc) continue;
                 const atmosphere::Rgb l = sky.sun_radiance(camera_pos, v, sun1, s.sun_size);
@@ -268,11 +283,18 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
                 }
         });
     }
+    // Where the photo's sun was: its mask widened over the glare (a Gaussian of 0.6 sun
+    // radii, x 2.5, capped at 1), replaced by the rendered sky once the sun has moved.
+    ImageF sun_replace;
+    if (!sc.sun_mask.empty() && sc.sun.present && moved > 0.0) {
+        sun_replace = analysis::detail::gaussian_blur(sc.sun_mask, std::max(2.0, 0.6 * sc.sun.radius_px), ctx);
+        for (float& v : sun_replace.data()) v = std::min(1.0f, 2.5f * v) * float(moved);
+    }
     // Sky layer.
     ImageF sky_out(w, h, 3);
     {
         ScopedTimer tm(timings, "Sky composite");
-        const bool has_sun_mask = !sc.sun_mask.empty();
+        const bool has_sun_mask = !sun_replace.empty();
         parallel_tiles(photo.roi(), ctx, [&](const Tile& tile) {
             for (int y = tile.roi.y0; y < tile.roi.y1; ++y)
                 for (int x = tile.roi.x0; x < tile.roi.x1; ++x) {
@@ -281,7 +303,7 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
                     coarse.sample(x, y, f0, f1);
                     const float* r1 = cr1.pixel(x, y);
                     const float cloud = sc.cloud_mask.empty() ? 0.0f : sc.cloud_mask.at(x, y, 0);
-                    const float sunm = has_sun_mask ? sc.sun_mask.at(x, y, 0) * float(moved) : 0.0f;
+                    const float sunm = has_sun_mask ? sun_replace.at(x, y, 0) : 0.0f;
                     float* o = sky_out.pixel(x, y);
                     for (int c = 0; c < 3; ++c) {
                         const float ratio = (f1[c] + 1e-4f) / (f0[c] + 1e-4f);
@@ -301,11 +323,11 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
         std::array<double, 3> gain{1.0, 1.0, 1.0};
         if (has_sky) {
             // Mean of the new sky without the added disc (the sun would dominate the mean).
-            const auto ms = weighted_mean(sky_out, alpha, ctx);
+            const auto ms = weighted_mean_rgb(sky_out, alpha, ctx);
             for (int c = 0; c < 3; ++c)
                 gain[std::size_t(c)] = photo_sky[std::size_t(c)] > 0 ? ms[std::size_t(c)] / photo_sky[std::size_t(c)] : 1.0;
         } else {
-            const auto m0 = weighted_mean(cr0, ImageF(), ctx), m1 = weighted_mean(cr1, ImageF(), ctx);
+            const auto m0 = weighted_mean_rgb(cr0, ImageF(), ctx), m1 = weighted_mean_rgb(cr1, ImageF(), ctx);
             for (int c = 0; c < 3; ++c)
                 gain[std::size_t(c)] = m0[std::size_t(c)] > 0 ? m1[std::size_t(c)] / m0[std::size_t(c)] : 1.0;
         }
@@ -372,25 +394,51 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
         if (s.tonemap == "reinhard") {
             // White point: 99.9th percentile of luminance off the sun disc, at least 1
             // (histogram of 4096 log-spaced bins over [1e-4, 1e4]; deterministic).
-            std::vector<double> hist(4096, 0.0);
-            double n = 0;
-            for (int y = 0; y < h; ++y)
-                for (int x = 0; x < w; ++x) {
-                    if (sun_layer.at(x, y, 0) > 0.0f) continue;
-                    const double l = luminance(frame.image.pixel(x, y));
-                    const int b = std::clamp(int((std::log10(std::max(l, 1e-4)) + 4.0) / 8.0 * 4095.0), 0, 4095);
-                    hist[std::size_t(b)] += 1;
-                    n += 1;
-                }
-            double acc = 0.0, white = 1.0;
+            // One deterministic reduction gives the histogram and both log-averages.
+            struct Acc {
+                std::vector<double> hist;
+                double n = 0, log_frame = 0, log_photo = 0;
+            };
+            const Acc acc0 = deterministic_reduce(
+                photo.roi(), ctx, Acc{std::vector<double>(4096, 0.0)},
+                [&](const Roi& r) {
+                    Acc a{std::vector<double>(4096, 0.0)};
+                    for (int y = r.y0; y < r.y1; ++y)
+                        for (int x = r.x0; x < r.x1; ++x) {
+                            const double l = luminance(frame.image.pixel(x, y));
+                            a.log_frame += std::log(1e-4 + l);
+                            a.log_photo += std::log(1e-4 + luminance(photo.pixel(x, y)));
+                            if (sun_layer.at(x, y, 0) > 0.0f) continue;
+                            const int b = std::clamp(int((std::log10(std::max(l, 1e-4)) + 4.0) / 8.0 * 4095.0), 0, 4095);
+                            a.hist[std::size_t(b)] += 1;
+                            a.n += 1;
+                        }
+                    return a;
+                },
+                [](Acc a, const Acc& b) {
+                    for (std::size_t i = 0; i < a.hist.size(); ++i) a.hist[i] += b.hist[i];
+                    a.n += b.n;
+                    a.log_frame += b.log_frame;
+                    a.log_photo += b.log_photo;
+                    return a;
+                });
+            const std::vector<double>& hist = acc0.hist;
+            const double n = acc0.n;
+            double cum = 0.0, white = 1.0;
             for (int b = 0; b < 4096; ++b) {
-                acc += hist[std::size_t(b)];
-                if (acc >= 0.999 * n) {
+                cum += hist[std::size_t(b)];
+                if (cum >= 0.999 * n) {
                     white = std::pow(10.0, (b + 1) / 4095.0 * 8.0 - 4.0);
                     break;
                 }
             }
-            tonemap_reinhard(frame.image, 1.0, std::max(1.0, white), ctx);
+            // Camera adaptation: a camera re-exposes a brighter or darker scene partly. The key
+            // scale k = (Lavg_photo / Lavg_frame)^adaptation (log-averages; 0 = none, 1 =
+            // Reinhard's full normalisation). An unmoved sun has k = 1.
+            const double k = std::pow(std::exp((acc0.log_photo - acc0.log_frame) / (double(w) * h)), s.adaptation);
+            frame.key_scale = k;
+            white = std::max(1.0, white * k);
+            tonemap_reinhard(frame.image, k, white, ctx);
         }
         for (float& v : frame.image.data()) v = std::min(v, 1.0f);
     }

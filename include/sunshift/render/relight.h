@@ -6,6 +6,7 @@
 // as AOVs so later effects (clouds, shadows, shafts, flare) slot in between: see Frame.
 #pragma once
 
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -45,6 +46,9 @@ struct RelightSettings {
     std::string foreground_gain = "irradiance";
     bool sun_disk = true;
     std::string tonemap = "reinhard";  ///< reinhard | none
+    /// How much the tone map re-exposes for the frame's brightness change, [0, 1] (0 keeps
+    /// absolute changes, 1 normalises the log-average as Reinhard 2002 does).
+    double adaptation = 0.5;
     double exposure_ev = 0.0;
 };
 
@@ -60,6 +64,7 @@ struct Frame {
     double hunt_s = 1.0;       ///< s of eq. 14
     double sun_elevation_deg = 0.0, sun_azimuth_deg = 0.0;  ///< new sun, camera-relative
     double sun_visible = 0.0;  ///< visible fraction of the new sun disc
+    double key_scale = 1.0;    ///< k of the tone map
 };
 
 /// Reinhard et al. 2001 colour transfer in lαβ: f(c) = lab^-1((lab(c) - mu_src) * sd_tgt /
@@ -69,6 +74,10 @@ struct LabTransfer {
     double tgt_mean[3] = {0, 0, 0}, tgt_std[3] = {1, 1, 1};
     void apply(const float in[3], float out[3]) const;
 };
+
+/// Alpha-weighted mean RGB and the weight sum {r, g, b, sum w} (`alpha` empty: weight 1):
+/// per-tile partials in double, combined in tile order (bit-identical for any threads).
+std::array<double, 4> weighted_mean_rgb(const ImageF& rgb, const ImageF& alpha, const ExecContext& ctx);
 
 /// Alpha-weighted lαβ mean and standard deviation of `rgb` (deterministic reduction).
 void lab_statistics(const ImageF& rgb, const ImageF& alpha, const ExecContext& ctx, double mean[3],
