@@ -76,46 +76,56 @@ ImageF expand(const ImageF& in, int w, int h, const ExecContext& ctx) {
 }  // namespace
 
 ImageF laplacian_blend(const ImageF& a, const ImageF& b, const ImageF& mask, const ExecContext& ctx) {
+    // The pyramids are linear, so blending the bands of a and b with the mask's Gaussian
+    // weights m_l equals b + the same blend of d = a - b against zero:
+    //   out = b + collapse(m_l L_l(d)),  L_l = G_l - EXPAND(G_l+1).
+    // One image pyramid instead of two.
     const int w = a.width(), h = a.height(), c = a.channels();
     int levels = 1;
     for (int s = std::min(w, h); s >= 16 && levels < 8; s /= 2) ++levels;
-    std::vector<ImageF> ga{a}, gb{b}, gm{mask};
+    ImageF d(w, h, c);
+    analysis::detail::parallel_ranges(h, ctx, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            const float* pa = a.row(y);
+            const float* pb = b.row(y);
+            float* o = d.row(y);
+            for (int i = 0; i < w * c; ++i) o[i] = pa[i] - pb[i];
+        }
+    });
+    std::vector<ImageF> gd, gm;
+    gd.push_back(std::move(d));
+    gm.push_back(mask);
     for (int l = 1; l < levels; ++l) {
-        ga.push_back(reduce(ga.back(), ctx));
-        gb.push_back(reduce(gb.back(), ctx));
+        gd.push_back(reduce(gd.back(), ctx));
         gm.push_back(reduce(gm.back(), ctx));
     }
-    // Collapse from the coarsest level: out_l = blend(L_a, L_b) + EXPAND(out_l+1), with
-    // L = G_l - EXPAND(G_l+1), i.e. out_l = m (G_a - E_a) + (1 - m)(G_b - E_b) + E(out_l+1).
     ImageF out;
     for (int l = levels - 1; l >= 0; --l) {
-        const ImageF& xa = ga[std::size_t(l)];
-        const ImageF& xb = gb[std::size_t(l)];
+        const ImageF& x = gd[std::size_t(l)];
         const ImageF& m = gm[std::size_t(l)];
-        const int lw = xa.width(), lh = xa.height();
-        ImageF ea, eb, eo;
-        if (l < levels - 1) {
-            ea = expand(ga[std::size_t(l) + 1], lw, lh, ctx);
-            eb = expand(gb[std::size_t(l) + 1], lw, lh, ctx);
+        const int lw = x.width(), lh = x.height();
+        const bool top = l == levels - 1;
+        ImageF ex, eo;
+        if (!top) {
+            ex = expand(gd[std::size_t(l) + 1], lw, lh, ctx);
             eo = expand(out, lw, lh, ctx);
         }
-        const bool top = l == levels - 1;
         ImageF band(lw, lh, c);
         analysis::detail::parallel_ranges(lh, ctx, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y) {
-                const float* pa = xa.row(y);
-                const float* pb = xb.row(y);
+                const float* px = x.row(y);
                 const float* pm = m.row(y);
+                const float* pe = top ? nullptr : ex.row(y);
+                const float* po = top ? nullptr : eo.row(y);
+                const float* pb = l == 0 ? b.row(y) : nullptr;
                 float* o = band.row(y);
-                for (int x = 0; x < lw; ++x) {
-                    const float t = pm[x];
+                for (int xx = 0; xx < lw; ++xx) {
+                    const float t = pm[xx];
                     for (int ch = 0; ch < c; ++ch) {
-                        const int i = x * c + ch;
-                        if (top) {
-                            o[i] = t * pa[i] + (1.0f - t) * pb[i];
-                        } else {
-                            o[i] = t * (pa[i] - ea.row(y)[i]) + (1.0f - t) * (pb[i] - eb.row(y)[i]) + eo.row(y)[i];
-                        }
+                        const int i = xx * c + ch;
+                        float v = top ? t * px[i] : t * (px[i] - pe[i]) + po[i];
+                        if (pb) v += pb[i];
+                        o[i] = v;
                     }
                 }
             }
