@@ -23,11 +23,13 @@
 // (irradiance) the colour comes from the irradiance ratio per channel as well: eq. 13's
 // colour follows the VISIBLE sky, which turns white toward the sun and blue away from it,
 // so a sideways move of the sun recoloured the ground by up to 6 % on the shared photos. Hunt effect (eq. 14):
-// C''f = (C'f / L'f)^s L'f with s = min(1, P_new / P_orig), P = visible fraction of the sun
-// disc x direct solar illuminance on the ground (the cosine-weighted sun power).
+// C''f = (C'f / L'f)^s L'f with s = (visible fraction ratio) x (direct solar illuminance on
+// the ground, new / original, at most 1)^(1/4): the paper's "normalised cosine-weighted
+// power of the visible sun", softened by the 4th root because the plain ratio already greys
+// a golden-hour scene (sun at 10 degrees: ratio 0.2), which real golden hours are not.
 //
 // Blend (6.3): Laplacian pyramids of C's and C''f, weighted by the soft sky alpha's Gaussian
-// pyramid. Tone mapping: Reinhard 2002 with key scale k = (log-average of the photo / of the
+// pyramid, in the compressed domain x / (1 + x) (an HDR sky would leak into the ground). Tone mapping: Reinhard 2002 with key scale k = (log-average of the photo / of the
 // frame)^adaptation (a camera partly re-exposing; 1 is Reinhard's own normalisation) and
 // white point max(1, k x 99.9th percentile luminance off the sun disc): white 1 and k 1 are
 // the identity on [0, 1], so an unmoved sun gives back the input.
@@ -352,7 +354,11 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
             }
         }
         const double p0 = vis0 * sun_power(sky, camera_pos, sun0), p1 = vis1 * sun_power(sky, camera_pos, sun1);
-        const double hs = s.hunt ? (p0 > 0 ? std::clamp(p1 / p0, 0.0, 1.0) : 1.0) : 1.0;
+        // s = (visibility ratio) x (direct illuminance ratio)^(1/4): an occluded or set sun
+        // greys the scene; a low but visible one (golden hour) only a little.
+        const double vis_ratio = vis0 > 0 ? std::clamp(vis1 / vis0, 0.0, 1.0) : (vis1 > 0 ? 1.0 : 0.0);
+        const double e_ratio = p0 > 0 ? std::clamp((p1 / std::max(vis1, 1e-12)) / (p0 / vis0), 0.0, 1.0) : 1.0;
+        const double hs = s.hunt ? (vis1 > 0 ? vis_ratio * std::pow(e_ratio, 0.25) : 0.0) : 1.0;
         frame.hunt_s = hs;
         parallel_tiles(photo.roi(), ctx, [&](const Tile& tile) {
             for (int y = tile.roi.y0; y < tile.roi.y1; ++y)
@@ -370,7 +376,33 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
 
     {
         ScopedTimer tm(timings, "Laplacian blend");
-        frame.hdr = laplacian_blend(sky_out, fg, alpha, ctx);
+        // Blend in a compressed domain c = x / (1 + x) (undone after): near a low sun the sky
+        // is tens of times brighter than the ground, and linear pyramid bands carry that
+        // into the foreground as a bright fog around every skyline.
+        const auto compress = [&](ImageF& img) {
+            analysis::detail::parallel_ranges(img.height(), ctx, [&](int y0, int y1) {
+                for (int y = y0; y < y1; ++y) {
+                    float* p = img.row(y);
+                    for (int i = 0; i < img.width() * img.channels(); ++i) {
+                        const float v = std::max(p[i], 0.0f);
+                        p[i] = v / (1.0f + v);
+                    }
+                }
+            });
+        };
+        ImageF sky_c = sky_out, fg_c = fg;
+        compress(sky_c);
+        compress(fg_c);
+        frame.hdr = laplacian_blend(sky_c, fg_c, alpha, ctx);
+        analysis::detail::parallel_ranges(h, ctx, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                float* p = frame.hdr.row(y);
+                for (int i = 0; i < w * 3; ++i) {
+                    const float c = std::clamp(p[i], 0.0f, 0.999999f);
+                    p[i] = c / (1.0f - c);
+                }
+            }
+        });
         // The sun disc after the blend: its radiance is 10^5-10^6 times the sky's, and the
         // pyramid's band-limited weights would ring around it. Behind the foreground by the
         // sky alpha; behind clouds (already in the layer); only once the sun has moved (an
