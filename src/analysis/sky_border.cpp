@@ -20,6 +20,8 @@
 #include <array>
 #include <cmath>
 
+#include <sunshift/core/mat3.h>
+
 #include "analysis/filters.h"
 
 namespace sunshift::analysis {
@@ -44,11 +46,6 @@ void covariance(const Moments& m, double c[9]) {
     c[4] = m[7] / n - mg * mg;
     c[5] = c[7] = m[8] / n - mg * mb;
     c[8] = m[9] / n - mb * mb;
-}
-
-double det3(const double c[9]) {
-    return c[0] * (c[4] * c[8] - c[5] * c[7]) - c[1] * (c[3] * c[8] - c[5] * c[6]) +
-           c[2] * (c[3] * c[7] - c[4] * c[6]);
 }
 
 // Largest eigenvalue of a symmetric 3x3 matrix: the trigonometric solution of the

@@ -24,6 +24,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <sunshift/core/mat3.h>
+
 #include "analysis/filters.h"
 
 namespace sunshift::analysis {
@@ -35,22 +37,6 @@ struct ColourModel {
     double lum_mean = 0.0, lum_std = 0.0;
     bool valid = false;
 };
-
-bool invert3(const double c[9], double out[9]) {
-    const double d = c[0] * (c[4] * c[8] - c[5] * c[7]) - c[1] * (c[3] * c[8] - c[5] * c[6]) +
-                     c[2] * (c[3] * c[7] - c[4] * c[6]);
-    if (!(std::fabs(d) > 1e-18)) return false;
-    out[0] = (c[4] * c[8] - c[5] * c[7]) / d;
-    out[1] = (c[2] * c[7] - c[1] * c[8]) / d;
-    out[2] = (c[1] * c[5] - c[2] * c[4]) / d;
-    out[3] = (c[5] * c[6] - c[3] * c[8]) / d;
-    out[4] = (c[0] * c[8] - c[2] * c[6]) / d;
-    out[5] = (c[2] * c[3] - c[0] * c[5]) / d;
-    out[6] = (c[3] * c[7] - c[4] * c[6]) / d;
-    out[7] = (c[1] * c[6] - c[0] * c[7]) / d;
-    out[8] = (c[0] * c[4] - c[1] * c[3]) / d;
-    return true;
-}
 
 ColourModel fit_model(const ImageF& display, const ImageF& mask) {
     ColourModel m;

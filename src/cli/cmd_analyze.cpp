@@ -38,16 +38,7 @@ int run_analyze(AnalyzeOptions& o) {
     ExecContext ctx;
     if (int rc = report(make_context(o.common, ctx))) return rc;
     analysis::AnalysisSettings& s = o.settings;
-    if (!o.sun.empty() && o.no_sun) return report(Status::invalid_argument("--sun and --no-sun exclude each other"));
-    if (!o.sun.empty()) {
-        double xy[2];
-        if (!parse_numbers(o.sun, 2, xy)) return report(Status::invalid_argument("--sun takes X,Y in pixels"));
-        s.sun.mode = analysis::SunMode::click;
-        s.sun.click_x = xy[0];
-        s.sun.click_y = xy[1];
-    } else if (o.no_sun) {
-        s.sun.mode = analysis::SunMode::none;
-    }
+    if (int rc = report(sun_flags(o.sun, o.no_sun, s.sun))) return rc;
     if (!o.horizon.empty()) {
         double p[4];
         if (!parse_numbers(o.horizon, 4, p))
@@ -115,6 +106,20 @@ int run_analyze(AnalyzeOptions& o) {
 }
 
 }  // namespace
+
+Status sun_flags(const std::string& click, bool no_sun, analysis::SunSettings& sun) {
+    if (!click.empty() && no_sun) return Status::invalid_argument("--sun and --no-sun exclude each other");
+    if (!click.empty()) {
+        double xy[2];
+        if (!parse_numbers(click, 2, xy)) return Status::invalid_argument("--sun takes X,Y in pixels");
+        sun.mode = analysis::SunMode::click;
+        sun.click_x = xy[0];
+        sun.click_y = xy[1];
+    } else if (no_sun) {
+        sun.mode = analysis::SunMode::none;
+    }
+    return Status::ok();
+}
 
 RunFn add_analyze_command(CLI::App& app) {
     auto o = std::make_shared<AnalyzeOptions>();

@@ -87,16 +87,7 @@ int run_render(RenderOptions& o, const std::string& command_line) {
             if (int rc = report(io::read_image(o.input, photo, {}, ctx))) return rc;
         }
         analysis::AnalysisSettings as;
-        if (!o.sun_click.empty() && o.no_sun) return report(Status::invalid_argument("--sun and --no-sun exclude each other"));
-        if (!o.sun_click.empty()) {
-            double xy[2];
-            if (!parse_numbers(o.sun_click, 2, xy)) return report(Status::invalid_argument("--sun takes X,Y in pixels"));
-            as.sun.mode = analysis::SunMode::click;
-            as.sun.click_x = xy[0];
-            as.sun.click_y = xy[1];
-        } else if (o.no_sun) {
-            as.sun.mode = analysis::SunMode::none;
-        }
+        if (int rc = report(sun_flags(o.sun_click, o.no_sun, as.sun))) return rc;
         StageTimings analysis_t;
         if (int rc = report(analysis::analyze(photo.rgb, photo.info, as, ctx, scene, &analysis_t))) return rc;
         timings.add("Analysis (inline)", analysis_t.total_ms());

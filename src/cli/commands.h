@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <sunshift/analysis/settings.h>
+
 namespace sunshift::cli {
 
 using RunFn = std::function<int()>;
@@ -17,6 +19,9 @@ RunFn add_info_command(CLI::App& app);
 RunFn add_convert_command(CLI::App& app, const std::string& command_line);
 /// `sunshift sky -o OUT`: render the sky with no photo.
 RunFn add_sky_command(CLI::App& app, const std::string& command_line);
+/// The sun flags shared by analyze and render: --sun X,Y (a click) or --no-sun.
+Status sun_flags(const std::string& click, bool no_sun, analysis::SunSettings& sun);
+
 /// `sunshift analyze PHOTO -o SCENE`: analyse a photo into a scene bundle.
 RunFn add_analyze_command(CLI::App& app);
 /// `sunshift render INPUT -o OUT`: relight a photo or bundle for a new sun.

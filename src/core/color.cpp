@@ -1,6 +1,8 @@
 // sRGB decode tables and float transfer functions.
 #include <sunshift/core/color.h>
 
+#include <sunshift/core/mat3.h>
+
 #include <algorithm>
 #include <vector>
 
@@ -44,19 +46,7 @@ constexpr double kRgbToLms[9] = {0.3811, 0.5783, 0.0402, 0.1967, 0.7244,
                                  0.0782, 0.0241, 0.1288, 0.8444};
 struct Inverse3 {
     double m[9];
-    explicit Inverse3(const double* c) {
-        const double d = c[0] * (c[4] * c[8] - c[5] * c[7]) - c[1] * (c[3] * c[8] - c[5] * c[6]) +
-                         c[2] * (c[3] * c[7] - c[4] * c[6]);
-        m[0] = (c[4] * c[8] - c[5] * c[7]) / d;
-        m[1] = (c[2] * c[7] - c[1] * c[8]) / d;
-        m[2] = (c[1] * c[5] - c[2] * c[4]) / d;
-        m[3] = (c[5] * c[6] - c[3] * c[8]) / d;
-        m[4] = (c[0] * c[8] - c[2] * c[6]) / d;
-        m[5] = (c[2] * c[3] - c[0] * c[5]) / d;
-        m[6] = (c[3] * c[7] - c[4] * c[6]) / d;
-        m[7] = (c[1] * c[6] - c[0] * c[7]) / d;
-        m[8] = (c[0] * c[4] - c[1] * c[3]) / d;
-    }
+    explicit Inverse3(const double* c) { invert3(c, m); }
 };
 }  // namespace
 
