@@ -68,6 +68,7 @@ int run_render(RenderOptions& o, const std::string& command_line) {
         rs.azimuth_deg = o.sun_azimuth;
     }
     rs.transfer = !o.no_transfer;
+    rs.keep_aovs = !o.aovs.empty();
     rs.hunt = !o.no_hunt;
     if (int rc = report(render::validate(rs))) return rc;
 
@@ -145,6 +146,7 @@ int run_render(RenderOptions& o, const std::string& command_line) {
         for (int k = 0; k < 5; ++k) {
             render::RelightSettings ks = rs;
             ks.placement = render::SunPlacement::angles;
+            ks.keep_aovs = false;
             ks.elevation_deg = elevations[k];
             ks.azimuth_deg = frame.sun_azimuth_deg;
             render::Frame f;

@@ -154,43 +154,55 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
     rs.camera = cs;
     rs.altitude_m = s.altitude_m;
     rs.sun_disk = false;
-    ImageF cr0, cr1;
+    // The new sky at full size (it is seen), and both skies at 1/4 size: the renders are
+    // smooth, and the exposure factor, the transfer statistics and the transfer ratio only
+    // need them coarsely. Both small skies are made the same way, so an unmoved sun gives a
+    // ratio of exactly 1.
+    constexpr int kSmall = 4;
+    ImageF cr0, cr1, cr1_small;
+    atmosphere::SkyRenderSettings rs_small = rs;
+    rs_small.width = (w + kSmall - 1) / kSmall;
+    rs_small.height = (h + kSmall - 1) / kSmall;
     {
         ScopedTimer tm(timings, "Sky (original + new sun)");
-        rs.sun_elevation_deg = el0;
-        rs.sun_azimuth_deg = az0;
-        SUNSHIFT_RETURN_IF_ERROR(atmosphere::render_sky(cr0, sky, rs, ctx));
+        rs_small.sun_elevation_deg = el0;
+        rs_small.sun_azimuth_deg = az0;
+        SUNSHIFT_RETURN_IF_ERROR(atmosphere::render_sky(cr0, sky, rs_small, ctx));
+        rs_small.sun_elevation_deg = el1;
+        rs_small.sun_azimuth_deg = az1;
+        SUNSHIFT_RETURN_IF_ERROR(atmosphere::render_sky(cr1_small, sky, rs_small, ctx));
         rs.sun_elevation_deg = el1;
         rs.sun_azimuth_deg = az1;
         SUNSHIFT_RETURN_IF_ERROR(atmosphere::render_sky(cr1, sky, rs, ctx));
     }
     const ImageF& alpha = sc.sky_alpha;
+    const ImageF alpha_small = analysis::detail::downsample(alpha, kSmall, ctx);
     double sky_weight = 0.0;
     std::array<double, 4> photo_sky{}, r0_sky{};
     {
         ScopedTimer tm(timings, "Sky means");
         photo_sky = weighted_mean_rgb(photo, alpha, ctx);
-        r0_sky = weighted_mean_rgb(cr0, alpha, ctx);
+        r0_sky = weighted_mean_rgb(cr0, alpha_small, ctx);
         sky_weight = photo_sky[3];
     }
     const bool has_sky = sky_weight > 1e-3 * w * h;
     const auto lum3 = [](const std::array<double, 4>& m) { return 0.2126 * m[0] + 0.7152 * m[1] + 0.0722 * m[2]; };
     // Exposure of the renders in photo units (a sky-less photo: middle grey 0.18 for the sky).
     double e = 0.0;
-    if (has_sky && lum3(r0_sky) > 0) e = lum3(photo_sky) / lum3(r0_sky);
+    if (has_sky && lum3(r0_sky) > 0) e = lum3(photo_sky) / lum3(r0_sky) * (r0_sky[3] / sky_weight);
     else {
         const auto all = weighted_mean_rgb(cr0, ImageF(), ctx);
-        e = 0.18 * all[3] / std::max(1e-9, lum3(all));
+        e = 0.18 * all[3] / std::max(1e-9, lum3(all));  // all[3] = pixel count: mean = sum / n
     }
-    for (float& v : cr0.data()) v *= float(e);
-    for (float& v : cr1.data()) v *= float(e);
+    for (ImageF* img : {&cr0, &cr1, &cr1_small})
+        for (float& v : img->data()) v *= float(e);
 
     // Colour transfer: rendered-at-original sky statistics onto the photo's.
     LabTransfer f;
     {
         ScopedTimer tm(timings, "Colour transfer stats");
         if (has_sky) {
-            lab_statistics(cr0, alpha, ctx, f.src_mean, f.src_std);
+            lab_statistics(cr0, alpha_small, ctx, f.src_mean, f.src_std);
             for (int i = 0; i < 3; ++i) {
                 f.tgt_mean[i] = sc.stats.sky_lab_mean[std::size_t(i)];
                 f.tgt_std[i] = sc.stats.sky_lab_std[std::size_t(i)];
@@ -275,13 +287,30 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
         coarse.gh = (h + coarse.step - 1) / coarse.step + 1;
         coarse.f0 = ImageF(coarse.gw, coarse.gh, 3);
         coarse.f1 = ImageF(coarse.gw, coarse.gh, 3);
-        // Grid node (i, j) sits at pixel position (i * step, j * step) (clamped to the frame).
+        // Grid node (i, j) sits at pixel (i * step, j * step) of the frame, i.e. at
+        // ((i * step + 0.5) / 4 - 0.5, ...) of the 1/4-size skies (bilinear there).
+        const auto fetch = [&](const ImageF& img, double fx, double fy, float out[3]) {
+            fx = std::clamp(fx, 0.0, double(img.width() - 1));
+            fy = std::clamp(fy, 0.0, double(img.height() - 1));
+            const int x0 = std::min(int(fx), std::max(0, img.width() - 2)), y0 = std::min(int(fy), std::max(0, img.height() - 2));
+            const int x1 = std::min(x0 + 1, img.width() - 1), y1 = std::min(y0 + 1, img.height() - 1);
+            const float tx = float(fx - x0), ty = float(fy - y0);
+            for (int c = 0; c < 3; ++c) {
+                const float top = img.at(x0, y0, c) + tx * (img.at(x1, y0, c) - img.at(x0, y0, c));
+                const float bot = img.at(x0, y1, c) + tx * (img.at(x1, y1, c) - img.at(x0, y1, c));
+                out[c] = top + ty * (bot - top);
+            }
+        };
         parallel_tiles(Roi{0, 0, coarse.gw, coarse.gh}, ctx, [&](const Tile& tile) {
             for (int j = tile.roi.y0; j < tile.roi.y1; ++j)
                 for (int i = tile.roi.x0; i < tile.roi.x1; ++i) {
-                    const int px = std::min(w - 1, i * coarse.step), py = std::min(h - 1, j * coarse.step);
-                    f.apply(cr0.pixel(px, py), coarse.f0.pixel(i, j));
-                    f.apply(cr1.pixel(px, py), coarse.f1.pixel(i, j));
+                    const double px = (std::min(w - 1, i * coarse.step) + 0.5) / kSmall - 0.5;
+                    const double py = (std::min(h - 1, j * coarse.step) + 0.5) / kSmall - 0.5;
+                    float c0[3], c1[3];
+                    fetch(cr0, px, py, c0);
+                    fetch(cr1_small, px, py, c1);
+                    f.apply(c0, coarse.f0.pixel(i, j));
+                    f.apply(c1, coarse.f1.pixel(i, j));
                 }
         });
     }
@@ -329,7 +358,7 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
             for (int c = 0; c < 3; ++c)
                 gain[std::size_t(c)] = photo_sky[std::size_t(c)] > 0 ? ms[std::size_t(c)] / photo_sky[std::size_t(c)] : 1.0;
         } else {
-            const auto m0 = weighted_mean_rgb(cr0, ImageF(), ctx), m1 = weighted_mean_rgb(cr1, ImageF(), ctx);
+            const auto m0 = weighted_mean_rgb(cr0, ImageF(), ctx), m1 = weighted_mean_rgb(cr1_small, ImageF(), ctx);
             for (int c = 0; c < 3; ++c)
                 gain[std::size_t(c)] = m0[std::size_t(c)] > 0 ? m1[std::size_t(c)] / m0[std::size_t(c)] : 1.0;
         }
@@ -360,6 +389,7 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
         const double e_ratio = p0 > 0 ? std::clamp((p1 / std::max(vis1, 1e-12)) / (p0 / vis0), 0.0, 1.0) : 1.0;
         const double hs = s.hunt ? (vis1 > 0 ? vis_ratio * std::pow(e_ratio, 0.25) : 0.0) : 1.0;
         frame.hunt_s = hs;
+        const float hsf = float(hs);
         parallel_tiles(photo.roi(), ctx, [&](const Tile& tile) {
             for (int y = tile.roi.y0; y < tile.roi.y1; ++y)
                 for (int x = tile.roi.x0; x < tile.roi.x1; ++x) {
@@ -369,7 +399,7 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
                     const float l = luminance(o);
                     if (hs < 1.0 && l > 0.0f)
                         for (int c = 0; c < 3; ++c)
-                            o[c] = float(std::pow(std::max(o[c] / l, 0.0f), hs) * l);
+                            o[c] = std::pow(std::max(o[c] / l, 0.0f), hsf) * l;
                 }
         });
     }
@@ -429,16 +459,19 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
             // One deterministic reduction gives the histogram and both log-averages.
             struct Acc {
                 std::vector<double> hist;
-                double n = 0, log_frame = 0, log_photo = 0;
+                double n = 0, log_frame = 0, log_photo = 0, samples = 0;
             };
             const Acc acc0 = deterministic_reduce(
                 photo.roi(), ctx, Acc{std::vector<double>(4096, 0.0)},
                 [&](const Roi& r) {
                     Acc a{std::vector<double>(4096, 0.0)};
-                    for (int y = r.y0; y < r.y1; ++y)
-                        for (int x = r.x0; x < r.x1; ++x) {
+                    // Every other pixel in each direction: a log-average and a percentile
+                    // need no more, and the logs dominated the tone map.
+                    for (int y = r.y0 + (r.y0 & 1); y < r.y1; y += 2)
+                        for (int x = r.x0 + (r.x0 & 1); x < r.x1; x += 2) {
                             const double l = luminance(frame.image.pixel(x, y));
                             a.log_frame += std::log(1e-4 + l);
+                            a.samples += 1;
                             a.log_photo += std::log(1e-4 + luminance(photo.pixel(x, y)));
                             if (sun_layer.at(x, y, 0) > 0.0f) continue;
                             const int b = std::clamp(int((std::log10(std::max(l, 1e-4)) + 4.0) / 8.0 * 4095.0), 0, 4095);
@@ -452,6 +485,7 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
                     a.n += b.n;
                     a.log_frame += b.log_frame;
                     a.log_photo += b.log_photo;
+                    a.samples += b.samples;
                     return a;
                 });
             const std::vector<double>& hist = acc0.hist;
@@ -467,20 +501,22 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
             // Camera adaptation: a camera re-exposes a brighter or darker scene partly. The key
             // scale k = (Lavg_photo / Lavg_frame)^adaptation (log-averages; 0 = none, 1 =
             // Reinhard's full normalisation). An unmoved sun has k = 1.
-            const double k = std::pow(std::exp((acc0.log_photo - acc0.log_frame) / (double(w) * h)), s.adaptation);
+            const double k = std::pow(std::exp((acc0.log_photo - acc0.log_frame) / std::max(1.0, acc0.samples)), s.adaptation);
             frame.key_scale = k;
             white = std::max(1.0, white * k);
             tonemap_reinhard(frame.image, k, white, ctx);
         }
         for (float& v : frame.image.data()) v = std::min(v, 1.0f);
     }
-    frame.aovs["sky_render_original"] = std::move(cr0);
-    frame.aovs["sky_render"] = std::move(cr1);
-    frame.aovs["sky"] = std::move(sky_out);
-    frame.aovs["foreground"] = std::move(fg);
-    frame.aovs["sun"] = std::move(sun_layer);
-    frame.aovs["sky_alpha"] = sc.sky_alpha;
-    frame.aovs["cloud_mask"] = sc.cloud_mask;
+    if (s.keep_aovs) {
+        frame.aovs["sky_render_original"] = analysis::detail::upsample(cr0, w, h, ctx);
+        frame.aovs["sky_render"] = std::move(cr1);
+        frame.aovs["sky"] = std::move(sky_out);
+        frame.aovs["foreground"] = std::move(fg);
+        frame.aovs["sun"] = std::move(sun_layer);
+        frame.aovs["sky_alpha"] = sc.sky_alpha;
+        frame.aovs["cloud_mask"] = sc.cloud_mask;
+    }
     return Status::ok();
 }
 

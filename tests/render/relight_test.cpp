@@ -34,8 +34,9 @@ const Photo& palm_island() {
     return p;
 }
 
-Frame render_at(const Photo& p, const RelightSettings& s, const ExecContext& ctx = {}) {
+Frame render_at(const Photo& p, RelightSettings s, const ExecContext& ctx = {}) {
     const atmosphere::Sky sky(test::default_luts());
+    s.keep_aovs = true;
     Frame f;
     REQUIRE(relight(p.img.rgb, p.scene, sky, s, ctx, f).is_ok());
     return f;

@@ -50,6 +50,7 @@ struct RelightSettings {
     /// absolute changes, 1 normalises the log-average as Reinhard 2002 does).
     double adaptation = 0.5;
     double exposure_ev = 0.0;
+    bool keep_aovs = false;  ///< fill Frame::aovs (copies of every layer)
 };
 
 /// Range checks; invalid_argument names the field.
