@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
 
 #include <sunshift/analysis/analyze.h>
 #include <sunshift/core/color.h>
@@ -11,7 +12,9 @@
 #include <sunshift/io/image_io.h>
 #include <sunshift/render/relight.h>
 
+#include "analysis/filters.h"
 #include "atmosphere/atmosphere_fixture.h"
+#include "support/image_compare.h"
 #include "support/test_env.h"
 
 using namespace sunshift;
@@ -233,4 +236,58 @@ TEST_CASE("relight is bit-identical for 1 and 2 threads", "[render][determinism]
     const Frame b = render_at(p, s, ExecContext(ExecSettings{2, 16, 0}));
     CHECK(a.image == b.image);
     CHECK(a.hdr == b.hdr);
+}
+
+TEST_CASE("golden: a small relit photo at noon, golden hour and sunset", "[render][golden]") {
+    // The palm-island photo at 1/3 size (256 x 171), analysed, relit at 45, 10 and 1 degrees.
+    io::LoadedImage img;
+    REQUIRE(io::read_image(test::photo("cumulus_sea_palm_island_01.png").string(), img).is_ok());
+    const ImageF small = analysis::detail::downsample(img.rgb, 3, ExecContext());
+    io::ImageInfo info = img.info;
+    info.path.clear();
+    analysis::Scene sc;
+    REQUIRE(analysis::analyze(small, info, analysis::AnalysisSettings{}, ExecContext(), sc).is_ok());
+    const atmosphere::Sky sky(test::default_luts());
+    const auto dir = test::output_dir("relit_small");
+    for (const auto& [el, name] : {std::pair{45.0, "noon.png"}, {10.0, "golden.png"}, {1.0, "sunset.png"}}) {
+        INFO(name);
+        RelightSettings s;
+        s.placement = SunPlacement::angles;
+        s.elevation_deg = el;
+        s.azimuth_deg = 5.0;
+        Frame f;
+        REQUIRE(relight(small, sc, sky, s, ExecContext(ExecSettings{2, 64, 0}), f).is_ok());
+        io::WriteSettings ws;
+        ws.dither = false;
+        const auto out = dir / name;
+        REQUIRE(io::write_image(out.string(), f.image, nullptr, ws).is_ok());
+        const auto outcome = test::compare_with_golden("relit_small", name, out);
+        INFO(outcome.report);
+        CHECK(outcome.passed);
+    }
+}
+
+TEST_CASE("sunshift render: bundle in, relit image out; bad placements refused", "[render][cli][bad]") {
+    test::TempDir tmp;
+    const std::string photo = test::photo("cumulus_sea_palm_island_01.png").string();
+    auto r = test::run_cli("analyze '" + photo + "' -o '" + (tmp / "scene").string() + "' -q");
+    REQUIRE(r.exit_code == 0);
+    r = test::run_cli("render '" + (tmp / "scene").string() + "' --sun-elevation 10 --sun-azimuth 0 -o '" +
+                      (tmp / "out.png").string() + "' --timings --aovs '" + (tmp / "aovs").string() + "'");
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(std::filesystem::exists(tmp / "out.png"));
+    CHECK(std::filesystem::exists(tmp / "aovs" / "sky.exr"));
+    CHECK(r.out.find("Laplacian blend") != std::string::npos);
+    // Straight from the photo, to an EXR (linear).
+    r = test::run_cli("render '" + photo + "' --sun-delta -5,10 -o '" + (tmp / "out.exr").string() + "' -q");
+    CHECK(r.exit_code == 0);
+    // Two placements at once, a lone --sun-elevation, a bad --sun-to: usage errors.
+    r = test::run_cli("render '" + photo + "' --sun-to 1,2 --sun-delta 1,1 -o '" + (tmp / "x.png").string() + "'");
+    CHECK(r.exit_code == 1);
+    r = test::run_cli("render '" + photo + "' --sun-elevation 5 -o '" + (tmp / "x.png").string() + "'");
+    CHECK(r.exit_code == 1);
+    r = test::run_cli("render '" + photo + "' --sun-to 1,two -o '" + (tmp / "x.png").string() + "'");
+    CHECK(r.exit_code == 1);
+    CHECK(!std::filesystem::exists(tmp / "x.png"));
 }
