@@ -135,6 +135,53 @@ ImageF laplacian_blend(const ImageF& a, const ImageF& b, const ImageF& mask, con
     return out;
 }
 
+ImageF push_pull_fill(const ImageF& rgb, const ImageF& hole, const ExecContext& ctx) {
+    // Push-pull (Gortler et al. 1996): average the known pixels (weight 1 - hole) down a
+    // pyramid, then fill each level's unknown part from the coarser level on the way up.
+    const int c = rgb.channels();
+    std::vector<ImageF> num, den;
+    {
+        ImageF n(rgb.width(), rgb.height(), c), d(rgb.width(), rgb.height(), 1);
+        for (int y = 0; y < rgb.height(); ++y)
+            for (int x = 0; x < rgb.width(); ++x) {
+                const float wgt = 1.0f - std::clamp(hole.at(x, y, 0), 0.0f, 1.0f);
+                d.at(x, y, 0) = wgt;
+                for (int k = 0; k < c; ++k) n.at(x, y, k) = wgt * rgb.at(x, y, k);
+            }
+        num.push_back(std::move(n));
+        den.push_back(std::move(d));
+    }
+    while (std::min(num.back().width(), num.back().height()) > 2) {
+        num.push_back(reduce(num.back(), ctx));
+        den.push_back(reduce(den.back(), ctx));
+    }
+    // Coarsest: normalised average (a fully unknown level stays 0).
+    const int top = int(num.size()) - 1;
+    ImageF filled(num[std::size_t(top)].width(), num[std::size_t(top)].height(), c);
+    for (int y = 0; y < filled.height(); ++y)
+        for (int x = 0; x < filled.width(); ++x) {
+            const float d = den[std::size_t(top)].at(x, y, 0);
+            for (int k = 0; k < c; ++k) filled.at(x, y, k) = d > 1e-6f ? num[std::size_t(top)].at(x, y, k) / d : 0.0f;
+        }
+    for (int l = top - 1; l >= 0; --l) {
+        const ImageF& n = num[std::size_t(l)];
+        const ImageF& d = den[std::size_t(l)];
+        const ImageF up = expand(filled, n.width(), n.height(), ctx);
+        ImageF next(n.width(), n.height(), c);
+        for (int y = 0; y < n.height(); ++y)
+            for (int x = 0; x < n.width(); ++x) {
+                // Known weight w in [0, 1]: w of the level's own average, 1 - w of the coarser fill.
+                const float dw = std::min(1.0f, d.at(x, y, 0));
+                for (int k = 0; k < c; ++k) {
+                    const float own = d.at(x, y, 0) > 1e-6f ? n.at(x, y, k) / d.at(x, y, 0) : 0.0f;
+                    next.at(x, y, k) = dw * own + (1.0f - dw) * up.at(x, y, k);
+                }
+            }
+        filled = std::move(next);
+    }
+    return filled;
+}
+
 void LabTransfer::apply(const float in[3], float out[3]) const {
     const double rgb[3] = {in[0], in[1], in[2]};
     double lab[3], res[3];

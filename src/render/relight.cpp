@@ -13,8 +13,9 @@
 //     C's = (1 - t) Cs f(Cr_new) / f(Cr_orig) + t P,   t = 1 - exp(-(angle / scale)^2),
 // so t = 0 (sun unmoved) returns the photo's sky exactly and t -> 1 the paper's. Cloud
 // pixels (soft mask c) keep the relit photo clouds whatever t (no cloud renderer yet).
-// The photo's sun pixels give way to P once the sun has moved (over 1 degree), and the new
-// sun disc (rendered, limb-darkened, behind clouds) is added.
+// The photo's sun pixels (and glare) are filled from the surrounding relit sky by push-pull
+// once the sun has moved (over 1 degree), and the new sun disc (rendered, limb-darkened,
+// behind clouds) is added after the blend.
 //
 // Foreground (6.2). Q = mean(Cf) / mean(Cs), mean(C'f) = Q mean(C's), C'f = Cf mean(C'f) /
 // mean(Cf) (eq. 13): a per-channel gain mean(C's) / mean(Cs), whose luminance we replace by
@@ -325,7 +326,6 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
     ImageF sky_out(w, h, 3);
     {
         ScopedTimer tm(timings, "Sky composite");
-        const bool has_sun_mask = !sun_replace.empty();
         parallel_tiles(photo.roi(), ctx, [&](const Tile& tile) {
             for (int y = tile.roi.y0; y < tile.roi.y1; ++y)
                 for (int x = tile.roi.x0; x < tile.roi.x1; ++x) {
@@ -334,17 +334,30 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
                     coarse.sample(x, y, f0, f1);
                     const float* r1 = cr1.pixel(x, y);
                     const float cloud = sc.cloud_mask.empty() ? 0.0f : sc.cloud_mask.at(x, y, 0);
-                    const float sunm = has_sun_mask ? sun_replace.at(x, y, 0) : 0.0f;
                     float* o = sky_out.pixel(x, y);
                     for (int c = 0; c < 3; ++c) {
                         const float ratio = (f1[c] + 1e-4f) / (f0[c] + 1e-4f);
                         const float relit = cs_px[c] * ratio;
                         const float paper = float(t) * r1[c] + float(1.0 - t) * f1[c];
-                        float v = cloud * relit + (1.0f - cloud) * (float(1.0 - t) * relit + float(t) * paper);
-                        o[c] = (1.0f - sunm) * v + sunm * paper;
+                        o[c] = cloud * relit + (1.0f - cloud) * (float(1.0 - t) * relit + float(t) * paper);
                     }
                 }
         });
+    }
+
+    // The photo's sun and glare: filled from the surrounding relit sky (push-pull), so the
+    // hole takes the colour around it; a rendered patch there showed as a disc of another
+    // colour, worst for large glare masks and for false suns.
+    if (!sun_replace.empty()) {
+        ScopedTimer tm(timings, "Sun removal");
+        const ImageF fill = push_pull_fill(sky_out, sun_replace, ctx);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const float m = sun_replace.at(x, y, 0);
+                if (m <= 0.0f) continue;
+                float* o = sky_out.pixel(x, y);
+                for (int c = 0; c < 3; ++c) o[c] = (1.0f - m) * o[c] + m * fill.at(x, y, c);
+            }
     }
 
     // Foreground (eq. 13, 14).

@@ -291,3 +291,27 @@ TEST_CASE("sunshift render: bundle in, relit image out; bad placements refused",
     CHECK(r.exit_code == 1);
     CHECK(!std::filesystem::exists(tmp / "x.png"));
 }
+
+TEST_CASE("push-pull fill: known pixels kept, a hole in a constant filled with the constant", "[render]") {
+    ImageF img(64, 48, 3, 0.4f), hole(64, 48, 1, 0.0f);
+    for (int y = 10; y < 30; ++y)
+        for (int x = 20; x < 44; ++x) {
+            hole.at(x, y, 0) = 1.0f;
+            for (int c = 0; c < 3; ++c) img.at(x, y, c) = 9.0f;  // garbage under the hole
+        }
+    const ImageF f = push_pull_fill(img, hole, ExecContext());
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int c = 0; c < 3; ++c) REQUIRE(f.at(x, y, c) == Approx(0.4f).margin(1e-5));
+    // A horizontal ramp: the fill stays within the ramp's range at the hole.
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int c = 0; c < 3; ++c) img.at(x, y, c) = hole.at(x, y, 0) > 0 ? 9.0f : float(x) / 63.0f;
+    const ImageF g = push_pull_fill(img, hole, ExecContext());
+    for (int y = 10; y < 30; ++y)
+        for (int x = 20; x < 44; ++x) {
+            REQUIRE(g.at(x, y, 0) >= 0.0f);
+            REQUIRE(g.at(x, y, 0) <= 1.0f);
+        }
+    CHECK(g.at(5, 5, 0) == Approx(5.0f / 63.0f));
+}

@@ -88,6 +88,10 @@ void lab_statistics(const ImageF& rgb, const ImageF& alpha, const ExecContext& c
 /// the mask's Gaussian pyramid weighting each band. Levels from the size (coarsest >= 8 px).
 ImageF laplacian_blend(const ImageF& a, const ImageF& b, const ImageF& mask, const ExecContext& ctx);
 
+/// Fill the pixels marked by `hole` (1 = unknown, fractional = partly) smoothly from their
+/// surroundings by push-pull (Gortler et al. 1996); known pixels keep their values.
+ImageF push_pull_fill(const ImageF& rgb, const ImageF& hole, const ExecContext& ctx);
+
 /// Reinhard et al. 2002 global photographic operator with key scale `k` (scene luminance is
 /// multiplied by k) and white point `white`: Ld = L (1 + L / white^2) / (1 + L), colour
 /// ratios kept. white = 1 is the identity on [0, 1].
