@@ -320,7 +320,11 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
     ImageF sun_replace;
     if (!sc.sun_mask.empty() && sc.sun.present && moved > 0.0) {
         sun_replace = analysis::detail::gaussian_blur(sc.sun_mask, std::max(2.0, 0.6 * sc.sun.radius_px), ctx);
-        for (float& v : sun_replace.data()) v = std::min(1.0f, 2.5f * v) * float(moved);
+        // (values under 1e-3 are dropped: the box-cascade Gaussian has long flat tails)
+        for (float& v : sun_replace.data()) {
+            v = std::min(1.0f, 2.5f * v) * float(moved);
+            if (v < 1e-3f) v = 0.0f;
+        }
     }
     // Sky layer.
     ImageF sky_out(w, h, 3);
@@ -350,14 +354,35 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
     // colour, worst for large glare masks and for false suns.
     if (!sun_replace.empty()) {
         ScopedTimer tm(timings, "Sun removal");
-        const ImageF fill = push_pull_fill(sky_out, sun_replace, ctx);
+        // Only around the hole: its bounding box grown by a quarter of its size on every side.
+        int bx0 = w, by0 = h, bx1 = -1, by1 = -1;
         for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                const float m = sun_replace.at(x, y, 0);
-                if (m <= 0.0f) continue;
-                float* o = sky_out.pixel(x, y);
-                for (int c = 0; c < 3; ++c) o[c] = (1.0f - m) * o[c] + m * fill.at(x, y, c);
-            }
+            for (int x = 0; x < w; ++x)
+                if (sun_replace.at(x, y, 0) > 1e-3f) {
+                    bx0 = std::min(bx0, x);
+                    bx1 = std::max(bx1, x);
+                    by0 = std::min(by0, y);
+                    by1 = std::max(by1, y);
+                }
+        if (bx1 >= 0) {
+            const int gx = bx1 - bx0 + 1, gy = by1 - by0 + 1, g = std::max(gx, gy) / 4 + 8;
+            const int cx0 = std::max(0, bx0 - g), cy0 = std::max(0, by0 - g);
+            const int cx1 = std::min(w, bx1 + 1 + g), cy1 = std::min(h, by1 + 1 + g);
+            ImageF crop(cx1 - cx0, cy1 - cy0, 3), hole(cx1 - cx0, cy1 - cy0, 1);
+            for (int y = cy0; y < cy1; ++y)
+                for (int x = cx0; x < cx1; ++x) {
+                    hole.at(x - cx0, y - cy0, 0) = sun_replace.at(x, y, 0);
+                    for (int c = 0; c < 3; ++c) crop.at(x - cx0, y - cy0, c) = sky_out.at(x, y, c);
+                }
+            const ImageF fill = push_pull_fill(crop, hole, ctx);
+            for (int y = cy0; y < cy1; ++y)
+                for (int x = cx0; x < cx1; ++x) {
+                    const float m = sun_replace.at(x, y, 0);
+                    if (m <= 0.0f) continue;
+                    float* o = sky_out.pixel(x, y);
+                    for (int c = 0; c < 3; ++c) o[c] = (1.0f - m) * o[c] + m * fill.at(x - cx0, y - cy0, c);
+                }
+        }
     }
 
     // Foreground (eq. 13, 14).
@@ -461,11 +486,19 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
     }
     {
         ScopedTimer tm(timings, "Tone map");
+        // Exposure on the HDR frame; the display frame starts as its non-negative copy.
         const float gain = float(std::exp2(s.exposure_ev));
-        if (gain != 1.0f)
-            for (float& v : frame.hdr.data()) v *= gain;
-        frame.image = frame.hdr;
-        for (float& v : frame.image.data()) v = std::max(v, 0.0f);
+        frame.image = ImageF(w, h, 3);
+        analysis::detail::parallel_ranges(h, ctx, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                float* p = frame.hdr.row(y);
+                float* o = frame.image.row(y);
+                for (int i = 0; i < 3 * w; ++i) {
+                    p[i] *= gain;
+                    o[i] = std::max(p[i], 0.0f);
+                }
+            }
+        });
         if (s.tonemap == "reinhard") {
             // White point: 99.9th percentile of luminance off the sun disc, at least 1
             // (histogram of 4096 log-spaced bins over [1e-4, 1e4]; deterministic).
@@ -519,7 +552,12 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
             white = std::max(1.0, white * k);
             tonemap_reinhard(frame.image, k, white, ctx);
         }
-        for (float& v : frame.image.data()) v = std::min(v, 1.0f);
+        analysis::detail::parallel_ranges(h, ctx, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                float* o = frame.image.row(y);
+                for (int i = 0; i < 3 * w; ++i) o[i] = std::min(o[i], 1.0f);
+            }
+        });
     }
     if (s.keep_aovs) {
         frame.aovs["sky_render_original"] = analysis::detail::upsample(cr0, w, h, ctx);
