@@ -79,10 +79,13 @@ ImageF gaussian_blur(const ImageF& src, double sigma, const ExecContext& ctx) {
     return box_filter(b, r, ctx);
 }
 
-ImageF guided_filter(const ImageF& guide, const ImageF& src, int radius, double eps,
-                     const ExecContext& ctx) {
+namespace {
+
+// The guided filter's linear coefficients, box-averaged: q = ma * I + mb (He et al. 2010,
+// a = cov(I, p) / (var(I) + eps), b = mean(p) - a mean(I)).
+void guided_coefficients(const ImageF& guide, const ImageF& src, int radius, double eps,
+                         const ExecContext& ctx, ImageF& ma, ImageF& mb) {
     const int w = src.width(), h = src.height();
-    if (radius <= 0) return src;
     ImageF ip(w, h, 1), ii(w, h, 1);
     parallel_ranges(h, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)
@@ -106,7 +109,18 @@ ImageF guided_filter(const ImageF& guide, const ImageF& src, int radius, double 
                 b.row(y)[x] = float(m_p - av * m_i);
             }
     });
-    const ImageF ma = box_filter(a, radius, ctx), mb = box_filter(b, radius, ctx);
+    ma = box_filter(a, radius, ctx);
+    mb = box_filter(b, radius, ctx);
+}
+
+}  // namespace
+
+ImageF guided_filter(const ImageF& guide, const ImageF& src, int radius, double eps,
+                     const ExecContext& ctx) {
+    const int w = src.width(), h = src.height();
+    if (radius <= 0) return src;
+    ImageF ma, mb;
+    guided_coefficients(guide, src, radius, eps, ctx, ma, mb);
     ImageF out(w, h, 1);
     parallel_ranges(h, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)
@@ -173,36 +187,13 @@ ImageF fast_guided_filter(const ImageF& guide, const ImageF& src, int radius, do
     if (factor <= 1) return guided_filter(guide, src, radius, eps, ctx);
     const int w = src.width(), h = src.height();
     const ImageF gi = downsample(guide, factor, ctx), pi = downsample(src, factor, ctx);
-    const int sw = gi.width(), sh = gi.height();
-    const int r = std::max(1, radius / factor);
-    ImageF ip(sw, sh, 1), ii(sw, sh, 1);
-    for (int y = 0; y < sh; ++y)
-        for (int x = 0; x < sw; ++x) {
-            const float g = gi.row(y)[x], p = pi.row(y)[x];
-            ip.row(y)[x] = g * p;
-            ii.row(y)[x] = g * g;
-        }
-    const ImageF mi = box_filter(gi, r, ctx), mp = box_filter(pi, r, ctx);
-    const ImageF mip = box_filter(ip, r, ctx), mii = box_filter(ii, r, ctx);
-    ImageF ab(sw, sh, 2);
-    for (int y = 0; y < sh; ++y)
-        for (int x = 0; x < sw; ++x) {
-            const double m_i = mi.row(y)[x], m_p = mp.row(y)[x];
-            const double av = (mip.row(y)[x] - m_i * m_p) / (mii.row(y)[x] - m_i * m_i + eps);
-            ab.row(y)[2 * x] = float(av);
-            ab.row(y)[2 * x + 1] = float(m_p - av * m_i);
-        }
-    // Box-average a and b (as the full filter does), then bring them up.
-    ImageF a(sw, sh, 1), b(sw, sh, 1);
-    for (int i = 0; i < sw * sh; ++i) {
-        a.data()[std::size_t(i)] = ab.data()[2 * std::size_t(i)];
-        b.data()[std::size_t(i)] = ab.data()[2 * std::size_t(i) + 1];
-    }
-    const ImageF ma = box_filter(a, r, ctx), mb = box_filter(b, r, ctx);
-    ImageF mab(sw, sh, 2);
-    for (int i = 0; i < sw * sh; ++i) {
-        mab.data()[2 * std::size_t(i)] = ma.data()[std::size_t(i)];
-        mab.data()[2 * std::size_t(i) + 1] = mb.data()[std::size_t(i)];
+    ImageF ma, mb;
+    guided_coefficients(gi, pi, std::max(1, radius / factor), eps, ctx, ma, mb);
+    // Bring a and b up together (one bilinear pass), then apply at full resolution.
+    ImageF mab(gi.width(), gi.height(), 2);
+    for (std::size_t i = 0; i < ma.size(); ++i) {
+        mab.data()[2 * i] = ma.data()[i];
+        mab.data()[2 * i + 1] = mb.data()[i];
     }
     const ImageF up = upsample(mab, w, h, ctx);
     ImageF out(w, h, 1);
