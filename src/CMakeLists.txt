@@ -46,8 +46,11 @@ add_library(sunshift_lib STATIC
     io/settings.cpp
     pipeline/convert.cpp
     post/exposure.cpp
-    render/blend_tonemap.cpp
+    render/plan.cpp
+    render/pyramid.cpp
     render/relight.cpp
+    render/tonemap.cpp
+    render/transfer.cpp
 )
 add_library(sunshift::sunshift ALIAS sunshift_lib)
 set_target_properties(sunshift_lib PROPERTIES OUTPUT_NAME sunshift EXPORT_NAME sunshift

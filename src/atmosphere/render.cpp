@@ -198,18 +198,20 @@ void SkyViewTable::radiance(const float v[3], float out[3]) const {
                  ty * ((1.0f - tx) * p01[c] + tx * p01[3 + c]);
 }
 
-Status render_sky(ImageF& out, const Sky& sky, const SkyRenderSettings& s, const ExecContext& ctx) {
+Status render_sky(ImageF& out, const Sky& sky, const SkyRenderSettings& s, const ExecContext& ctx,
+                  const SkyViewTable* shared_table) {
     SUNSHIFT_RETURN_IF_ERROR(validate(s));
     const AtmosphereModel& m = sky.luts().model;
     // Reuse the caller's buffer when it already has the size (interactive previews render
     // many frames; fresh 13 MB buffers cost page faults every frame).
     if (out.width() != s.width || out.height() != s.height || out.channels() != 3)
-        out = ImageF(s.width, s.height, 3);
+        out = ImageF::uninitialized(s.width, s.height, 3);  // every pixel is written below
     const PinholeCamera cam(s.camera, s.width, s.height);
     const glm::dvec3 camera(0.0, 0.0, m.bottom_radius + std::fmax(s.altitude_m, 0.5));
     const glm::dvec3 sun = direction_from_az_el(s.sun_azimuth_deg, s.sun_elevation_deg);
-    std::optional<SkyViewTable> table;
-    if (!s.exact) table.emplace(sky, camera, sun, 128, 128, ctx);
+    std::optional<SkyViewTable> own_table;
+    if (!s.exact && !shared_table) own_table.emplace(sky, camera, sun, 128, 128, ctx);
+    const SkyViewTable* table = s.exact ? nullptr : (shared_table ? shared_table : &*own_table);
     const double cos_sun = std::cos(m.sun_angular_radius * s.sun_size_scale);
     if (table && s.projection == Projection::pinhole) {
         // Fast path: the unnormalised ray is affine in the pixel position,

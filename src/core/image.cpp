@@ -13,6 +13,17 @@ ImageF::ImageF(int width, int height, int channels, float fill)
     m_data.assign(std::size_t(width) * std::size_t(height) * std::size_t(channels), fill);
 }
 
+ImageF ImageF::uninitialized(int width, int height, int channels) {
+    if (width < 0 || height < 0 || channels < 0)
+        throw std::invalid_argument("ImageF: negative size");
+    ImageF img;
+    img.m_width = width;
+    img.m_height = height;
+    img.m_channels = channels;
+    img.m_data.resize(std::size_t(width) * std::size_t(height) * std::size_t(channels));
+    return img;
+}
+
 // Orientation o maps upright pixel (x, y) of the W' x H' result to stored pixel (sx, sy) of
 // the W x H source. From the TIFF 6.0 definition (row 0 / column 0 placement):
 //   1: (x, y)            2: (W-1-x, y)           3: (W-1-x, H-1-y)    4: (x, H-1-y)

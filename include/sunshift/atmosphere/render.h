@@ -73,8 +73,9 @@ Rgb view_radiance(const Sky& sky, const glm::dvec3& camera, const glm::dvec3& vi
 
 /// Render linear Rec.709 radiance (absolute: luminance in cd/m^2) into `out` (3 channels).
 /// Rays below the horizon see the ground (Lambertian, the atmosphere's albedo) through the
-/// atmosphere.
+/// atmosphere. `table`, if given, is used instead of building one: it must have been made for
+/// this camera altitude and sun (two renders of one sky at two sizes share it).
 Status render_sky(ImageF& out, const Sky& sky, const SkyRenderSettings& settings,
-                  const ExecContext& ctx = {});
+                  const ExecContext& ctx = {}, const SkyViewTable* table = nullptr);
 
 }  // namespace sunshift::atmosphere

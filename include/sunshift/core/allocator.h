@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <new>
+#include <utility>
 #include <vector>
 
 namespace sunshift {
@@ -25,6 +26,17 @@ struct LargeAllocator {
     LargeAllocator(const LargeAllocator<U>&) noexcept {}
     T* allocate(std::size_t n) { return static_cast<T*>(detail::large_allocate(n * sizeof(T))); }
     void deallocate(T* p, std::size_t n) noexcept { detail::large_deallocate(p, n * sizeof(T)); }
+    /// Default-initialise: resize() leaves floats unset (assign(n, v) still writes v), so a
+    /// buffer a parallel kernel fills completely is first touched by that kernel's threads
+    /// instead of by one thread zeroing it.
+    template <class U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
     template <class U>
     bool operator==(const LargeAllocator<U>&) const noexcept { return true; }
 };

@@ -19,6 +19,9 @@ public:
     ImageF() = default;
     /// A width x height image of `channels` channels, every sample set to `fill`.
     ImageF(int width, int height, int channels, float fill = 0.0f);
+    /// A width x height image whose samples are unspecified: for outputs that a kernel then
+    /// writes in full (the pages are first touched by the kernel's threads, not zeroed here).
+    static ImageF uninitialized(int width, int height, int channels);
 
     int width() const { return m_width; }
     int height() const { return m_height; }

@@ -8,8 +8,9 @@
 
 #include <array>
 #include <map>
-#include <optional>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <sunshift/analysis/scene.h>
 #include <sunshift/atmosphere/sky.h>
@@ -45,7 +46,8 @@ struct RelightSettings {
     /// channel) or "sky" (eq. 13's colour, irradiance luminance). See relight.cpp.
     std::string foreground_gain = "irradiance";
     bool sun_disk = true;
-    std::string tonemap = "reinhard";  ///< reinhard | none
+    /// reinhard (2002 global) | reinhard-local (2002 dodging and burning) | none
+    std::string tonemap = "reinhard";
     /// How much the tone map re-exposes for the frame's brightness change, [0, 1] (0 keeps
     /// absolute changes, 1 normalises the log-average as Reinhard 2002 does).
     double adaptation = 0.5;
@@ -97,7 +99,41 @@ ImageF push_pull_fill(const ImageF& rgb, const ImageF& hole, const ExecContext& 
 /// ratios kept. white = 1 is the identity on [0, 1].
 void tonemap_reinhard(ImageF& rgb, double k, double white, const ExecContext& ctx);
 
-/// Relight `photo` (linear, as read) for the new sun. `sky` is the atmosphere.
+/// Reinhard et al. 2002 local operator (dodging and burning): per pixel the largest of 8
+/// centre-surround scales over which the luminance is still uniform, Ld = L (1 + V1 / white^2)
+/// / (1 + V1) with V1 the local average there (V1 = L gives the global operator).
+void tonemap_reinhard_local(ImageF& rgb, double k, double white, const ExecContext& ctx);
+
+/// The scene-dependent part of relight(), made once per photo by make_plan() and shared by
+/// every frame of a sequence, a strip or an editing session: the camera, the original sun and
+/// its visibility, the sky rendered at the original sun and the exposure that matches it to
+/// the photo, the colour-transfer statistics and f on the transfer grid, the sky alpha's
+/// Gaussian pyramid, the photo's sun hole and its tone-map statistics. Immutable and cheap
+/// to copy. It keeps references: the photo, the scene and the sky must outlive it.
+class RelightPlan {
+public:
+    struct Data;  // src/render/plan.h
+    RelightPlan() = default;
+    explicit RelightPlan(std::shared_ptr<const Data> data) : m_data(std::move(data)) {}
+    bool empty() const { return !m_data; }
+    const Data& data() const { return *m_data; }
+
+private:
+    std::shared_ptr<const Data> m_data;
+};
+
+/// Make the plan of `photo` (linear, as read) and its scene. Of the settings it uses the
+/// altitude, the default sun (of a sunless photo) and the sun size.
+Status make_plan(const ImageF& photo, const analysis::Scene& scene, const atmosphere::Sky& sky,
+                 const RelightSettings& settings, const ExecContext& ctx, RelightPlan& plan,
+                 StageTimings* timings = nullptr);
+
+/// Relight the plan's photo for the new sun. invalid_argument if `settings` differ from the
+/// plan's in what the plan depends on.
+Status relight(const RelightPlan& plan, const RelightSettings& settings, const ExecContext& ctx,
+               Frame& frame, StageTimings* timings = nullptr);
+
+/// make_plan() then relight(): one frame.
 Status relight(const ImageF& photo, const analysis::Scene& scene, const atmosphere::Sky& sky,
                const RelightSettings& settings, const ExecContext& ctx, Frame& frame,
                StageTimings* timings = nullptr);
