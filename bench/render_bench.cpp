@@ -1,6 +1,7 @@
 // The relit frame at the paper's size (1210 x 907) from a loaded scene: the example photo
 // resized, analysed once; each iteration renders the skies, transfers, recolours, blends and
-// tone maps for a new sun (clear-sky path). Stage means are counters (ms). Also the mean sky
+// tone maps for a new sun (clear-sky path): a single frame (plan included, as `sunshift
+// render` does) and a frame of a sequence (plan reused). Stage means are counters (ms). Also the mean sky
 // colour alone (the paper's GPU spent 123 ms of its 137 ms frame on it).
 #include <benchmark/benchmark.h>
 
@@ -67,6 +68,40 @@ void BM_RelightFrame1210x907(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * 1210 * 907);
 }
 BENCHMARK(BM_RelightFrame1210x907)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// Frames of a sequence or an editing session: the plan made once, every frame into the same
+// Frame (its buffers reused), the sun moving a little each frame.
+void BM_RelightSequenceFrame1210x907(benchmark::State& state) {
+    const Setup& s = setup();
+    const ExecContext ctx(ExecSettings{int(state.range(0)), 64, 0});
+    const atmosphere::Sky sky(s.luts);
+    render::RelightSettings rs;
+    rs.placement = render::SunPlacement::angles;
+    render::RelightPlan plan;
+    if (!render::make_plan(s.photo, s.scene, sky, rs, ctx, plan).is_ok()) {
+        state.SkipWithError("plan failed");
+        return;
+    }
+    std::map<std::string, double> stage_ms;
+    render::Frame f;
+    int k = 0;
+    for (auto _ : state) {
+        rs.elevation_deg = 12.0 - 0.1 * (k % 50);
+        rs.azimuth_deg = -15.0;
+        ++k;
+        StageTimings t;
+        if (!render::relight(plan, rs, ctx, f, &t).is_ok()) {
+            state.SkipWithError("relight failed");
+            return;
+        }
+        for (const auto& [name, ms] : t.entries()) stage_ms[name] += ms;
+        benchmark::DoNotOptimize(f.image.data().data());
+    }
+    for (const auto& [name, ms] : stage_ms)
+        state.counters[name] = benchmark::Counter(ms / double(state.iterations()));
+    state.SetItemsProcessed(state.iterations() * 1210 * 907);
+}
+BENCHMARK(BM_RelightSequenceFrame1210x907)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_MeanSkyColour1210x907(benchmark::State& state) {
     const Setup& s = setup();

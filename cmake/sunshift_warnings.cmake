@@ -7,6 +7,10 @@ function(sunshift_target_flags target)
     # NaN checks) and no contraction of a*b+c into FMA, so scalar results do not depend on
     # whether the target ISA has FMA.
     target_compile_options(${target} PRIVATE -ffp-contract=off -fno-fast-math)
+    # No trap handlers are installed, so floating-point operations may be evaluated
+    # speculatively: branch-free per-pixel code (selects) then vectorises. Results are
+    # unchanged (IEEE operations, same order).
+    target_compile_options(${target} PRIVATE -fno-trapping-math)
     if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND SUNSHIFT_ARCH)
         target_compile_options(${target} PRIVATE -march=${SUNSHIFT_ARCH})
     endif()

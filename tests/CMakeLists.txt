@@ -29,6 +29,7 @@ add_executable(sunshift_tests
     core/camera_test.cpp
     core/color_test.cpp
     core/exec_test.cpp
+    core/fast_math_test.cpp
     core/image_test.cpp
     core/rng_test.cpp
     core/stats_test.cpp

@@ -14,23 +14,21 @@ namespace {
 
 using analysis::detail::parallel_ranges;
 
-// Bilinear EXPAND taps along one axis: output index i of a level of size n reads the coarser
-// level (size m) at i0[i], i0[i] + step, weight t[i] on the second.
-struct ExpandTaps {
-    std::vector<int> i0, i1;
-    std::vector<float> t;
-    ExpandTaps(int n, int m) : i0(std::size_t(n)), i1(std::size_t(n)), t(std::size_t(n)) {
-        for (int i = 0; i < n; ++i) {
-            const float f = std::clamp((float(i) + 0.5f) * 0.5f - 0.5f, 0.0f, float(m - 1));
-            const int a = std::min(int(f), std::max(0, m - 2));
-            i0[std::size_t(i)] = a;
-            i1[std::size_t(i)] = std::min(a + 1, m - 1);
-            t[std::size_t(i)] = f - float(a);
-        }
-    }
-};
-
 }  // namespace
+
+ExpandTaps::ExpandTaps(int n, int m) : i0(std::size_t(n)), i1(std::size_t(n)), t(std::size_t(n)) {
+    for (int i = 0; i < n; ++i) {
+        const float f = std::clamp((float(i) + 0.5f) * 0.5f - 0.5f, 0.0f, float(m - 1));
+        const int a = std::min(int(f), std::max(0, m - 2));
+        i0[std::size_t(i)] = a;
+        i1[std::size_t(i)] = std::min(a + 1, m - 1);
+        t[std::size_t(i)] = f - float(a);
+    }
+}
+
+void ensure_size(ImageF& img, int w, int h, int c) {
+    if (img.width() != w || img.height() != h || img.channels() != c) img = ImageF::uninitialized(w, h, c);
+}
 
 int pyramid_levels(int w, int h) {
     int levels = 1;
@@ -39,10 +37,17 @@ int pyramid_levels(int w, int h) {
 }
 
 ImageF pyramid_reduce(const ImageF& in, const ExecContext& ctx) {
+    ImageF out, tmp;
+    pyramid_reduce(in, out, tmp, ctx);
+    return out;
+}
+
+void pyramid_reduce(const ImageF& in, ImageF& out, ImageF& tmp, const ExecContext& ctx) {
     const int w = in.width(), h = in.height(), c = in.channels();
     const int ow = (w + 1) / 2, oh = (h + 1) / 2;
     constexpr float k[5] = {1 / 16.f, 4 / 16.f, 6 / 16.f, 4 / 16.f, 1 / 16.f};
-    ImageF tmp = ImageF::uninitialized(ow, h, c), out = ImageF::uninitialized(ow, oh, c);
+    ensure_size(tmp, ow, h, c);
+    ensure_size(out, ow, oh, c);
     parallel_ranges(h, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
             const float* r = in.row(y);
@@ -71,7 +76,6 @@ ImageF pyramid_reduce(const ImageF& in, const ExecContext& ctx) {
                 o[j] = k[0] * rows[0][j] + k[1] * rows[1][j] + k[2] * rows[2][j] + k[3] * rows[3][j] + k[4] * rows[4][j];
         }
     });
-    return out;
 }
 
 ImageF pyramid_expand(const ImageF& in, int w, int h, const ExecContext& ctx) {
@@ -106,13 +110,28 @@ std::vector<ImageF> gaussian_pyramid(ImageF base, int levels, const ExecContext&
     return g;
 }
 
+void gaussian_pyramid(std::vector<ImageF>& g, int levels, ImageF& tmp, const ExecContext& ctx) {
+    g.resize(std::size_t(levels));
+    for (int l = 1; l < levels; ++l) pyramid_reduce(g[std::size_t(l) - 1], g[std::size_t(l)], tmp, ctx);
+}
+
 ImageF collapse_blend(const std::vector<ImageF>& gd, const std::vector<ImageF>& gm, const ImageF& b,
                       const ExecContext& ctx) {
+    std::vector<ImageF> work;
+    collapse_blend(gd, gm, b, work, ctx);
+    return std::move(work[0]);
+}
+
+void collapse_blend(const std::vector<ImageF>& gd, const std::vector<ImageF>& gm, const ImageF& b,
+                    std::vector<ImageF>& work, const ExecContext& ctx) {
     const int levels = int(gd.size());
     const int c = gd[0].channels();
+    work.resize(std::size_t(levels));
     // Top: the coarsest Gaussian level is its own Laplacian band.
-    ImageF out(gd.back().width(), gd.back().height(), c);
+    ImageF& top = work.back();
+    ensure_size(top, gd.back().width(), gd.back().height(), c);
     {
+        ImageF& out = top;
         const ImageF& x = gd.back();
         const ImageF& m = gm.back();
         for (int y = 0; y < x.height(); ++y)
@@ -127,7 +146,9 @@ ImageF collapse_blend(const std::vector<ImageF>& gd, const std::vector<ImageF>& 
         const ImageF& m = gm[std::size_t(l)];
         const int lw = x.width(), lh = x.height();
         const ExpandTaps tx(lw, coarse.width()), ty(lh, coarse.height());
-        ImageF next = ImageF::uninitialized(lw, lh, c);
+        const ImageF& out = work[std::size_t(l) + 1];
+        ImageF& next = work[std::size_t(l)];
+        ensure_size(next, lw, lh, c);
         parallel_ranges(lh, ctx, [&](int ya, int yb) {
             for (int y = ya; y < yb; ++y) {
                 const int j0 = ty.i0[std::size_t(y)], j1 = ty.i1[std::size_t(y)];
@@ -155,12 +176,10 @@ ImageF collapse_blend(const std::vector<ImageF>& gd, const std::vector<ImageF>& 
                 }
             }
         });
-        out = std::move(next);
     }
     if (levels == 1) {
-        for (std::size_t i = 0; i < out.data().size(); ++i) out.data()[i] += b.data()[i];
+        for (std::size_t i = 0; i < top.data().size(); ++i) top.data()[i] += b.data()[i];
     }
-    return out;
 }
 
 ImageF laplacian_blend(const ImageF& a, const ImageF& b, const ImageF& mask, const ExecContext& ctx) {

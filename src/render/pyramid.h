@@ -11,8 +11,23 @@ namespace sunshift::render {
 /// Pyramid depth for a w x h image: halve while the short side stays >= 8 px, at most 8.
 int pyramid_levels(int w, int h);
 
+/// Bilinear EXPAND taps along one axis: index i of a level of size n reads the coarser
+/// level (size m) at i0[i] and i1[i], weight t[i] on the second (pixel centres of the coarse
+/// level sit at 2i + 0.5 of the fine one).
+struct ExpandTaps {
+    std::vector<int> i0, i1;
+    std::vector<float> t;
+    ExpandTaps(int n, int m);
+};
+
+/// Make `img` w x h x c, keeping its memory when it already has that size (contents then
+/// unspecified either way).
+void ensure_size(ImageF& img, int w, int h, int c);
+
 /// REDUCE: 5-tap binomial [1 4 6 4 1] / 16 blur, then every other pixel (borders clamped).
 ImageF pyramid_reduce(const ImageF& in, const ExecContext& ctx);
+/// The same into `out`, with `tmp` for the horizontal pass (both reused when sized).
+void pyramid_reduce(const ImageF& in, ImageF& out, ImageF& tmp, const ExecContext& ctx);
 
 /// EXPAND to (w, h): bilinear interpolation of the coarser level (pixel centres of level l+1
 /// sit at 2x + 0.5 of level l).
@@ -20,6 +35,8 @@ ImageF pyramid_expand(const ImageF& in, int w, int h, const ExecContext& ctx);
 
 /// Gaussian pyramid: level 0 = `base` (moved in), each next level REDUCE of the previous.
 std::vector<ImageF> gaussian_pyramid(ImageF base, int levels, const ExecContext& ctx);
+/// The same in place: `g[0]` is the base; g is resized to `levels`, its images reused.
+void gaussian_pyramid(std::vector<ImageF>& g, int levels, ImageF& tmp, const ExecContext& ctx);
 
 /// The blend of the Laplacian bands of d (given by its Gaussian pyramid `gd`) with weights
 /// `gm` (the mask's Gaussian pyramid, same levels), collapsed, plus `b` at full size:
@@ -27,5 +44,8 @@ std::vector<ImageF> gaussian_pyramid(ImageF base, int levels, const ExecContext&
 /// EXPAND is evaluated inline, so no level is stored twice.
 ImageF collapse_blend(const std::vector<ImageF>& gd, const std::vector<ImageF>& gm, const ImageF& b,
                       const ExecContext& ctx);
+/// The same with per-level work images (reused when sized); the result is work[0].
+void collapse_blend(const std::vector<ImageF>& gd, const std::vector<ImageF>& gm, const ImageF& b,
+                    std::vector<ImageF>& work, const ExecContext& ctx);
 
 }  // namespace sunshift::render

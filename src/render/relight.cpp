@@ -53,6 +53,7 @@
 
 #include <sunshift/atmosphere/render.h>
 #include <sunshift/core/color.h>
+#include <sunshift/core/fast_math.h>
 #include <sunshift/core/parallel.h>
 
 #include "analysis/filters.h"
@@ -74,6 +75,18 @@ struct ToneStats {
     std::array<std::uint32_t, kBins> hist{};
     double n = 0, log_sum = 0, samples = 0;
 };
+
+// Hunt effect (eq. 14) on one colour plane of a row: C'' = (C' / L')^s L' where L' > 0.
+// Branch-free with restrict pointers, one power per iteration, so it vectorises (GCC 12
+// gives up on if-converting three powers in one loop body).
+void hunt_plane(float* __restrict c, const float* __restrict lum, int n, float s) {
+    for (int x = 0; x < n; ++x) {
+        const float l = lum[x];
+        const bool lit = l > 0.0f;
+        const float v = fast_pow(std::max(c[x] / (lit ? l : 1.0f), 0.0f), s) * l;
+        c[x] = lit ? v : c[x];
+    }
+}
 
 }  // namespace
 
@@ -115,6 +128,11 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     const atmosphere::Sky& sky = *p.sky;
     const int w = p.w, h = p.h;
     const PinholeCamera& cam = p.camera;
+    // Start afresh, keeping the previous frame's memory.
+    FrameBuffers buf = std::move(frame.buffers);
+    if (buf.collapse.empty()) buf.collapse.resize(1);
+    buf.collapse[0] = std::move(frame.hdr);
+    ImageF image = std::move(frame.image);
     frame = Frame{};
 
     // The new sun.
@@ -133,16 +151,21 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     frame.sun_elevation_deg = el1;
     frame.sun_azimuth_deg = az1;
 
-    // The sky for the new sun through the photo's camera: at full size (it is seen) and at
-    // 1/4 size as the original one in the plan (so an unmoved sun gives a transfer ratio of
-    // exactly 1), both from one sky-view table; in photo units.
+    // The sky for the new sun through the photo's camera, in photo units: at 1/2 size for the
+    // frame, bilinear in between, and at 1/4 size as the original one in the plan (so an
+    // unmoved sun gives a transfer ratio of exactly 1), both from one sky-view table. The
+    // half size loses almost nothing: each pixel of a render is itself a bilinear lookup in
+    // that 128 x 128 table (about 1.4 degrees a cell in azimuth; a frame pixel is 0.05-0.1
+    // degree). What it does soften is the render's hard edge at the geometric horizon (sky
+    // above, ground below), over one full-size pixel; the photo's own horizon covers it.
     constexpr int kSmall = RelightPlan::Data::kSmallFactor;
-    ImageF cr1, cr1_small;
+    ImageF& cr1 = buf.sky_half;
+    ImageF& cr1_small = buf.sky_small;
     {
         ScopedTimer tm(timings, "Sky (new sun)");
         atmosphere::SkyRenderSettings rs;
-        rs.width = w;
-        rs.height = h;
+        rs.width = (w + 1) / 2;
+        rs.height = (h + 1) / 2;
         rs.projection = atmosphere::Projection::pinhole;
         rs.camera = p.camera_settings;
         rs.altitude_m = s.altitude_m;
@@ -156,19 +179,16 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         rs_small.height = (h + kSmall - 1) / kSmall;
         SUNSHIFT_RETURN_IF_ERROR(atmosphere::render_sky(cr1_small, sky, rs_small, ctx, &table));
         const float e = float(p.exposure);
-        parallel_ranges(h, ctx, [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y) {
-                float* r = cr1.row(y);
-                for (int i = 0; i < 3 * w; ++i) r[i] *= e;
-            }
-        });
+        for (float& v : cr1.data()) v *= e;
         for (float& v : cr1_small.data()) v *= e;
     }
+    const ExpandTaps half_x(w, cr1.width()), half_y(h, cr1.height());
     CoarseGrid f1;
     {
         ScopedTimer tm(timings, "Colour transfer grid");
         f1 = transfer_grid(cr1_small, p.transfer, w, h, ctx);
     }
+    if (f1.gw != p.f0.gw || f1.gh != p.f0.gh) return Status::internal("relight: transfer grids differ in size");
     const double vis1 = angle < 1e-9 ? p.vis0 : disc_visibility(p, sun1, el1);
     frame.sun_visible = vis1;
 
@@ -201,20 +221,51 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         }
     }
 
-    // Sky layer, one pixel: C's = c Cs f1/f0 + (1 - c) ((1 - t) Cs f1/f0 + t (t Cr1 + (1 - t) f1))
-    // (see the file comment), c the soft cloud mask.
+    // Sky layer, one pixel (see the file comment), c the soft cloud mask:
+    //     C's = c Cs R + (1 - c) ((1 - t) Cs R + t (t Cr1 + (1 - t) f1)),  R = f1 / f0,
+    //         = Cs R (c + (1 - c)(1 - t)) + (1 - c) t (t Cr1 + P),      P = (1 - t) f1.
+    // R and P live on the coarse grid (6 channels, one bilinear fetch a pixel); Cr1 comes
+    // from the half-size render.
     const float tf = float(t);
+    const int gw = f1.gw, gh = f1.gh;
+    ImageF rp = ImageF::uninitialized(gw, gh, 6);
+    {
+        ScopedTimer tm(timings, "Colour transfer grid");
+        for (int j = 0; j < gh; ++j)
+            for (int i = 0; i < gw; ++i) {
+                const float* a0 = p.f0.values.pixel(i, j);
+                const float* a1 = f1.values.pixel(i, j);
+                float* o = rp.pixel(i, j);
+                for (int c = 0; c < 3; ++c) {
+                    o[c] = (a1[c] + 1e-4f) / (a0[c] + 1e-4f);
+                    o[3 + c] = (1.0f - tf) * a1[c];
+                }
+            }
+    }
+    const ImageF* cloud_map = sc.cloud_mask.empty() ? nullptr : &sc.cloud_mask;
     const auto sky_pixel = [&](int x, int y, float o[3]) {
+        // Grid nodes every 4 pixels: x = 4 i + k has weight k / 4 on node i + 1 (always in
+        // range: the grid has ceil(w / 4) + 1 nodes).
+        const int i = x >> 2, j = y >> 2;
+        const float tx = float(x & 3) * 0.25f, ty = float(y & 3) * 0.25f;
+        const float *g00 = rp.pixel(i, j), *g10 = g00 + 6, *g01 = rp.pixel(i, j + 1), *g11 = g01 + 6;
+        float g[6];
+        for (int c = 0; c < 6; ++c) {
+            const float top = g00[c] + tx * (g10[c] - g00[c]), bot = g01[c] + tx * (g11[c] - g01[c]);
+            g[c] = top + ty * (bot - top);
+        }
+        const int x0 = half_x.i0[std::size_t(x)], x1 = half_x.i1[std::size_t(x)];
+        const int y0 = half_y.i0[std::size_t(y)], y1 = half_y.i1[std::size_t(y)];
+        const float hx = half_x.t[std::size_t(x)], hy = half_y.t[std::size_t(y)];
+        const float *q00 = cr1.pixel(x0, y0), *q10 = cr1.pixel(x1, y0);
+        const float *q01 = cr1.pixel(x0, y1), *q11 = cr1.pixel(x1, y1);
         const float* cs_px = photo.pixel(x, y);
-        float a0[3], a1[3];
-        p.f0.sample(x, y, a0);
-        f1.sample(x, y, a1);
-        const float* r1 = cr1.pixel(x, y);
-        const float cloud = sc.cloud_mask.empty() ? 0.0f : sc.cloud_mask.at(x, y, 0);
+        const float cloud = cloud_map ? cloud_map->at(x, y, 0) : 0.0f;
+        const float mix = (1.0f - cloud) * tf, keep = 1.0f - mix;  // c + (1 - c)(1 - t) = 1 - (1 - c) t
         for (int c = 0; c < 3; ++c) {
-            const float relit = cs_px[c] * ((a1[c] + 1e-4f) / (a0[c] + 1e-4f));
-            const float paper = tf * r1[c] + (1.0f - tf) * a1[c];
-            o[c] = cloud * relit + (1.0f - cloud) * ((1.0f - tf) * relit + tf * paper);
+            const float top = q00[c] + hx * (q10[c] - q00[c]), bot = q01[c] + hx * (q11[c] - q01[c]);
+            const float r1 = top + hy * (bot - top);
+            o[c] = cs_px[c] * g[c] * keep + mix * (tf * r1 + g[3 + c]);
         }
     };
 
@@ -313,7 +364,11 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     // one pass: b = c(fg), d = c(sky) - c(fg). The compressed domain keeps a sky tens of times
     // brighter than the ground (near a low sun) from leaking into the foreground as a bright
     // fog around every skyline through the pyramid's bands.
-    ImageF b = ImageF::uninitialized(w, h, 3), d = ImageF::uninitialized(w, h, 3);
+    ImageF& b = buf.layer_b;
+    if (buf.pyramid.empty()) buf.pyramid.resize(1);
+    ImageF& d = buf.pyramid[0];
+    ensure_size(b, w, h, 3);
+    ensure_size(d, w, h, 3);
     ImageF sky_aov, fg_aov;
     if (s.keep_aovs) {
         sky_aov = ImageF::uninitialized(w, h, 3);
@@ -324,40 +379,55 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         const float g[3] = {float(gain[0]), float(gain[1]), float(gain[2])};
         const float hsf = float(hs);
         const bool hunt = hs < 1.0;
+        // Row by row in stages: the per-pixel sky (bilinear fetches), the foreground, then
+        // the compression as flat loops over 3w floats that the compiler vectorises.
         parallel_ranges(h, ctx, [&](int y0, int y1) {
+            std::vector<float> sk(std::size_t(3 * w)), fg(std::size_t(3 * w)), planes(std::size_t(4 * w));
+            float* pr = planes.data();
+            float* pg = pr + w;
+            float* pbl = pg + w;
+            float* pl = pbl + w;
             for (int y = y0; y < y1; ++y) {
                 const float* ph = photo.row(y);
+                for (int x = 0; x < w; ++x) final_sky(x, y, &sk[std::size_t(3 * x)]);
+                // Foreground in planes (r, g, b rows) so the Hunt powers vectorise.
+                for (int x = 0; x < w; ++x) {
+                    pr[x] = ph[3 * x] * g[0];
+                    pg[x] = ph[3 * x + 1] * g[1];
+                    pbl[x] = ph[3 * x + 2] * g[2];
+                }
+                if (hunt) {
+                    for (int x = 0; x < w; ++x)
+                        pl[x] = float(kLumR) * pr[x] + float(kLumG) * pg[x] + float(kLumB) * pbl[x];
+                    for (float* plane : {pr, pg, pbl}) hunt_plane(plane, pl, w, hsf);
+                }
+                for (int x = 0; x < w; ++x) {
+                    fg[std::size_t(3 * x)] = pr[x];
+                    fg[std::size_t(3 * x + 1)] = pg[x];
+                    fg[std::size_t(3 * x + 2)] = pbl[x];
+                }
+                if (s.keep_aovs) {
+                    std::copy(sk.begin(), sk.end(), sky_aov.row(y));
+                    std::copy(fg.begin(), fg.end(), fg_aov.row(y));
+                }
                 float* pb = b.row(y);
                 float* pd = d.row(y);
-                for (int x = 0; x < w; ++x) {
-                    float sk[3], fg[3];
-                    final_sky(x, y, sk);
-                    for (int c = 0; c < 3; ++c) fg[c] = ph[3 * x + c] * g[c];
-                    if (hunt) {
-                        const float l = luminance(fg);
-                        if (l > 0.0f)
-                            for (int c = 0; c < 3; ++c) fg[c] = std::pow(std::max(fg[c] / l, 0.0f), hsf) * l;
-                    }
-                    if (s.keep_aovs) {
-                        for (int c = 0; c < 3; ++c) {
-                            sky_aov.pixel(x, y)[c] = sk[c];
-                            fg_aov.pixel(x, y)[c] = fg[c];
-                        }
-                    }
-                    for (int c = 0; c < 3; ++c) {
-                        const float a = std::max(sk[c], 0.0f), f = std::max(fg[c], 0.0f);
-                        const float ca = a / (1.0f + a), cf = f / (1.0f + f);
-                        pb[3 * x + c] = cf;
-                        pd[3 * x + c] = ca - cf;
-                    }
+                const float* psk = sk.data();
+                const float* pfg = fg.data();
+                for (int i = 0; i < 3 * w; ++i) {
+                    const float a = std::max(psk[i], 0.0f), f = std::max(pfg[i], 0.0f);
+                    const float cf = f / (1.0f + f);
+                    pb[i] = cf;
+                    pd[i] = a / (1.0f + a) - cf;
                 }
             }
         });
     }
     {
         ScopedTimer tm(timings, "Laplacian blend");
-        const std::vector<ImageF> gd = gaussian_pyramid(std::move(d), int(p.alpha_pyramid.size()), ctx);
-        frame.hdr = collapse_blend(gd, p.alpha_pyramid, b, ctx);
+        gaussian_pyramid(buf.pyramid, int(p.alpha_pyramid.size()), buf.reduce_tmp, ctx);
+        collapse_blend(buf.pyramid, p.alpha_pyramid, b, buf.collapse, ctx);
+        frame.hdr = std::move(buf.collapse[0]);
     }
 
     // Decompress, add the disc, expose; gather the tone map's statistics on every other pixel
@@ -365,7 +435,8 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     // the pyramid's band-limited weights would ring around it; it is behind the foreground by
     // the sky alpha and behind clouds (in its layer), and only once the sun has moved (an
     // unmoved sun is the photo's own).
-    frame.image = ImageF::uninitialized(w, h, 3);
+    ensure_size(image, w, h, 3);
+    frame.image = std::move(image);
     ToneStats stats;
     {
         ScopedTimer tm(timings, "Tone map");
@@ -442,7 +513,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     }
     if (s.keep_aovs) {
         frame.aovs["sky_render_original"] = analysis::detail::upsample(p.cr0, w, h, ctx);
-        frame.aovs["sky_render"] = std::move(cr1);
+        frame.aovs["sky_render"] = pyramid_expand(cr1, w, h, ctx);
         frame.aovs["sky"] = std::move(sky_aov);
         frame.aovs["foreground"] = std::move(fg_aov);
         ImageF sun_layer(w, h, 3, 0.0f);
@@ -455,6 +526,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         frame.aovs["sky_alpha"] = sc.sky_alpha;
         frame.aovs["cloud_mask"] = sc.cloud_mask;
     }
+    frame.buffers = std::move(buf);
     return Status::ok();
 }
 

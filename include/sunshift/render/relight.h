@@ -58,6 +58,14 @@ struct RelightSettings {
 /// Range checks; invalid_argument names the field.
 Status validate(const RelightSettings& settings);
 
+/// Work buffers of relight(), kept in the Frame so that the next frame rendered into the
+/// same Frame (a sequence, a strip, an editing session) reuses their memory instead of
+/// faulting in fresh pages. Not part of the result.
+struct FrameBuffers {
+    ImageF sky_half, sky_small, layer_b, reduce_tmp;
+    std::vector<ImageF> pyramid, collapse;
+};
+
 /// One relit frame and its layers (all linear, photo-relative units).
 struct Frame {
     ImageF image;    ///< final, tone mapped (linear, [0, 1]) unless tonemap none
@@ -68,6 +76,7 @@ struct Frame {
     double sun_elevation_deg = 0.0, sun_azimuth_deg = 0.0;  ///< new sun, camera-relative
     double sun_visible = 0.0;  ///< visible fraction of the new sun disc
     double key_scale = 1.0;    ///< k of the tone map
+    FrameBuffers buffers;      ///< reused by the next relight() into this Frame
 };
 
 /// Reinhard et al. 2001 colour transfer in lαβ: f(c) = lab^-1((lab(c) - mu_src) * sd_tgt /
