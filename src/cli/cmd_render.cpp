@@ -99,8 +99,10 @@ int run_render(RenderOptions& o, const std::string& command_line) {
         if (int rc = report(load_atmosphere(o.atmosphere, o.common.quiet, ctx, luts))) return rc;
     }
     const atmosphere::Sky sky(luts);
+    render::RelightPlan plan;
+    if (int rc = report(render::make_plan(photo.rgb, scene, sky, rs, ctx, plan, &timings))) return rc;
     render::Frame frame;
-    if (int rc = report(render::relight(photo.rgb, scene, sky, rs, ctx, frame, &timings))) return rc;
+    if (int rc = report(render::relight(plan, rs, ctx, frame, &timings))) return rc;
 
     io::OutputFormat format;
     (void)io::output_format_for(o.output, format);
@@ -143,14 +145,15 @@ int run_render(RenderOptions& o, const std::string& command_line) {
         const int th = std::min(320, photo.rgb.height());
         const int tw = std::max(1, photo.rgb.width() * th / photo.rgb.height());
         ImageF strip(tw * 5, th, 3);
+        render::Frame f;  // one Frame: its buffers are reused from frame to frame
         for (int k = 0; k < 5; ++k) {
             render::RelightSettings ks = rs;
             ks.placement = render::SunPlacement::angles;
             ks.keep_aovs = false;
             ks.elevation_deg = elevations[k];
             ks.azimuth_deg = frame.sun_azimuth_deg;
-            render::Frame f;
-            if (int rc = report(render::relight(photo.rgb, scene, sky, ks, ctx, f))) return rc;
+            if (int rc = report(render::relight(plan, ks, ctx, f))) return rc;
+            if (!o.common.quiet) std::fprintf(stderr, "strip: frame %d/5 (sun at %.1f deg)\n", k + 1, elevations[k]);
             for (int y = 0; y < th; ++y)
                 for (int x = 0; x < tw; ++x) {
                     const int sx = x * photo.rgb.width() / tw, sy = y * photo.rgb.height() / th;
@@ -192,8 +195,10 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line) {
                     "irradiance (light on the ground) or sky (the paper's eq. 13 colour)")
         ->capture_default_str()
         ->check(CLI::IsMember({"irradiance", "sky"}));
-    cmd->add_option("--tonemap", o->relight.tonemap, "reinhard or none")->capture_default_str()
-        ->check(CLI::IsMember({"reinhard", "none"}));
+    cmd->add_option("--tonemap", o->relight.tonemap,
+                    "reinhard (2002 global), reinhard-local (dodging and burning) or none")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"reinhard", "reinhard-local", "none"}));
     cmd->add_option("--exposure", o->relight.exposure_ev, "Exposure change, stops")->capture_default_str();
     cmd->add_option("--adaptation", o->relight.adaptation,
                     "Tone map re-exposure for the brightness change, 0 (none) to 1 (full)")

@@ -7,6 +7,7 @@
 
 #include <sunshift/atmosphere/render.h>
 #include <sunshift/core/color.h>
+#include <sunshift/core/fast_math.h>
 #include <sunshift/core/parallel.h>
 
 #include "analysis/filters.h"
@@ -17,6 +18,8 @@ namespace sunshift::render {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+using analysis::detail::parallel_ranges;
+constexpr double kRingCap = 1.0;  // glare-free sky near the sun: at most the ring's colour
 
 double lum3(const std::array<double, 4>& m) { return 0.2126 * m[0] + 0.7152 * m[1] + 0.0722 * m[2]; }
 
@@ -140,67 +143,124 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     p.irradiance0 = ground_irradiance(p, p.sun0, p.vis0);
     p.sun_power0 = p.vis0 * direct_illuminance(p, p.sun0);
 
-    // The photo's sun and glare: its mask widened by a Gaussian of 0.6 sun radii, x 2.5,
-    // capped at 1, kept on its bounding box grown by a quarter of its size (values under 1e-3
-    // dropped: the box-cascade Gaussian has long flat tails).
-    if (!sc.sun_mask.empty() && sc.sun.present) {
-        ScopedTimer tm(timings, "Plan: sun hole");
-        // The blur on a crop of the mask: its box grown by 4 box radii (+ 2), beyond which
-        // the three box passes of gaussian_blur see only zeros, so the crop's blur is the
-        // whole image's.
-        const ImageF& mask = sc.sun_mask;
-        int mx0 = w, my0 = h, mx1 = -1, my1 = -1;
-        for (int y = 0; y < h; ++y) {
-            const float* r = mask.row(y);
-            for (int x = 0; x < w; ++x)
-                if (r[x] > 0.0f) {
-                    mx0 = std::min(mx0, x);
-                    mx1 = std::max(mx1, x);
-                    my0 = std::min(my0, y);
-                    my1 = std::max(my1, y);
+    // The photo's sun and glare as a layer. Glare (the disc's clipped blob, the lens's rays
+    // and halo) is not sky: a moved sun takes it along, and the sky it covered must be
+    // restored. The glare-free sky is estimated from the render at the original sun through
+    // the transfer, B = k f(Cr0), with k per channel matching the photo on a ring outside
+    // the glare (radii 5-7 r, sky and cloud-free pixels), and capped at the ring's
+    // mean colour: near a low sun the render's Mie aureole is brighter than the photo's
+    // clipped white, and would leave no glare to move; the glare is G = max(0, photo - B)
+    // on sky pixels (x alpha), windowed by a smoothstep from 2.5 r to 5 r around the sun
+    // (r = the sun mask's radius, at least 2 % of the frame height), so nothing beyond it is
+    // touched. A false sun (a bright cloud top) has little excess over B and moves little.
+    // HYTA marks the bright halo as cloud; inside the window the frame treats such "clouds"
+    // as clear sky once the sun has moved (relight.cpp).
+    if (sc.sun.present && p.has_sky) {
+        ScopedTimer tm(timings, "Plan: glare layer");
+        p.sun0_px = sc.sun.x;
+        p.sun0_py = sc.sun.y;
+        const double r = std::max(sc.sun.radius_px, 0.02 * h);
+        const double r_in = 2.5 * r, r_out = 5.0 * r, ring_out = 7.0 * r;
+        const ImageF& alpha = sc.sky_alpha;
+        const ImageF& cloud = sc.cloud_mask;
+        const auto f0_at = [&](int x, int y, float out[3]) { p.f0.sample(x, y, out); };
+        const auto dist = [&](int x, int y) {
+            const double dx = x + 0.5 - p.sun0_px, dy = y + 0.5 - p.sun0_py;
+            return std::sqrt(dx * dx + dy * dy);
+        };
+        // k on the ring.
+        double num[3] = {0, 0, 0}, den[3] = {0, 0, 0}, wsum = 0;
+        const int rx0 = std::max(0, int(p.sun0_px - ring_out)), rx1 = std::min(w, int(p.sun0_px + ring_out) + 1);
+        const int ry0 = std::max(0, int(p.sun0_py - ring_out)), ry1 = std::min(h, int(p.sun0_py + ring_out) + 1);
+        for (int y = ry0; y < ry1; y += 2)
+            for (int x = rx0; x < rx1; x += 2) {
+                const double d = dist(x, y);
+                if (d < r_out || d > ring_out) continue;
+                const double a = alpha.at(x, y, 0) * (1.0 - (cloud.empty() ? 0.0 : cloud.at(x, y, 0)));
+                if (a < 0.5) continue;
+                float b[3];
+                f0_at(x, y, b);
+                wsum += a;
+                for (int c = 0; c < 3; ++c) {
+                    num[c] += a * photo.at(x, y, c);
+                    den[c] += a * b[c];
                 }
+            }
+        float k[3] = {1, 1, 1}, cap[3] = {1e30f, 1e30f, 1e30f};
+        for (int c = 0; c < 3; ++c) {
+            if (den[0] > 0 && den[c] > 0) k[c] = float(num[c] / den[c]);
+            if (wsum > 0) cap[c] = float(kRingCap * num[c] / wsum);
         }
-        if (mx1 >= 0) {
-            const double sigma = std::max(2.0, 0.6 * sc.sun.radius_px);
-            const int r = std::max(1, int(std::lround((std::sqrt(4.0 * sigma * sigma + 1.0) - 1.0) / 2.0)));
-            const int m = 4 * r + 2;
-            const int ox0 = std::max(0, mx0 - m), oy0 = std::max(0, my0 - m);
-            const int ox1 = std::min(w, mx1 + 1 + m), oy1 = std::min(h, my1 + 1 + m);
-            ImageF crop(ox1 - ox0, oy1 - oy0, 1);
-            for (int y = oy0; y < oy1; ++y)
-                for (int x = ox0; x < ox1; ++x) crop.at(x - ox0, y - oy0, 0) = mask.at(x, y, 0);
-            const ImageF blur = analysis::detail::gaussian_blur(crop, sigma, ctx);
-            const auto weight = [&](int x, int y) { return std::min(1.0f, 2.5f * blur.at(x - ox0, y - oy0, 0)); };
-            int bx0 = w, by0 = h, bx1 = -1, by1 = -1;
-            for (int y = oy0; y < oy1; ++y)
-                for (int x = ox0; x < ox1; ++x)
-                    if (weight(x, y) >= 1e-3f) {
-                        bx0 = std::min(bx0, x);
-                        bx1 = std::max(bx1, x);
-                        by0 = std::min(by0, y);
-                        by1 = std::max(by1, y);
+        const int gx0 = std::max(0, int(p.sun0_px - r_out)), gx1 = std::min(w, int(p.sun0_px + r_out) + 1);
+        const int gy0 = std::max(0, int(p.sun0_py - r_out)), gy1 = std::min(h, int(p.sun0_py + r_out) + 1);
+        if (gx1 > gx0 && gy1 > gy0) {
+            p.glare.x0 = gx0;
+            p.glare.y0 = gy0;
+            p.glare.values = ImageF(gx1 - gx0, gy1 - gy0, 3, 0.0f);
+            p.glare_window.x0 = gx0;
+            p.glare_window.y0 = gy0;
+            p.glare_window.values = ImageF(gx1 - gx0, gy1 - gy0, 1, 0.0f);
+            parallel_ranges(gy1 - gy0, ctx, [&](int ya, int yb) {
+                for (int y = gy0 + ya; y < gy0 + yb; ++y)
+                    for (int x = gx0; x < gx1; ++x) {
+                        const double d = dist(x, y);
+                        if (d >= r_out) continue;
+                        const double u = std::clamp((r_out - d) / (r_out - r_in), 0.0, 1.0);
+                        const float smooth = float(u * u * (3.0 - 2.0 * u));
+                        p.glare_window.values.at(x - gx0, y - gy0, 0) = smooth;
+                        const float win = smooth * alpha.at(x, y, 0);
+                        if (win <= 0.0f) continue;
+                        float b[3];
+                        f0_at(x, y, b);
+                        float* o = p.glare.values.pixel(x - gx0, y - gy0);
+                        for (int c = 0; c < 3; ++c)
+                            o[c] = win * std::max(0.0f, photo.at(x, y, c) - std::min(k[c] * b[c], cap[c]));
                     }
-            if (bx1 >= 0) {
-                // Kept on the weights' box grown by a quarter of its size on every side (the
-                // push-pull fill needs known sky around the hole).
-                const int g = std::max(bx1 - bx0 + 1, by1 - by0 + 1) / 4 + 8;
-                const int cx0 = std::max(0, bx0 - g), cy0 = std::max(0, by0 - g);
-                const int cx1 = std::min(w, bx1 + 1 + g), cy1 = std::min(h, by1 + 1 + g);
-                p.sun_hole.x0 = cx0;
-                p.sun_hole.y0 = cy0;
-                p.sun_hole.values = ImageF(cx1 - cx0, cy1 - cy0, 1);
-                for (int y = cy0; y < cy1; ++y)
-                    for (int x = cx0; x < cx1; ++x) {
-                        const bool in = x >= ox0 && x < ox1 && y >= oy0 && y < oy1;
-                        const float v = in ? weight(x, y) : 0.0f;
-                        p.sun_hole.values.at(x - cx0, y - cy0, 0) = v < 1e-3f ? 0.0f : v;
-                    }
+            });
+        }
+        // Radial profile of the excess on sky pixels (alpha > 0.5), every other pixel each way.
+        const int bins = std::clamp(int(r_out), 8, 1024);
+        p.glare_bin_px = r_out / bins;
+        p.glare_radius_px = r_out;
+        std::vector<double> sum(std::size_t(bins) * 3, 0.0), cnt(std::size_t(bins), 0.0);
+        for (int y = gy0; y < gy1; y += 2)
+            for (int x = gx0; x < gx1; x += 2) {
+                const double a = alpha.at(x, y, 0);
+                if (a <= 0.5) continue;
+                const double d = dist(x, y);
+                const int bin = int(d / p.glare_bin_px);
+                if (bin >= bins) continue;
+                const float* g = p.glare.values.pixel(x - gx0, y - gy0);
+                for (int c = 0; c < 3; ++c) sum[std::size_t(bin) * 3 + std::size_t(c)] += g[c] / a;
+                cnt[std::size_t(bin)] += 1;
+            }
+        p.glare_profile.assign(std::size_t(bins) * 3, 0.0f);
+        for (int c = 0; c < 3; ++c) {
+            float prev = -1.0f;
+            for (int b = 0; b < bins; ++b) {
+                const std::size_t i = std::size_t(b) * 3 + std::size_t(c);
+                float v = cnt[std::size_t(b)] > 0 ? float(sum[i] / cnt[std::size_t(b)]) : prev;
+                if (v < 0.0f) v = 0.0f;                  // no sky yet from the centre out
+                if (prev >= 0.0f) v = std::min(v, prev);  // non-increasing
+                p.glare_profile[i] = v;
+                prev = v;
             }
         }
+        // A bin before the first sky pixel (the sun's centre behind the ridge) takes the
+        // first measured value.
+        for (int c = 0; c < 3; ++c) {
+            int first = -1;
+            for (int b = 0; b < bins && first < 0; ++b)
+                if (cnt[std::size_t(b)] > 0) first = b;
+            for (int b = 0; b < first; ++b)
+                p.glare_profile[std::size_t(b) * 3 + std::size_t(c)] = p.glare_profile[std::size_t(first) * 3 + std::size_t(c)];
+        }
+        const glm::dvec3 centre = p.sun0;
+        p.sun_disc_radiance0 = sky.sun_radiance(p.camera_pos, centre, p.sun0, 1.0);
     }
     {
         ScopedTimer tm(timings, "Plan: photo log-average");
-        // Every other pixel each way (as the frame's): sum of log(1e-4 + L).
+        // Every other pixel each way (as the frame's): sum of log2(1e-4 + L).
         struct Acc {
             double sum = 0, n = 0;
         };
@@ -210,7 +270,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
                 Acc q;
                 for (int y = r.y0 + (r.y0 & 1); y < r.y1; y += 2)
                     for (int x = r.x0 + (r.x0 & 1); x < r.x1; x += 2) {
-                        q.sum += std::log(1e-4 + double(luminance(photo.pixel(x, y))));
+                        q.sum += fast_log2(1e-4f + luminance(photo.pixel(x, y)));  // as the frame's
                         q.n += 1;
                     }
                 return q;

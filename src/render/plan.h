@@ -13,27 +13,37 @@
 
 namespace sunshift::render {
 
-/// A colour field sampled every `step` pixels (node (i, j) at pixel (i step, j step)),
+/// A colour field sampled every 2^shift pixels (node (i, j) at pixel (i step, j step)),
 /// bilinear in between. Holds the colour transfer f of a 1/4-size render: f costs three logs
-/// and three powers a pixel, and the renders are smooth (the sun disc is its own layer).
+/// and three powers a pixel, and the renders are smooth (the sun disc is its own layer; the
+/// narrowest feature, the Mie aureole, is several degrees wide). Step 8 px for frames of
+/// 1024 px and more (0.4-0.8 degree), 4 px below.
 struct CoarseGrid {
-    static constexpr int kStep = 4;
+    int shift = 2, step = 4;
     int gw = 0, gh = 0;
-    ImageF values;  ///< gw x gh x 3
+    ImageF values;  ///< gw x gh x channels
 
-    /// Bilinear value at frame pixel (x, y).
-    void sample(int x, int y, float out[3]) const {
-        const float fx = std::min(float(x) / kStep, float(gw - 1)), fy = std::min(float(y) / kStep, float(gh - 1));
-        const int x0 = std::min(int(fx), std::max(0, gw - 2)), y0 = std::min(int(fy), std::max(0, gh - 2));
-        const int x1 = std::min(x0 + 1, gw - 1), y1 = std::min(y0 + 1, gh - 1);
-        const float tx = fx - float(x0), ty = fy - float(y0);
-        const float* a = values.pixel(x0, y0);
-        const float* b = values.pixel(x1, y0);
-        const float* c = values.pixel(x0, y1);
-        const float* d = values.pixel(x1, y1);
-        for (int k = 0; k < 3; ++k) {
+    /// The step for a w x h frame.
+    static int shift_for(int w, int h) { return std::max(w, h) >= 1024 ? 3 : 2; }
+
+    /// Bilinear value at frame pixel (x, y) (always in range: the grid has ceil(w / step) + 1
+    /// nodes, and x = step i + k weighs node i + 1 by k / step).
+    void sample(int x, int y, float* out) const {
+        if (values.channels() == 6) sample_n<6>(x, y, out);
+        else sample_n<3>(x, y, out);
+    }
+    template <int c>
+    void sample_n(int x, int y, float* out) const {
+        const int i = x >> shift, j = y >> shift;
+        const float inv = 1.0f / float(step);
+        const float tx = float(x & (step - 1)) * inv, ty = float(y & (step - 1)) * inv;
+        const float* a = values.pixel(i, j);
+        const float* b = a + c;
+        const float* d0 = values.pixel(i, j + 1);
+        const float* d1 = d0 + c;
+        for (int k = 0; k < c; ++k) {
             const float top = a[k] + tx * (b[k] - a[k]);
-            const float bot = c[k] + tx * (d[k] - c[k]);
+            const float bot = d0[k] + tx * (d1[k] - d0[k]);
             out[k] = top + ty * (bot - top);
         }
     }
@@ -84,9 +94,21 @@ struct RelightPlan::Data {
     LabTransfer transfer;                  ///< f
     CoarseGrid f0;                         ///< f(cr0) on the frame's coarse grid
     std::vector<ImageF> alpha_pyramid;     ///< Gaussian pyramid of the sky alpha
-    MapCrop sun_hole;                      ///< photo sun + glare weight (before the move factor)
+    /// The photo's sun and its glare as a layer (3 channels, photo units, on its crop): the
+    /// photo minus its glare-free sky there (see plan.cpp). Removed from the photo's sky and
+    /// added back at the new sun's position when the sun moves.
+    MapCrop glare;
+    MapCrop glare_window;  ///< the window alone (1 channel, same crop)
+    /// Its radial mean profile (per channel, bins of glare_bin_px from the sun's centre over
+    /// sky pixels, non-increasing): the glare drawn around a moved sun, symmetric so that no
+    /// skyline that cut the photo's glare moves with it.
+    std::vector<float> glare_profile;      ///< bins x 3
+    double glare_bin_px = 1;
+    double glare_radius_px = 0;            ///< outer radius of the glare window
+    double sun0_px = 0, sun0_py = 0;       ///< the photo's sun, pixels
+    glm::dvec3 sun_disc_radiance0{0.0};    ///< radiance at the original disc centre
 
-    double log_photo = 0, log_samples = 0; ///< sum of log(1e-4 + L) of the photo, every 2nd pixel
+    double log_photo = 0, log_samples = 0; ///< sum of log2(1e-4 + L) of the photo, every 2nd pixel
 };
 
 /// Visible fraction of a sun disc towards `sun` (elevation `el_deg`): sky alpha x (1 - cloud)

@@ -13,9 +13,9 @@
 //     C's = (1 - t) Cs f(Cr_new) / f(Cr_orig) + t P,   t = 1 - exp(-(angle / scale)^2),
 // so t = 0 (sun unmoved) returns the photo's sky exactly and t -> 1 the paper's. Cloud
 // pixels (soft mask c) keep the relit photo clouds whatever t (no cloud renderer yet).
-// The photo's sun pixels (and glare) are filled from the surrounding relit sky by push-pull
-// once the sun has moved (over 1 degree), and the new sun disc (rendered, limb-darkened,
-// behind clouds) is added after the blend.
+// The photo's sun and its glare are a layer G (plan.cpp): once the sun has moved (over 1
+// degree) they are taken out of the photo's sky and added back around the new sun after the
+// blend, with the new sun disc (rendered, limb-darkened, behind clouds).
 //
 // Foreground (6.2). Q = mean(Cf) / mean(Cs), mean(C'f) = Q mean(C's), C'f = Cf mean(C'f) /
 // mean(Cf) (eq. 13): a per-channel gain mean(C's) / mean(Cs), whose luminance we replace by
@@ -37,11 +37,12 @@
 // the identity on [0, 1], so an unmoved sun gives back the input.
 //
 // Cost. Everything that depends on the photo and not on the new sun is in the RelightPlan
-// (plan.cpp). A frame renders the sky for the new sun once at full and once at 1/4 size
-// (one shared sky-view table), applies f on the coarse grid, fills the photo's sun hole on
-// its crop, then makes the sky and foreground layers, compresses them and forms the blend's
-// difference image in ONE pass, builds that image's pyramid, collapses it (EXPAND inline),
-// and decompresses, adds the disc, exposes and gathers the tone-map statistics in one more.
+// (plan.cpp). A frame renders the sky for the new sun at 1/2 and at 1/4 size (one shared
+// sky-view table), applies f on the coarse grid, takes the glare out of the photo's sky on
+// its crop, then makes the sky and foreground layers, compresses them and forms the
+// blend's difference image in ONE pass, builds that image's pyramid, collapses it (EXPAND
+// inline), and decompresses, adds the disc and the glare, exposes and gathers the tone-map
+// statistics in one more.
 #include <sunshift/render/relight.h>
 
 #include <algorithm>
@@ -228,14 +229,19 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     // from the half-size render.
     const float tf = float(t);
     const int gw = f1.gw, gh = f1.gh;
-    ImageF rp = ImageF::uninitialized(gw, gh, 6);
+    CoarseGrid rp;
+    rp.shift = f1.shift;
+    rp.step = f1.step;
+    rp.gw = gw;
+    rp.gh = gh;
+    rp.values = ImageF::uninitialized(gw, gh, 6);
     {
         ScopedTimer tm(timings, "Colour transfer grid");
         for (int j = 0; j < gh; ++j)
             for (int i = 0; i < gw; ++i) {
                 const float* a0 = p.f0.values.pixel(i, j);
                 const float* a1 = f1.values.pixel(i, j);
-                float* o = rp.pixel(i, j);
+                float* o = rp.values.pixel(i, j);
                 for (int c = 0; c < 3; ++c) {
                     o[c] = (a1[c] + 1e-4f) / (a0[c] + 1e-4f);
                     o[3 + c] = (1.0f - tf) * a1[c];
@@ -243,24 +249,20 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
             }
     }
     const ImageF* cloud_map = sc.cloud_mask.empty() ? nullptr : &sc.cloud_mask;
-    const auto sky_pixel = [&](int x, int y, float o[3]) {
-        // Grid nodes every 4 pixels: x = 4 i + k has weight k / 4 on node i + 1 (always in
-        // range: the grid has ceil(w / 4) + 1 nodes).
-        const int i = x >> 2, j = y >> 2;
-        const float tx = float(x & 3) * 0.25f, ty = float(y & 3) * 0.25f;
-        const float *g00 = rp.pixel(i, j), *g10 = g00 + 6, *g01 = rp.pixel(i, j + 1), *g11 = g01 + 6;
+    // Inside the photo's glare window "clouds" are mostly the halo: clear sky once moved.
+    const MapCrop& glare_window = p.glare_window;
+    const float mf = float(moved);
+    const auto sky_pixel = [&](int x, int y, const float* cs_px, float o[3]) {
         float g[6];
-        for (int c = 0; c < 6; ++c) {
-            const float top = g00[c] + tx * (g10[c] - g00[c]), bot = g01[c] + tx * (g11[c] - g01[c]);
-            g[c] = top + ty * (bot - top);
-        }
+        rp.sample_n<6>(x, y, g);
         const int x0 = half_x.i0[std::size_t(x)], x1 = half_x.i1[std::size_t(x)];
         const int y0 = half_y.i0[std::size_t(y)], y1 = half_y.i1[std::size_t(y)];
         const float hx = half_x.t[std::size_t(x)], hy = half_y.t[std::size_t(y)];
         const float *q00 = cr1.pixel(x0, y0), *q10 = cr1.pixel(x1, y0);
         const float *q01 = cr1.pixel(x0, y1), *q11 = cr1.pixel(x1, y1);
-        const float* cs_px = photo.pixel(x, y);
-        const float cloud = cloud_map ? cloud_map->at(x, y, 0) : 0.0f;
+        float cloud = cloud_map ? cloud_map->at(x, y, 0) : 0.0f;
+        if (glare_window.contains(x, y))
+            cloud *= 1.0f - mf * glare_window.values.at(x - glare_window.x0, y - glare_window.y0, 0);
         const float mix = (1.0f - cloud) * tf, keep = 1.0f - mix;  // c + (1 - c)(1 - t) = 1 - (1 - c) t
         for (int c = 0; c < 3; ++c) {
             const float top = q00[c] + hx * (q10[c] - q00[c]), bot = q01[c] + hx * (q11[c] - q01[c]);
@@ -269,41 +271,21 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         }
     };
 
-    // The photo's sun and glare, once the sun has moved: filled from the surrounding relit
-    // sky by push-pull on the hole's crop, so the hole takes the colour around it (a rendered
-    // patch there showed as a disc of another colour, worst for large glare masks and for
-    // false suns). `fill` holds the crop's final sky; `hole` its weight.
-    ImageF fill;
-    MapCrop hole;
-    if (!p.sun_hole.values.empty() && moved > 0.0) {
-        ScopedTimer tm(timings, "Sun removal");
-        hole.x0 = p.sun_hole.x0;
-        hole.y0 = p.sun_hole.y0;
-        hole.values = p.sun_hole.values;
-        for (float& v : hole.values.data()) v *= float(moved);
-        const int cw = hole.values.width(), ch = hole.values.height();
-        ImageF crop(cw, ch, 3);
-        parallel_ranges(ch, ctx, [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y)
-                for (int x = 0; x < cw; ++x) sky_pixel(hole.x0 + x, hole.y0 + y, crop.pixel(x, y));
-        });
-        const ImageF filled = push_pull_fill(crop, hole.values, ctx);
-        fill = ImageF(cw, ch, 3);
-        for (int y = 0; y < ch; ++y)
-            for (int x = 0; x < cw; ++x) {
-                const float m = hole.values.at(x, y, 0);
-                for (int c = 0; c < 3; ++c) fill.at(x, y, c) = (1.0f - m) * crop.at(x, y, c) + m * filled.at(x, y, c);
-            }
-    }
-    // The final sky of pixel (x, y).
+    // The photo's sun and glare (plan.cpp), once the sun has moved (m = 1 beyond 1 degree):
+    // removed from the photo's sky, Cs - m G, and added back after the blend around the new
+    // sun (shifted by the sun's move on the image), in the new sun's colour, dimmed as its
+    // luminance falls (never brightened: the photo's glare is clipped), and by its
+    // visibility. An unmoved sun leaves the photo as it is.
+    const MapCrop& glare = p.glare;
+    const bool remove_glare = !glare.values.empty() && moved > 0.0;
     const auto final_sky = [&](int x, int y, float o[3]) {
-        if (hole.contains(x, y)) {
-            const float* q = fill.pixel(x - hole.x0, y - hole.y0);
-            o[0] = q[0];
-            o[1] = q[1];
-            o[2] = q[2];
+        if (remove_glare && glare.contains(x, y)) {
+            const float* ph = photo.pixel(x, y);
+            const float* g = glare.values.pixel(x - glare.x0, y - glare.y0);
+            const float cs[3] = {ph[0] - mf * g[0], ph[1] - mf * g[1], ph[2] - mf * g[2]};
+            sky_pixel(x, y, cs, o);
         } else {
-            sky_pixel(x, y, o);
+            sky_pixel(x, y, photo.pixel(x, y), o);
         }
     };
 
@@ -435,6 +417,29 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     // the pyramid's band-limited weights would ring around it; it is behind the foreground by
     // the sky alpha and behind clouds (in its layer), and only once the sun has moved (an
     // unmoved sun is the photo's own).
+    // The photo's glare at the new sun: an integer shift of its layer and a per-channel scale.
+    int gcx = 0, gcy = 0;
+    float gscale[3] = {0, 0, 0};
+    bool glare_moves = false;
+    if (!glare.values.empty() && moved > 0.0) {
+        double px1 = 0, py1 = 0;
+        const glm::dvec3 l0 = p.sun_disc_radiance0, l1 = sky.sun_radiance(p.camera_pos, sun1, sun1, 1.0);
+        if (cam.project(sun1, px1, py1) && luminance_of(l0) > 0) {
+            gcx = int(std::lround(px1 - 0.5));
+            gcy = int(std::lround(py1 - 0.5));
+            // Colour: the disc's per-channel change over its luminance change (a rising sun
+            // whitens the warm glare of a low one); brightness: its luminance change, at most 1.
+            const double raw = luminance_of(l1) / luminance_of(l0), lum_ratio = std::min(1.0, raw);
+            for (int c = 0; c < 3; ++c) {
+                const double colour = (l0[c] > 0 && raw > 0) ? (l1[c] / l0[c]) / raw : 0.0;
+                gscale[c] = float(moved * vis_ratio * lum_ratio * colour);
+            }
+            glare_moves = gscale[0] > 0 || gscale[1] > 0 || gscale[2] > 0;
+        }
+    }
+    const int gbins = int(p.glare_profile.size() / 3), gr = int(p.glare_radius_px) + 1;
+    const float inv_bin = float(1.0 / p.glare_bin_px);
+
     ensure_size(image, w, h, 3);
     frame.image = std::move(image);
     ToneStats stats;
@@ -464,17 +469,26 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                             const float a = alpha.at(x, y, 0) * float(moved);
                             for (int c = 0; c < 3; ++c) o[c] += a * sp[c];
                         }
+                        if (glare_moves && std::abs(x - gcx) < gr && std::abs(y - gcy) < gr) {
+                            const float dd = std::sqrt(float((x - gcx) * (x - gcx) + (y - gcy) * (y - gcy)));
+                            const int bin = int(dd * inv_bin);
+                            if (bin < gbins) {
+                                const float* gp = &p.glare_profile[std::size_t(bin) * 3];
+                                for (int c = 0; c < 3; ++c) o[c] += gscale[c] * gp[c];
+                            }
+                        }
                         for (int c = 0; c < 3; ++c) {
                             o[c] *= expo;
                             pi[3 * x + c] = std::max(o[c], 0.0f);
                         }
                         if (!need_stats || !sample_row || (x & 1) != 0) continue;
-                        const double l = luminance(pi + 3 * x);
-                        q.log_sum += std::log(1e-4 + l);
+                        const float l = luminance(pi + 3 * x);
+                        q.log_sum += fast_log2(1e-4f + l);
                         q.samples += 1;
                         if (on_disc) continue;
-                        const int bin = std::clamp(int((std::log10(std::max(l, 1e-4)) + 4.0) / 8.0 * (ToneStats::kBins - 1)),
-                                                   0, ToneStats::kBins - 1);
+                        // log10 = log2 x log10(2)
+                        const float l10 = fast_log2(std::max(l, 1e-4f)) * 0.30103f;
+                        const int bin = std::clamp(int((l10 + 4.0f) / 8.0f * (ToneStats::kBins - 1)), 0, ToneStats::kBins - 1);
                         q.hist[std::size_t(bin)] += 1;
                         q.n += 1;
                     }
@@ -502,7 +516,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
             // scale k = (Lavg_photo / Lavg_frame)^adaptation (log-averages; 0 = none, 1 =
             // Reinhard's full normalisation). An unmoved sun has k = 1.
             const double log_avg_ratio = (p.log_photo - stats.log_sum) / std::max(1.0, stats.samples);
-            const double k = std::pow(std::exp(log_avg_ratio), s.adaptation);
+            const double k = std::pow(std::exp2(log_avg_ratio), s.adaptation);  // (log2 sums)
             frame.key_scale = k;
             white = std::max(1.0, white * k);
             if (s.tonemap == "reinhard-local") tonemap_reinhard_local(frame.image, k, white, ctx);

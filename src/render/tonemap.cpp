@@ -38,8 +38,9 @@ void tonemap_reinhard_local(ImageF& rgb, double k, double white, const ExecConte
     // a pixel brighter than its surround is darkened less (dodging), a darker one more
     // (burning); V1 = L is the global operator. Reinhard's constants: phi = 8, eps = 0.05,
     // a = 0.18; s = 4 sigma (his R_i of width alpha_1 s, alpha_1 = 1 / (2 sqrt 2)). Scales:
-    // sigma = 1.6^i px, i = 0..7, times max(1, long side / 1024) so a bigger image sees the
-    // same neighbourhoods.
+    // sigma = 1.6^(i+1) px, i = 0..7, times max(1, long side / 1024) so a bigger image sees
+    // the same neighbourhoods (from 1.6 px: gaussian_blur's three boxes cannot make a
+    // narrower Gaussian, and two scales of one box width would always look uniform).
     const int w = rgb.width(), h = rgb.height();
     if (w == 0 || h == 0) return;
     constexpr int kScales = 8;
@@ -51,10 +52,13 @@ void tonemap_reinhard_local(ImageF& rgb, double k, double white, const ExecConte
             for (int x = 0; x < w; ++x) lum.row(y)[x] = float(k) * std::max(0.0f, luminance(rgb.pixel(x, y)));
     });
     ImageF adapt(w, h, 1), done(w, h, 1, 0.0f);
-    ImageF v1 = analysis::detail::gaussian_blur(lum, size_scale, ctx);
-    adapt = v1;  // the smallest scale when even it is not uniform
+    ImageF v1 = analysis::detail::gaussian_blur(lum, 1.6 * size_scale, ctx);
+    // Where even the smallest scale is not uniform (next to an edge) the adaptation is the
+    // pixel itself (Reinhard's smallest kernel is below a pixel wide): the global operator,
+    // so no dark or bright halo along edges.
+    adapt = lum;
     for (int i = 0; i < kScales; ++i) {
-        const double sigma = size_scale * std::pow(1.6, i);
+        const double sigma = size_scale * std::pow(1.6, i + 1);
         const double s = 4.0 * sigma;
         const float floor_term = float(std::exp2(kPhi) * kKey / (s * s));
         ImageF v2 = analysis::detail::gaussian_blur(lum, 1.6 * sigma, ctx);

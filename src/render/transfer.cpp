@@ -86,7 +86,9 @@ void lab_statistics(const ImageF& rgb, const ImageF& alpha, const ExecContext& c
 
 CoarseGrid transfer_grid(const ImageF& small, const LabTransfer& f, int w, int h, const ExecContext& ctx) {
     CoarseGrid g;
-    const int step = CoarseGrid::kStep, factor = RelightPlan::Data::kSmallFactor;
+    g.shift = CoarseGrid::shift_for(w, h);
+    g.step = 1 << g.shift;
+    const int step = g.step, factor = RelightPlan::Data::kSmallFactor;
     g.gw = (w + step - 1) / step + 1;
     g.gh = (h + step - 1) / step + 1;
     g.values = ImageF(g.gw, g.gh, 3);

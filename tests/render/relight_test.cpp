@@ -315,3 +315,109 @@ TEST_CASE("push-pull fill: known pixels kept, a hole in a constant filled with t
         }
     CHECK(g.at(5, 5, 0) == Approx(5.0f / 63.0f));
 }
+
+namespace {
+
+// The example photo (a clipped low sun with glare over a ridge) at 1/4 size, analysed.
+const Photo& example_sun() {
+    static const Photo p = [] {
+        Photo q;
+        io::LoadedImage full;
+        REQUIRE(io::read_image(test::example_photo().string(), full).is_ok());
+        q.img = full;
+        q.img.rgb = analysis::detail::downsample(full.rgb, 4, ExecContext());
+        q.img.info.path.clear();
+        REQUIRE(analysis::analyze(q.img.rgb, q.img.info, analysis::AnalysisSettings{}, ExecContext(), q.scene).is_ok());
+        REQUIRE(q.scene.sun.present);
+        return q;
+    }();
+    return p;
+}
+
+// Mean luminance of `img` over a disc.
+double disc_mean(const ImageF& img, double cx, double cy, double r) {
+    double s = 0, n = 0;
+    for (int y = std::max(0, int(cy - r)); y < std::min(img.height(), int(cy + r) + 1); ++y)
+        for (int x = std::max(0, int(cx - r)); x < std::min(img.width(), int(cx + r) + 1); ++x)
+            if (std::hypot(x + 0.5 - cx, y + 0.5 - cy) <= r) {
+                s += luminance(img.pixel(x, y));
+                n += 1;
+            }
+    return n > 0 ? s / n : 0.0;
+}
+
+}  // namespace
+
+TEST_CASE("a moved sun takes its glare along: the old place darkens, the new one brightens", "[render][glare]") {
+    const Photo& p = example_sun();
+    const double r = std::max(4.0, p.scene.sun.radius_px);
+    RelightSettings s;
+    const Frame same = render_at(p, s);
+    s.placement = SunPlacement::pixel;
+    s.sun_x = p.scene.sun.x;
+    s.sun_y = std::max(5.0, p.scene.sun.y - 0.5 * p.img.rgb.height());  // half a frame higher
+    const Frame moved = render_at(p, s);
+    const double old_before = disc_mean(same.image, p.scene.sun.x, p.scene.sun.y, 0.5 * r);
+    const double old_after = disc_mean(moved.image, p.scene.sun.x, p.scene.sun.y, 0.5 * r);
+    const double new_before = disc_mean(same.image, s.sun_x, s.sun_y, 0.5 * r);
+    const double new_after = disc_mean(moved.image, s.sun_x, s.sun_y, 0.5 * r);
+    INFO("old place " << old_before << " -> " << old_after << ", new place " << new_before << " -> " << new_after);
+    CHECK(old_before > 0.8);              // the photo's sun is clipped white
+    CHECK(old_after < 0.6 * old_before);  // ... and gone from there
+    CHECK(new_after > 1.3 * new_before);  // the glow is at the new sun
+    CHECK(new_after > old_after);
+}
+
+TEST_CASE("frames rendered into one Frame from one plan equal fresh ones", "[render][plan]") {
+    const Photo& p = palm_island();
+    const atmosphere::Sky sky(test::default_luts());
+    RelightSettings s;
+    s.placement = SunPlacement::angles;
+    RelightPlan plan;
+    REQUIRE(make_plan(p.img.rgb, p.scene, sky, s, ExecContext(), plan).is_ok());
+    Frame reused;
+    for (double el : {30.0, 5.0, -2.0}) {
+        s.elevation_deg = el;
+        s.azimuth_deg = 10.0;
+        REQUIRE(relight(plan, s, ExecContext(), reused).is_ok());
+        Frame fresh;
+        REQUIRE(relight(p.img.rgb, p.scene, sky, s, ExecContext(), fresh).is_ok());
+        CHECK(reused.image == fresh.image);
+        CHECK(reused.hdr == fresh.hdr);
+    }
+    // Settings the plan was made for are checked.
+    s.altitude_m = 500.0;
+    Frame f;
+    CHECK(relight(plan, s, ExecContext(), f).code() == StatusCode::invalid_argument);
+}
+
+TEST_CASE("Reinhard local tone map: the global operator on flat images, local contrast kept on edges",
+          "[render][tonemap]") {
+    // A flat image: every scale is uniform, V1 = L, so local = global.
+    ImageF flat(64, 48, 3);
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int c = 0; c < 3; ++c) flat.at(x, y, c) = 2.0f + 0.5f * c;
+    ImageF a = flat, b = flat;
+    tonemap_reinhard(a, 1.0, 4.0, ExecContext());
+    tonemap_reinhard_local(b, 1.0, 4.0, ExecContext());
+    for (std::size_t i = 0; i < a.size(); ++i) CHECK(b.data()[i] == Approx(a.data()[i]).epsilon(1e-5));
+    // A dark square in a bright field.
+    ImageF edge(128, 128, 3, 8.0f);
+    for (int y = 48; y < 80; ++y)
+        for (int x = 48; x < 80; ++x)
+            for (int c = 0; c < 3; ++c) edge.at(x, y, c) = 0.05f;
+    ImageF g = edge, l = edge;
+    tonemap_reinhard(g, 1.0, 8.0, ExecContext());
+    tonemap_reinhard_local(l, 1.0, 8.0, ExecContext());
+    for (const ImageF* img : {&g, &l})
+        for (float v : img->data()) REQUIRE((v >= 0.0f && v <= 1.0f));
+    // Far from edges (centre of the square, corner of the field) local = global.
+    CHECK(l.at(64, 64, 0) == Approx(g.at(64, 64, 0)).epsilon(1e-3));
+    CHECK(l.at(5, 5, 0) == Approx(g.at(5, 5, 0)).epsilon(1e-3));
+    // Just inside the dark square's edge the surround at the chosen scale is dark: the
+    // adaptation stays local, so the value is no darker than the global one and the bright
+    // side just outside is no brighter (contrast across the edge is kept, not haloed).
+    CHECK(l.at(49, 64, 0) >= g.at(49, 64, 0) * 0.999f);
+    CHECK(l.at(46, 64, 0) <= g.at(46, 64, 0) * 1.001f);
+}
