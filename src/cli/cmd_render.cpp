@@ -120,6 +120,7 @@ int run_render(RenderOptions& o, const std::string& command_line) {
                    {"tonemap", rs.tonemap},
                    {"exposure_ev", std::to_string(rs.exposure_ev)},
                    {"adaptation", std::to_string(rs.adaptation)},
+                   {"aerial_perspective", rs.aerial_perspective ? "1" : "0"},
                    {"key_scale", std::to_string(frame.key_scale)},
                    {"camera", "roll " + std::to_string(scene.camera.roll_deg) + " pitch " +
                                   std::to_string(scene.camera.pitch_deg) + " vfov " + std::to_string(scene.camera.vfov_deg)},
@@ -203,6 +204,8 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line) {
     cmd->add_option("--adaptation", o->relight.adaptation,
                     "Tone map re-exposure for the brightness change, 0 (none) to 1 (full)")
         ->capture_default_str();
+    cmd->add_flag("--aerial-perspective", o->relight.aerial_perspective,
+                  "Relight the haze between the camera and the foreground (from the depth map)");
     cmd->add_flag("--hdr", o->hdr, "Write the linear frame before tone mapping (use an .exr output)");
     cmd->add_option("--aovs", o->aovs, "Folder for every layer as linear EXR");
     cmd->add_option("--strip", o->strip, "Also write a strip of 5 sun elevations (this one, 20, 8, 2, -3)");

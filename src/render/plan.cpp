@@ -59,6 +59,49 @@ double direct_illuminance(const RelightPlan::Data& p, const glm::dvec3& sun) {
     return std::max(0.0, 0.2126 * e_sun.x + 0.7152 * e_sun.y + 0.0722 * e_sun.z);
 }
 
+void AerialGrid::sample(int x, int y, float depth_m, float out[3]) const {
+    const float fx = std::min(float(x) / kStep, float(gw - 1)), fy = std::min(float(y) / kStep, float(gh - 1));
+    const int x0 = std::min(int(fx), std::max(0, gw - 2)), y0 = std::min(int(fy), std::max(0, gh - 2));
+    const int x1 = std::min(x0 + 1, gw - 1), y1 = std::min(y0 + 1, gh - 1);
+    const float tx = fx - float(x0), ty = fy - float(y0);
+    const float d = std::clamp(depth_m, float(kNear), float(kFar));
+    const float fb = float(std::log(d / kNear) / std::log(kFar / kNear) * (kBins - 1));
+    const int b0 = std::min(int(fb), kBins - 2);
+    const float tb = fb - float(b0);
+    for (int c = 0; c < 3; ++c) {
+        const auto at = [&](int i, int j) {
+            const float* v = values.pixel(i, j);
+            return v[b0 * 3 + c] + tb * (v[(b0 + 1) * 3 + c] - v[b0 * 3 + c]);
+        };
+        const float top = at(x0, y0) + tx * (at(x1, y0) - at(x0, y0));
+        const float bot = at(x0, y1) + tx * (at(x1, y1) - at(x0, y1));
+        out[c] = top + ty * (bot - top);
+    }
+}
+
+AerialGrid aerial_grid(const RelightPlan::Data& p, const glm::dvec3& sun, const ExecContext& ctx) {
+    AerialGrid g;
+    g.gw = (p.w + AerialGrid::kStep - 1) / AerialGrid::kStep + 1;
+    g.gh = (p.h + AerialGrid::kStep - 1) / AerialGrid::kStep + 1;
+    g.values = ImageF(g.gw, g.gh, AerialGrid::kBins * 3);
+    parallel_tiles(Roi{0, 0, g.gw, g.gh}, ctx, [&](const Tile& t) {
+        for (int j = t.roi.y0; j < t.roi.y1; ++j)
+            for (int i = t.roi.x0; i < t.roi.x1; ++i) {
+                const glm::dvec3 v = p.camera.direction(std::min<double>(p.w, i * AerialGrid::kStep),
+                                                        std::min<double>(p.h, j * AerialGrid::kStep));
+                float* o = g.values.pixel(i, j);
+                for (int b = 0; b < AerialGrid::kBins; ++b) {
+                    const double d = AerialGrid::kNear *
+                                     std::pow(AerialGrid::kFar / AerialGrid::kNear, double(b) / (AerialGrid::kBins - 1));
+                    atmosphere::Rgb tr;
+                    const atmosphere::Rgb l = p.sky->sky_radiance_to_point(p.camera_pos, p.camera_pos + d * v, sun, &tr);
+                    for (int c = 0; c < 3; ++c) o[b * 3 + c] = float(p.exposure * l[c]);
+                }
+            }
+    });
+    return g;
+}
+
 Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmosphere::Sky& sky,
                  const RelightSettings& s, const ExecContext& ctx, RelightPlan& plan, StageTimings* timings) {
     SUNSHIFT_RETURN_IF_ERROR(validate(s));
@@ -76,6 +119,8 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     p.default_elevation_deg = s.default_elevation_deg;
     p.default_azimuth_deg = s.default_azimuth_deg;
     p.sun_size = s.sun_size;
+    p.aerial_requested = s.aerial_perspective;
+    p.aerial_perspective = s.aerial_perspective && !sc.depth.empty();
     p.w = w;
     p.h = h;
     p.camera_settings.vfov_deg = sc.camera.vfov_deg;
@@ -138,6 +183,10 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     {
         ScopedTimer tm(timings, "Plan: alpha pyramid");
         p.alpha_pyramid = gaussian_pyramid(sc.sky_alpha, pyramid_levels(w, h), ctx);
+    }
+    if (p.aerial_perspective) {
+        ScopedTimer tm(timings, "Plan: aerial perspective");
+        p.aerial0 = aerial_grid(p, p.sun0, ctx);
     }
     p.vis0 = disc_visibility(p, p.sun0, p.el0);
     p.irradiance0 = ground_irradiance(p, p.sun0, p.vis0);

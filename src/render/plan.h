@@ -53,6 +53,20 @@ struct CoarseGrid {
 /// w x h frame.
 CoarseGrid transfer_grid(const ImageF& small_render, const LabTransfer& f, int w, int h, const ExecContext& ctx);
 
+/// In-scattered radiance between the camera and a point (aerial perspective), tabulated on
+/// image nodes every kStep pixels x kBins distances log-spaced over [kNear, kFar] metres,
+/// in photo units. Haze varies smoothly with the view direction; depth varies sharply, so
+/// distance has its own axis and each pixel interpolates at its own depth.
+struct AerialGrid {
+    static constexpr int kStep = 32, kBins = 12;
+    static constexpr double kNear = 100.0, kFar = 60000.0;
+    int gw = 0, gh = 0;
+    ImageF values;  ///< gw x gh x (kBins x 3)
+    bool empty() const { return values.empty(); }
+    /// In-scatter at pixel (x, y) for a point `depth_m` away.
+    void sample(int x, int y, float depth_m, float out[3]) const;
+};
+
 /// A crop of a frame-sized single-channel map: its box and values (empty: nothing).
 struct MapCrop {
     int x0 = 0, y0 = 0;
@@ -108,6 +122,9 @@ struct RelightPlan::Data {
     double sun0_px = 0, sun0_py = 0;       ///< the photo's sun, pixels
     glm::dvec3 sun_disc_radiance0{0.0};    ///< radiance at the original disc centre
 
+    bool aerial_requested = false;         ///< the setting
+    bool aerial_perspective = false;       ///< ... and a depth map to apply it with
+    AerialGrid aerial0;                    ///< in-scatter at the original sun (if enabled)
     double log_photo = 0, log_samples = 0; ///< sum of log2(1e-4 + L) of the photo, every 2nd pixel
 };
 
@@ -121,6 +138,9 @@ double disc_visibility(const RelightPlan::Data& p, const glm::dvec3& sun, double
 /// units), and the direct part's luminance.
 glm::dvec3 ground_irradiance(const RelightPlan::Data& p, const glm::dvec3& sun, double vis);
 double direct_illuminance(const RelightPlan::Data& p, const glm::dvec3& sun);
+
+/// The aerial-perspective grid of the plan's camera for a sun direction.
+AerialGrid aerial_grid(const RelightPlan::Data& p, const glm::dvec3& sun, const ExecContext& ctx);
 
 /// Camera-relative azimuth and elevation (degrees) of a world direction.
 void az_el(const glm::dvec3& d, double& az_deg, double& el_deg);

@@ -122,8 +122,9 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     if (plan.empty()) return Status::invalid_argument("relight: empty plan");
     const RelightPlan::Data& p = plan.data();
     if (s.altitude_m != p.altitude_m || s.sun_size != p.sun_size || s.default_elevation_deg != p.default_elevation_deg ||
-        s.default_azimuth_deg != p.default_azimuth_deg)
-        return Status::invalid_argument("relight: altitude, sun size or default sun differ from the plan's; make a new plan");
+        s.default_azimuth_deg != p.default_azimuth_deg || s.aerial_perspective != p.aerial_requested)
+        return Status::invalid_argument(
+            "relight: altitude, sun size, default sun or aerial perspective differ from the plan's; make a new plan");
     const ImageF& photo = *p.photo;
     const analysis::Scene& sc = *p.scene;
     const atmosphere::Sky& sky = *p.sky;
@@ -342,6 +343,14 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     const double hs = s.hunt ? (vis1 > 0 ? vis_ratio * std::pow(e_ratio, 0.25) : 0.0) : 1.0;
     frame.hunt_s = hs;
 
+    // Aerial perspective: the in-scatter at the new sun on the same grid as the plan's.
+    AerialGrid aerial1;
+    if (p.aerial_perspective) {
+        ScopedTimer tm(timings, "Aerial perspective");
+        aerial1 = aerial_grid(p, sun1, ctx);
+    }
+    const bool aerial = p.aerial_perspective;
+
     // Sky and foreground layers, compressed c = x / (1 + x) and differenced for the blend in
     // one pass: b = c(fg), d = c(sky) - c(fg). The compressed domain keeps a sky tens of times
     // brighter than the ground (near a low sun) from leaking into the foreground as a bright
@@ -365,6 +374,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         // the compression as flat loops over 3w floats that the compiler vectorises.
         parallel_ranges(h, ctx, [&](int y0, int y1) {
             std::vector<float> sk(std::size_t(3 * w)), fg(std::size_t(3 * w)), planes(std::size_t(4 * w));
+            std::vector<float> haze(aerial ? std::size_t(3 * w) : 0);
             float* pr = planes.data();
             float* pg = pr + w;
             float* pbl = pg + w;
@@ -373,10 +383,31 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                 const float* ph = photo.row(y);
                 for (int x = 0; x < w; ++x) final_sky(x, y, &sk[std::size_t(3 * x)]);
                 // Foreground in planes (r, g, b rows) so the Hunt powers vectorise.
-                for (int x = 0; x < w; ++x) {
-                    pr[x] = ph[3 * x] * g[0];
-                    pg[x] = ph[3 * x + 1] * g[1];
-                    pbl[x] = ph[3 * x + 2] * g[2];
+                if (aerial) {
+                    // The photo's haze H = min(S0, 0.8 P) (the in-scatter at the original
+                    // sun, at most 80 % of the pixel: depth and the model's clear air are
+                    // estimates) comes off the surface, which is relit; H S1 / S0 (the same
+                    // haze under the new sun) goes back after the Hunt effect. An unmoved
+                    // sun gives P back.
+                    const float* dep = sc.depth.row(y);
+                    for (int x = 0; x < w; ++x) {
+                        float h0[3], h1[3];
+                        p.aerial0.sample(x, y, dep[x], h0);
+                        aerial1.sample(x, y, dep[x], h1);
+                        const float* q = ph + 3 * x;
+                        float* plane[3] = {pr, pg, pbl};
+                        for (int c = 0; c < 3; ++c) {
+                            const float hz = std::min(h0[c], 0.8f * std::max(q[c], 0.0f));
+                            plane[c][x] = (q[c] - hz) * g[c];
+                            haze[std::size_t(3 * x + c)] = h0[c] > 1e-12f ? hz * (h1[c] / h0[c]) : 0.0f;
+                        }
+                    }
+                } else {
+                    for (int x = 0; x < w; ++x) {
+                        pr[x] = ph[3 * x] * g[0];
+                        pg[x] = ph[3 * x + 1] * g[1];
+                        pbl[x] = ph[3 * x + 2] * g[2];
+                    }
                 }
                 if (hunt) {
                     for (int x = 0; x < w; ++x)
@@ -388,6 +419,8 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                     fg[std::size_t(3 * x + 1)] = pg[x];
                     fg[std::size_t(3 * x + 2)] = pbl[x];
                 }
+                if (aerial)
+                    for (int i = 0; i < 3 * w; ++i) fg[std::size_t(i)] += haze[std::size_t(i)];
                 if (s.keep_aovs) {
                     std::copy(sk.begin(), sk.end(), sky_aov.row(y));
                     std::copy(fg.begin(), fg.end(), fg_aov.row(y));

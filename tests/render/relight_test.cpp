@@ -421,3 +421,40 @@ TEST_CASE("Reinhard local tone map: the global operator on flat images, local co
     CHECK(l.at(49, 64, 0) >= g.at(49, 64, 0) * 0.999f);
     CHECK(l.at(46, 64, 0) <= g.at(46, 64, 0) * 1.001f);
 }
+
+TEST_CASE("aerial perspective: identity at the original sun, changes grow with depth", "[render][aerial]") {
+    const Photo& p = example_sun();
+    RelightSettings s;
+    s.aerial_perspective = true;
+    const Frame same = render_at(p, s);
+    // At the original sun the haze taken out is put back unchanged.
+    CHECK(psnr(same.image, p.img.rgb, p.scene.sky_alpha, false) >= 35.0);
+    s.placement = SunPlacement::angles;
+    s.elevation_deg = 30.0;
+    s.azimuth_deg = 40.0;
+    const Frame with = render_at(p, s);
+    s.aerial_perspective = false;
+    const Frame without = render_at(p, s);
+    // Mean |with - without| over foreground pixels, near (< 3 % of the scene's far depth)
+    // and far (> 10 %).
+    double near_d = 0, near_n = 0, far_d = 0, far_n = 0;
+    for (int y = 0; y < p.img.rgb.height(); ++y)
+        for (int x = 0; x < p.img.rgb.width(); ++x) {
+            if (p.scene.sky_alpha.at(x, y, 0) > 0.5f) continue;
+            const float d = p.scene.depth.at(x, y, 0);
+            double diff = 0;
+            for (int c = 0; c < 3; ++c) diff += std::fabs(with.hdr.at(x, y, c) - without.hdr.at(x, y, c));
+            const double far_m = p.scene.depth_info.far_m;
+            if (d < 0.03 * far_m) {
+                near_d += diff;
+                near_n += 1;
+            } else if (d > 0.1 * far_m) {
+                far_d += diff;
+                far_n += 1;
+            }
+        }
+    INFO("near " << near_n << " px, far " << far_n << " px");
+    REQUIRE(near_n > 100);
+    REQUIRE(far_n > 100);
+    CHECK(far_d / far_n > 3.0 * (near_d / near_n));
+}

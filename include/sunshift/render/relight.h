@@ -52,6 +52,10 @@ struct RelightSettings {
     /// absolute changes, 1 normalises the log-average as Reinhard 2002 does).
     double adaptation = 0.5;
     double exposure_ev = 0.0;
+    /// Aerial perspective on the foreground from the scene's depth: the haze between the
+    /// camera and each point (the atmosphere's in-scattering, camera to point) is taken out
+    /// for the original sun and put back for the new one. Off by default (see relight.cpp).
+    bool aerial_perspective = false;
     bool keep_aovs = false;  ///< fill Frame::aovs (copies of every layer)
 };
 
@@ -132,7 +136,7 @@ private:
 };
 
 /// Make the plan of `photo` (linear, as read) and its scene. Of the settings it uses the
-/// altitude, the default sun (of a sunless photo) and the sun size.
+/// altitude, the default sun (of a sunless photo), the sun size and aerial_perspective.
 Status make_plan(const ImageF& photo, const analysis::Scene& scene, const atmosphere::Sky& sky,
                  const RelightSettings& settings, const ExecContext& ctx, RelightPlan& plan,
                  StageTimings* timings = nullptr);
