@@ -182,7 +182,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     }
     {
         ScopedTimer tm(timings, "Plan: alpha pyramid");
-        p.alpha_pyramid = gaussian_pyramid(sc.sky_alpha, pyramid_levels(w, h), ctx);
+        p.alpha_pyramid = gaussian_pyramid(sc.sky_alpha, blend_levels(w, h), ctx);
     }
     if (p.aerial_perspective) {
         ScopedTimer tm(timings, "Plan: aerial perspective");
@@ -200,7 +200,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     // mean colour: near a low sun the render's Mie aureole is brighter than the photo's
     // clipped white, and would leave no glare to move; the glare is G = max(0, photo - B)
     // on sky pixels (x alpha), windowed by a smoothstep from 2.5 r to 5 r around the sun
-    // (r = the sun mask's radius, at least 2 % of the frame height), so nothing beyond it is
+    // (r = the sun mask's radius, within 2-10 % of the frame height), so nothing beyond it is
     // touched. A false sun (a bright cloud top) has little excess over B and moves little.
     // HYTA marks the bright halo as cloud; inside the window the frame treats such "clouds"
     // as clear sky once the sun has moved (relight.cpp).
@@ -208,7 +208,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         ScopedTimer tm(timings, "Plan: glare layer");
         p.sun0_px = sc.sun.x;
         p.sun0_py = sc.sun.y;
-        const double r = std::max(sc.sun.radius_px, 0.02 * h);
+        const double r = std::clamp(sc.sun.radius_px, 0.02 * h, 0.1 * h);
         const double r_in = 2.5 * r, r_out = 5.0 * r, ring_out = 7.0 * r;
         const ImageF& alpha = sc.sky_alpha;
         const ImageF& cloud = sc.cloud_mask;

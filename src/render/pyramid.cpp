@@ -36,6 +36,8 @@ int pyramid_levels(int w, int h) {
     return levels;
 }
 
+int blend_levels(int w, int h) { return std::min(4, pyramid_levels(w, h)); }
+
 ImageF pyramid_reduce(const ImageF& in, const ExecContext& ctx) {
     ImageF out, tmp;
     pyramid_reduce(in, out, tmp, ctx);

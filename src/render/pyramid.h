@@ -24,6 +24,12 @@ struct ExpandTaps {
 /// unspecified either way).
 void ensure_size(ImageF& img, int w, int h, int c);
 
+/// Depth of the sky/foreground blend: 4 levels for frames of 512 px and more (short side),
+/// fewer below (the coarsest band then is 1/8 size and the transition ~30 px wide at 1210
+/// x 907). The full pyramid_levels() depth (8 there) let a sky tens of times brighter than
+/// the ground leak ~250 px into it as a fog over every skyline at low suns.
+int blend_levels(int w, int h);
+
 /// REDUCE: 5-tap binomial [1 4 6 4 1] / 16 blur, then every other pixel (borders clamped).
 ImageF pyramid_reduce(const ImageF& in, const ExecContext& ctx);
 /// The same into `out`, with `tmp` for the horizontal pass (both reused when sized).

@@ -506,8 +506,13 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                             const float dd = std::sqrt(float((x - gcx) * (x - gcx) + (y - gcy) * (y - gcy)));
                             const int bin = int(dd * inv_bin);
                             if (bin < gbins) {
+                                // Over the foreground at a quarter strength: veiling glare
+                                // does cover it, but a full-strength disc over a dark ground
+                                // read as a stain (and false suns made one).
+                                const float a = alpha.at(x, y, 0);
+                                const float wgt = a + 0.25f * (1.0f - a);
                                 const float* gp = &p.glare_profile[std::size_t(bin) * 3];
-                                for (int c = 0; c < 3; ++c) o[c] += gscale[c] * gp[c];
+                                for (int c = 0; c < 3; ++c) o[c] += wgt * gscale[c] * gp[c];
                             }
                         }
                         for (int c = 0; c < 3; ++c) {
