@@ -44,62 +44,62 @@ const Setup& setup() {
     return s;
 }
 
-void BM_RelightFrame1210x907(benchmark::State& state) {
-    const Setup& s = setup();
-    const ExecContext ctx(ExecSettings{int(state.range(0)), 64, 0});
-    const atmosphere::Sky sky(s.luts);
+// Runs `frame(rs, f, timings)` once an iteration with the sun at 12 deg elevation going down
+// by 0.1 deg a frame (azimuth -15); reports the per-stage means (ms) as counters.
+template <class RenderFn>
+void run_frames(benchmark::State& state, RenderFn&& frame) {
     render::RelightSettings rs;
     rs.placement = render::SunPlacement::angles;
-    rs.elevation_deg = 12.0;
     rs.azimuth_deg = -15.0;
     std::map<std::string, double> stage_ms;
+    int k = 0;
     for (auto _ : state) {
+        rs.elevation_deg = 12.0 - 0.1 * (k++ % 50);
         StageTimings t;
-        render::Frame f;
-        if (!render::relight(s.photo, s.scene, sky, rs, ctx, f, &t).is_ok()) {
+        if (!frame(rs, t)) {
             state.SkipWithError("relight failed");
             return;
         }
         for (const auto& [name, ms] : t.entries()) stage_ms[name] += ms;
-        benchmark::DoNotOptimize(f.image.data().data());
     }
     for (const auto& [name, ms] : stage_ms)
         state.counters[name] = benchmark::Counter(ms / double(state.iterations()));
     state.SetItemsProcessed(state.iterations() * 1210 * 907);
 }
+
+// One frame as `sunshift render` makes it: plan included, a fresh Frame.
+void BM_RelightFrame1210x907(benchmark::State& state) {
+    const Setup& s = setup();
+    const ExecContext ctx(ExecSettings{int(state.range(0)), 64, 0});
+    const atmosphere::Sky sky(s.luts);
+    run_frames(state, [&](const render::RelightSettings& rs, StageTimings& t) {
+        render::Frame f;
+        const bool ok = render::relight(s.photo, s.scene, sky, rs, ctx, f, &t).is_ok();
+        benchmark::DoNotOptimize(f.image.data().data());
+        return ok;
+    });
+}
 BENCHMARK(BM_RelightFrame1210x907)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // Frames of a sequence or an editing session: the plan made once, every frame into the same
-// Frame (its buffers reused), the sun moving a little each frame.
+// Frame (its buffers reused).
 void BM_RelightSequenceFrame1210x907(benchmark::State& state) {
     const Setup& s = setup();
     const ExecContext ctx(ExecSettings{int(state.range(0)), 64, 0});
     const atmosphere::Sky sky(s.luts);
-    render::RelightSettings rs;
-    rs.placement = render::SunPlacement::angles;
+    render::RelightSettings plan_settings;
+    plan_settings.placement = render::SunPlacement::angles;
     render::RelightPlan plan;
-    if (!render::make_plan(s.photo, s.scene, sky, rs, ctx, plan).is_ok()) {
+    if (!render::make_plan(s.photo, s.scene, sky, plan_settings, ctx, plan).is_ok()) {
         state.SkipWithError("plan failed");
         return;
     }
-    std::map<std::string, double> stage_ms;
     render::Frame f;
-    int k = 0;
-    for (auto _ : state) {
-        rs.elevation_deg = 12.0 - 0.1 * (k % 50);
-        rs.azimuth_deg = -15.0;
-        ++k;
-        StageTimings t;
-        if (!render::relight(plan, rs, ctx, f, &t).is_ok()) {
-            state.SkipWithError("relight failed");
-            return;
-        }
-        for (const auto& [name, ms] : t.entries()) stage_ms[name] += ms;
+    run_frames(state, [&](const render::RelightSettings& rs, StageTimings& t) {
+        const bool ok = render::relight(plan, rs, ctx, f, &t).is_ok();
         benchmark::DoNotOptimize(f.image.data().data());
-    }
-    for (const auto& [name, ms] : stage_ms)
-        state.counters[name] = benchmark::Counter(ms / double(state.iterations()));
-    state.SetItemsProcessed(state.iterations() * 1210 * 907);
+        return ok;
+    });
 }
 BENCHMARK(BM_RelightSequenceFrame1210x907)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
