@@ -180,6 +180,10 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         ScopedTimer tm(timings, "Plan: transfer grid");
         p.f0 = transfer_grid(p.cr0, p.transfer, w, h, ctx);
     }
+    if (!sc.cloud_mask.empty()) {
+        ScopedTimer tm(timings, "Plan: cloud split");
+        p.cloud_split = analysis::detail::gaussian_blur(sc.cloud_mask, 0.02 * h, ctx);
+    }
     {
         ScopedTimer tm(timings, "Plan: alpha pyramid");
         p.alpha_pyramid = gaussian_pyramid(sc.sky_alpha, blend_levels(w, h), ctx);

@@ -108,6 +108,10 @@ struct RelightPlan::Data {
     LabTransfer transfer;                  ///< f
     CoarseGrid f0;                         ///< f(cr0) on the frame's coarse grid
     std::vector<ImageF> alpha_pyramid;     ///< Gaussian pyramid of the sky alpha
+    /// The soft cloud mask blurred (sigma 2 % of the frame height) for the frame's split
+    /// between relit photo clouds and the moved clear sky: the mask's own edges are hard
+    /// wherever HYTA misjudges haze or twilight gradients, and the split showed them.
+    ImageF cloud_split;
     /// The photo's sun and its glare as a layer (3 channels, photo units, on its crop): the
     /// photo minus its glare-free sky there (see plan.cpp). Removed from the photo's sky and
     /// added back at the new sun's position when the sun moves.

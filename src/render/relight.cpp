@@ -249,7 +249,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                 }
             }
     }
-    const ImageF* cloud_map = sc.cloud_mask.empty() ? nullptr : &sc.cloud_mask;
+    const ImageF* cloud_map = p.cloud_split.empty() ? nullptr : &p.cloud_split;
     // Inside the photo's glare window "clouds" are mostly the halo: clear sky once moved.
     const MapCrop& glare_window = p.glare_window;
     const float mf = float(moved);
