@@ -182,7 +182,10 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     }
     if (!sc.cloud_mask.empty()) {
         ScopedTimer tm(timings, "Plan: cloud split");
-        p.cloud_split = analysis::detail::gaussian_blur(sc.cloud_mask, 0.02 * h, ctx);
+        // At 1/4 size (the blur is wide: 0.5 % of the height there is still >= 1 px at 800 px),
+        // upsampled bilinearly.
+        const ImageF small = analysis::detail::downsample(sc.cloud_mask, 4, ctx);
+        p.cloud_split = analysis::detail::upsample(analysis::detail::gaussian_blur(small, 0.02 * h / 4.0, ctx), w, h, ctx);
     }
     {
         ScopedTimer tm(timings, "Plan: alpha pyramid");
