@@ -19,7 +19,9 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 using analysis::detail::parallel_ranges;
-constexpr double kRingCap = 1.0;  // glare-free sky near the sun: at most the ring's colour
+// Glare window: a smoothstep from kGlareIn to kGlareOut sun radii; the push-pull crop
+// reaches kFillMargin radii from the sun.
+constexpr double kGlareIn = 1.2, kGlareOut = 2.5, kFillMargin = 2.9;
 
 double lum3(const std::array<double, 4>& m) { return 0.2126 * m[0] + 0.7152 * m[1] + 0.0722 * m[2]; }
 
@@ -201,14 +203,13 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
 
     // The photo's sun and glare as a layer. Glare (the disc's clipped blob, the lens's rays
     // and halo) is not sky: a moved sun takes it along, and the sky it covered must be
-    // restored. The glare-free sky is estimated from the render at the original sun through
-    // the transfer, B = k f(Cr0), with k per channel matching the photo on a ring outside
-    // the glare (radii 5-7 r, sky and cloud-free pixels), and capped at the ring's
-    // mean colour: near a low sun the render's Mie aureole is brighter than the photo's
-    // clipped white, and would leave no glare to move; the glare is G = max(0, photo - B)
-    // on sky pixels (x alpha), windowed by a smoothstep from 2.5 r to 5 r around the sun
-    // (r = the sun mask's radius, within 2-10 % of the frame height), so nothing beyond it is
-    // touched. A false sun (a bright cloud top) has little excess over B and moves little.
+    // restored. The glare-free sky B is the photo's sky around the glare filled inwards by
+    // push-pull (Gortler et al. 1996) over a window that is 1 within 1.2 r of the sun and
+    // falls smoothly to 0 at 2.5 r (r = the sun mask's radius, within 2-10 % of the frame
+    // height), non-sky pixels counting as unknown too: B continues the surrounding halo's
+    // colour and brightness, so the restored patch shows no edge. The glare is
+    // G = max(0, photo - B) x window x alpha. Earlier estimates from the render (k f(Cr0),
+    // matched on a ring) left a flat disc of the ring's colour inside the warm halo.
     // HYTA marks the bright halo as cloud; inside the window the frame treats such "clouds"
     // as clear sky once the sun has moved (relight.cpp).
     if (sc.sun.present && p.has_sky) {
@@ -216,40 +217,31 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         p.sun0_px = sc.sun.x;
         p.sun0_py = sc.sun.y;
         const double r = std::clamp(sc.sun.radius_px, 0.02 * h, 0.1 * h);
-        const double r_in = 2.5 * r, r_out = 5.0 * r, ring_out = 7.0 * r;
+        const double r_in = kGlareIn * r, r_out = kGlareOut * r, margin = kFillMargin * r;
         const ImageF& alpha = sc.sky_alpha;
-        const ImageF& cloud = sc.cloud_mask;
-        const auto f0_at = [&](int x, int y, float out[3]) { p.f0.sample(x, y, out); };
         const auto dist = [&](int x, int y) {
             const double dx = x + 0.5 - p.sun0_px, dy = y + 0.5 - p.sun0_py;
             return std::sqrt(dx * dx + dy * dy);
         };
-        // k on the ring.
-        double num[3] = {0, 0, 0}, den[3] = {0, 0, 0}, wsum = 0;
-        const int rx0 = std::max(0, int(p.sun0_px - ring_out)), rx1 = std::min(w, int(p.sun0_px + ring_out) + 1);
-        const int ry0 = std::max(0, int(p.sun0_py - ring_out)), ry1 = std::min(h, int(p.sun0_py + ring_out) + 1);
-        for (int y = ry0; y < ry1; y += 2)
-            for (int x = rx0; x < rx1; x += 2) {
-                const double d = dist(x, y);
-                if (d < r_out || d > ring_out) continue;
-                const double a = alpha.at(x, y, 0) * (1.0 - (cloud.empty() ? 0.0 : cloud.at(x, y, 0)));
-                if (a < 0.5) continue;
-                float b[3];
-                f0_at(x, y, b);
-                wsum += a;
-                for (int c = 0; c < 3; ++c) {
-                    num[c] += a * photo.at(x, y, c);
-                    den[c] += a * b[c];
-                }
-            }
-        float k[3] = {1, 1, 1}, cap[3] = {1e30f, 1e30f, 1e30f};
-        for (int c = 0; c < 3; ++c) {
-            if (den[0] > 0 && den[c] > 0) k[c] = float(num[c] / den[c]);
-            if (wsum > 0) cap[c] = float(kRingCap * num[c] / wsum);
-        }
+        const auto window = [&](double dd) {
+            const double u = std::clamp((r_out - dd) / (r_out - r_in), 0.0, 1.0);
+            return float(u * u * (3.0 - 2.0 * u));
+        };
+        // B by push-pull on a crop reaching `margin` beyond the window.
+        const int fx0 = std::max(0, int(p.sun0_px - margin)), fx1 = std::min(w, int(p.sun0_px + margin) + 1);
+        const int fy0 = std::max(0, int(p.sun0_py - margin)), fy1 = std::min(h, int(p.sun0_py + margin) + 1);
         const int gx0 = std::max(0, int(p.sun0_px - r_out)), gx1 = std::min(w, int(p.sun0_px + r_out) + 1);
         const int gy0 = std::max(0, int(p.sun0_py - r_out)), gy1 = std::min(h, int(p.sun0_py + r_out) + 1);
-        if (gx1 > gx0 && gy1 > gy0) {
+        if (fx1 > fx0 && fy1 > fy0 && gx1 > gx0 && gy1 > gy0) {
+            ImageF crop = ImageF::uninitialized(fx1 - fx0, fy1 - fy0, 3), hole(fx1 - fx0, fy1 - fy0, 1);
+            parallel_ranges(fy1 - fy0, ctx, [&](int ya, int yb) {
+                for (int y = fy0 + ya; y < fy0 + yb; ++y)
+                    for (int x = fx0; x < fx1; ++x) {
+                        for (int c = 0; c < 3; ++c) crop.at(x - fx0, y - fy0, c) = photo.at(x, y, c);
+                        hole.at(x - fx0, y - fy0, 0) = std::max(window(dist(x, y)), 1.0f - alpha.at(x, y, 0));
+                    }
+            });
+            const ImageF fill = push_pull_fill(crop, hole, ctx);
             p.glare.x0 = gx0;
             p.glare.y0 = gy0;
             p.glare.values = ImageF(gx1 - gx0, gy1 - gy0, 3, 0.0f);
@@ -259,18 +251,13 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
             parallel_ranges(gy1 - gy0, ctx, [&](int ya, int yb) {
                 for (int y = gy0 + ya; y < gy0 + yb; ++y)
                     for (int x = gx0; x < gx1; ++x) {
-                        const double d = dist(x, y);
-                        if (d >= r_out) continue;
-                        const double u = std::clamp((r_out - d) / (r_out - r_in), 0.0, 1.0);
-                        const float smooth = float(u * u * (3.0 - 2.0 * u));
+                        const float smooth = window(dist(x, y));
                         p.glare_window.values.at(x - gx0, y - gy0, 0) = smooth;
                         const float win = smooth * alpha.at(x, y, 0);
                         if (win <= 0.0f) continue;
-                        float b[3];
-                        f0_at(x, y, b);
+                        const float* bk = fill.pixel(x - fx0, y - fy0);
                         float* o = p.glare.values.pixel(x - gx0, y - gy0);
-                        for (int c = 0; c < 3; ++c)
-                            o[c] = win * std::max(0.0f, photo.at(x, y, c) - std::min(k[c] * b[c], cap[c]));
+                        for (int c = 0; c < 3; ++c) o[c] = win * std::max(0.0f, photo.at(x, y, c) - bk[c]);
                     }
             });
         }
@@ -283,8 +270,8 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
             for (int x = gx0; x < gx1; x += 2) {
                 const double a = alpha.at(x, y, 0);
                 if (a <= 0.5) continue;
-                const double d = dist(x, y);
-                const int bin = int(d / p.glare_bin_px);
+                const double dd = dist(x, y);
+                const int bin = int(dd / p.glare_bin_px);
                 if (bin >= bins) continue;
                 const float* g = p.glare.values.pixel(x - gx0, y - gy0);
                 for (int c = 0; c < 3; ++c) sum[std::size_t(bin) * 3 + std::size_t(c)] += g[c] / a;
