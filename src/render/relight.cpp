@@ -253,22 +253,37 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     // Inside the photo's glare window "clouds" are mostly the halo: clear sky once moved.
     const MapCrop& glare_window = p.glare_window;
     const float mf = float(moved);
-    const auto sky_pixel = [&](int x, int y, const float* cs_px, float o[3]) {
-        float g[6];
-        rp.sample_n<6>(x, y, g);
-        const int x0 = half_x.i0[std::size_t(x)], x1 = half_x.i1[std::size_t(x)];
-        const int y0 = half_y.i0[std::size_t(y)], y1 = half_y.i1[std::size_t(y)];
-        const float hx = half_x.t[std::size_t(x)], hy = half_y.t[std::size_t(y)];
-        const float *q00 = cr1.pixel(x0, y0), *q10 = cr1.pixel(x1, y0);
-        const float *q01 = cr1.pixel(x0, y1), *q11 = cr1.pixel(x1, y1);
+    // Per row: the grid and the half-size sky interpolated vertically once (`gv`, 6 gw floats;
+    // `hv`, 3 x half width), then each pixel interpolates horizontally.
+    const int hw = cr1.width();
+    const auto prepare_row = [&](int y, float* gv, float* hv) {
+        const int j = y >> rp.shift;
+        const float ty = float(y & (rp.step - 1)) / float(rp.step);
+        const float* ga = rp.values.row(j);
+        const float* gb = rp.values.row(j + 1);
+        for (int i = 0; i < 6 * gw; ++i) gv[i] = ga[i] + ty * (gb[i] - ga[i]);
+        const float* c0 = cr1.row(half_y.i0[std::size_t(y)]);
+        const float* c1 = cr1.row(half_y.i1[std::size_t(y)]);
+        const float hy = half_y.t[std::size_t(y)];
+        for (int i = 0; i < 3 * hw; ++i) hv[i] = c0[i] + hy * (c1[i] - c0[i]);
+    };
+    const auto sky_pixel = [&](int x, int y, const float* gv, const float* hv, const float* cs_px, float o[3]) {
+        const int i = x >> rp.shift;
+        const float tx = float(x & (rp.step - 1)) / float(rp.step);
+        const float* g0 = gv + 6 * i;
+        const float* g1 = g0 + 6;
+        const float* h0 = hv + 3 * half_x.i0[std::size_t(x)];
+        const float* h1 = hv + 3 * half_x.i1[std::size_t(x)];
+        const float hx = half_x.t[std::size_t(x)];
         float cloud = cloud_map ? cloud_map->at(x, y, 0) : 0.0f;
         if (glare_window.contains(x, y))
             cloud *= 1.0f - mf * glare_window.values.at(x - glare_window.x0, y - glare_window.y0, 0);
         const float mix = (1.0f - cloud) * tf, keep = 1.0f - mix;  // c + (1 - c)(1 - t) = 1 - (1 - c) t
         for (int c = 0; c < 3; ++c) {
-            const float top = q00[c] + hx * (q10[c] - q00[c]), bot = q01[c] + hx * (q11[c] - q01[c]);
-            const float r1 = top + hy * (bot - top);
-            o[c] = cs_px[c] * g[c] * keep + mix * (tf * r1 + g[3 + c]);
+            const float ratio = g0[c] + tx * (g1[c] - g0[c]);
+            const float paper = g0[3 + c] + tx * (g1[3 + c] - g0[3 + c]);
+            const float r1 = h0[c] + hx * (h1[c] - h0[c]);
+            o[c] = cs_px[c] * ratio * keep + mix * (tf * r1 + paper);
         }
     };
 
@@ -279,16 +294,21 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     // visibility. An unmoved sun leaves the photo as it is.
     const MapCrop& glare = p.glare;
     const bool remove_glare = !glare.values.empty() && moved > 0.0;
-    const auto final_sky = [&](int x, int y, float o[3]) {
-        if (remove_glare && glare.contains(x, y)) {
-            const float* ph = photo.pixel(x, y);
-            const float* g = glare.values.pixel(x - glare.x0, y - glare.y0);
-            const float cs[3] = {ph[0] - mf * g[0], ph[1] - mf * g[1], ph[2] - mf * g[2]};
-            sky_pixel(x, y, cs, o);
-        } else {
-            sky_pixel(x, y, photo.pixel(x, y), o);
+    // The final sky of row y into `out` (3 w floats); gv, hv: scratch of prepare_row's sizes.
+    const auto sky_row = [&](int y, float* gv, float* hv, float* out) {
+        prepare_row(y, gv, hv);
+        for (int x = 0; x < w; ++x) {
+            if (remove_glare && glare.contains(x, y)) {
+                const float* ph = photo.pixel(x, y);
+                const float* g = glare.values.pixel(x - glare.x0, y - glare.y0);
+                const float cs[3] = {ph[0] - mf * g[0], ph[1] - mf * g[1], ph[2] - mf * g[2]};
+                sky_pixel(x, y, gv, hv, cs, out + 3 * x);
+            } else {
+                sky_pixel(x, y, gv, hv, photo.pixel(x, y), out + 3 * x);
+            }
         }
     };
+    const std::size_t gv_size = std::size_t(6 * gw), hv_size = std::size_t(3 * hw);
 
     // Foreground gain (eq. 13, replaced in luminance, see the file comment) and Hunt's s.
     std::array<double, 3> gain{1.0, 1.0, 1.0};
@@ -310,14 +330,15 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                     photo.roi(), ctx, std::array<double, 4>{},
                     [&](const Roi& r) {
                         std::array<double, 4> q{};
-                        for (int y = r.y0; y < r.y1; ++y)
+                        std::vector<float> gv(gv_size), hv(hv_size), row(std::size_t(3 * w));
+                        for (int y = r.y0; y < r.y1; ++y) {
+                            sky_row(y, gv.data(), hv.data(), row.data());
                             for (int x = r.x0; x < r.x1; ++x) {
                                 const double a = alpha.at(x, y, 0);
                                 if (a <= 0.0) continue;
-                                float o[3];
-                                final_sky(x, y, o);
-                                for (int c = 0; c < 3; ++c) q[std::size_t(c)] += a * o[c];
+                                for (int c = 0; c < 3; ++c) q[std::size_t(c)] += a * row[std::size_t(3 * x + c)];
                             }
+                        }
                         return q;
                     },
                     [](std::array<double, 4> a, const std::array<double, 4>& b) {
@@ -374,14 +395,14 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         // the compression as flat loops over 3w floats that the compiler vectorises.
         parallel_ranges(h, ctx, [&](int y0, int y1) {
             std::vector<float> sk(std::size_t(3 * w)), fg(std::size_t(3 * w)), planes(std::size_t(4 * w));
-            std::vector<float> haze(aerial ? std::size_t(3 * w) : 0);
+            std::vector<float> haze(aerial ? std::size_t(3 * w) : 0), gv(gv_size), hv(hv_size);
             float* pr = planes.data();
             float* pg = pr + w;
             float* pbl = pg + w;
             float* pl = pbl + w;
             for (int y = y0; y < y1; ++y) {
                 const float* ph = photo.row(y);
-                for (int x = 0; x < w; ++x) final_sky(x, y, &sk[std::size_t(3 * x)]);
+                sky_row(y, gv.data(), hv.data(), sk.data());
                 // Foreground in planes (r, g, b rows) so the Hunt powers vectorise.
                 if (aerial) {
                     // The photo's haze H = min(S0, 0.8 P) (the in-scatter at the original
