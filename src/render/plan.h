@@ -26,27 +26,9 @@ struct CoarseGrid {
     /// The step for a w x h frame.
     static int shift_for(int w, int h) { return std::max(w, h) >= 1024 ? 3 : 2; }
 
-    /// Bilinear value at frame pixel (x, y) (always in range: the grid has ceil(w / step) + 1
-    /// nodes, and x = step i + k weighs node i + 1 by k / step).
-    void sample(int x, int y, float* out) const {
-        if (values.channels() == 6) sample_n<6>(x, y, out);
-        else sample_n<3>(x, y, out);
-    }
-    template <int c>
-    void sample_n(int x, int y, float* out) const {
-        const int i = x >> shift, j = y >> shift;
-        const float inv = 1.0f / float(step);
-        const float tx = float(x & (step - 1)) * inv, ty = float(y & (step - 1)) * inv;
-        const float* a = values.pixel(i, j);
-        const float* b = a + c;
-        const float* d0 = values.pixel(i, j + 1);
-        const float* d1 = d0 + c;
-        for (int k = 0; k < c; ++k) {
-            const float top = a[k] + tx * (b[k] - a[k]);
-            const float bot = d0[k] + tx * (d1[k] - d0[k]);
-            out[k] = top + ty * (bot - top);
-        }
-    }
+    // Frame pixel (x, y) lies between nodes x >> shift and the next (always in range: the
+    // grid has ceil(w / step) + 1 nodes), weight (x & (step - 1)) / step on the second; the
+    // frame interpolates a row at a time (relight.cpp).
 };
 
 /// The transfer f applied to a small (1/kSmallFactor) render, on the CoarseGrid of a

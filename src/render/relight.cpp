@@ -12,7 +12,8 @@
 // of the transferred renders, Cs f(Cr_new) / f(Cr_orig):
 //     C's = (1 - t) Cs f(Cr_new) / f(Cr_orig) + t P,   t = 1 - exp(-(angle / scale)^2),
 // so t = 0 (sun unmoved) returns the photo's sky exactly and t -> 1 the paper's. Cloud
-// pixels (soft mask c) keep the relit photo clouds whatever t (no cloud renderer yet).
+// pixels keep the relit photo clouds whatever t (no cloud renderer yet); the split uses the
+// soft cloud mask blurred by 2 % of the frame height (plan.cpp).
 // The photo's sun and its glare are a layer G (plan.cpp): once the sun has moved (over 1
 // degree) they are taken out of the photo's sky and added back around the new sun after the
 // blend, with the new sun disc (rendered, limb-darkened, behind clouds).
@@ -23,14 +24,15 @@
 // monotonically as the sun sets, keeping eq. 13's colour (--foreground-gain sky). By default
 // (irradiance) the colour comes from the irradiance ratio per channel as well: eq. 13's
 // colour follows the VISIBLE sky, which turns white toward the sun and blue away from it,
-// so a sideways move of the sun recoloured the ground by up to 6 % on the shared photos. Hunt effect (eq. 14):
-// C''f = (C'f / L'f)^s L'f with s = (visible fraction ratio) x (direct solar illuminance on
-// the ground, new / original, at most 1)^(1/4): the paper's "normalised cosine-weighted
-// power of the visible sun", softened by the 4th root because the plain ratio already greys
+// so a sideways move of the sun recoloured the ground by up to 6 % on the shared photos.
+// Hunt effect (eq. 14): C''f = (C'f / L'f)^s L'f with s = (visible fraction ratio) x
+// (direct solar illuminance on the ground, new / original, at most 1)^(1/4): the paper's
+// "normalised cosine-weighted power of the visible sun", softened by the 4th root because the plain ratio already greys
 // a golden-hour scene (sun at 10 degrees: ratio 0.2), which real golden hours are not.
 //
-// Blend (6.3): Laplacian pyramids of C's and C''f, weighted by the soft sky alpha's Gaussian
-// pyramid, in the compressed domain x / (1 + x) (an HDR sky would leak into the ground).
+// Blend (6.3): Laplacian pyramids of C's and C''f (4 levels, pyramid.h), weighted by the
+// soft sky alpha's Gaussian pyramid, in the compressed domain x / (1 + x) (an HDR sky would
+// leak into the ground). Optional aerial perspective on the foreground (see the layers pass).
 // Tone mapping: Reinhard 2002 with key scale k = (log-average of the photo / of the
 // frame)^adaptation (a camera partly re-exposing; 1 is Reinhard's own normalisation) and
 // white point max(1, k x 99.9th percentile luminance off the sun disc): white 1 and k 1 are
@@ -38,9 +40,8 @@
 //
 // Cost. Everything that depends on the photo and not on the new sun is in the RelightPlan
 // (plan.cpp). A frame renders the sky for the new sun at 1/2 and at 1/4 size (one shared
-// sky-view table), applies f on the coarse grid, takes the glare out of the photo's sky on
-// its crop, then makes the sky and foreground layers, compresses them and forms the
-// blend's difference image in ONE pass, builds that image's pyramid, collapses it (EXPAND
+// sky-view table), applies f on the coarse grid, then makes the sky (glare taken out) and
+// foreground layers, compresses them and forms the blend's difference image in ONE pass, builds that image's pyramid, collapses it (EXPAND
 // inline), and decompresses, adds the disc and the glare, exposes and gathers the tone-map
 // statistics in one more.
 #include <sunshift/render/relight.h>
