@@ -210,7 +210,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     // colour and brightness, so the restored patch shows no edge. The glare is
     // G = max(0, photo - B) x window x alpha. Earlier estimates from the render (k f(Cr0),
     // matched on a ring) left a flat disc of the ring's colour inside the warm halo.
-    // HYTA marks the bright halo as cloud; inside the window the frame treats such "clouds"
+    // HYTA marks the bright halo as cloud; near the old sun the frame treats such "clouds"
     // as clear sky once the sun has moved (relight.cpp).
     if (sc.sun.present && p.has_sky) {
         ScopedTimer tm(timings, "Plan: glare layer");
@@ -245,14 +245,10 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
             p.glare.x0 = gx0;
             p.glare.y0 = gy0;
             p.glare.values = ImageF(gx1 - gx0, gy1 - gy0, 3, 0.0f);
-            p.glare_window.x0 = gx0;
-            p.glare_window.y0 = gy0;
-            p.glare_window.values = ImageF(gx1 - gx0, gy1 - gy0, 1, 0.0f);
             parallel_ranges(gy1 - gy0, ctx, [&](int ya, int yb) {
                 for (int y = gy0 + ya; y < gy0 + yb; ++y)
                     for (int x = gx0; x < gx1; ++x) {
                         const float smooth = window(dist(x, y));
-                        p.glare_window.values.at(x - gx0, y - gy0, 0) = smooth;
                         const float win = smooth * alpha.at(x, y, 0);
                         if (win <= 0.0f) continue;
                         const float* bk = fill.pixel(x - fx0, y - fy0);
@@ -265,6 +261,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         const int bins = std::clamp(int(r_out), 8, 1024);
         p.glare_bin_px = r_out / bins;
         p.glare_radius_px = r_out;
+        p.sun_radius_px = r;
         std::vector<double> sum(std::size_t(bins) * 3, 0.0), cnt(std::size_t(bins), 0.0);
         for (int y = gy0; y < gy1; y += 2)
             for (int x = gx0; x < gx1; x += 2) {

@@ -98,13 +98,13 @@ struct RelightPlan::Data {
     /// photo minus its glare-free sky there (see plan.cpp). Removed from the photo's sky and
     /// added back at the new sun's position when the sun moves.
     MapCrop glare;
-    MapCrop glare_window;  ///< the window alone (1 channel, same crop)
     /// Its radial mean profile (per channel, bins of glare_bin_px from the sun's centre over
     /// sky pixels, non-increasing): the glare drawn around a moved sun, symmetric so that no
     /// skyline that cut the photo's glare moves with it.
     std::vector<float> glare_profile;      ///< bins x 3
     double glare_bin_px = 1;
-    double glare_radius_px = 0;            ///< outer radius of the glare window
+    double glare_radius_px = 0;            ///< outer radius of the glare window (2.5 sun radii)
+    double sun_radius_px = 0;              ///< the sun radius r the window is made from
     double sun0_px = 0, sun0_py = 0;       ///< the photo's sun, pixels
     glm::dvec3 sun_disc_radiance0{0.0};    ///< radiance at the original disc centre
 

@@ -251,9 +251,15 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
             }
     }
     const ImageF* cloud_map = p.cloud_split.empty() ? nullptr : &p.cloud_split;
-    // Inside the photo's glare window "clouds" are mostly the halo: clear sky once moved.
-    const MapCrop& glare_window = p.glare_window;
+    // Near the photo's sun "clouds" are mostly its halo (HYTA calls a bright hazy halo cloud):
+    // once the sun has moved they count as clear sky, by a Gaussian weight exp(-(d / R)^2)
+    // of the distance from the old sun, R = 4 sun radii: a wide, smooth falloff, since a
+    // window's edge showed as a disc or a crescent where clear sky and kept clouds met.
     const float mf = float(moved);
+    const bool halo_clear = p.sun_radius_px > 0 && moved > 0.0;
+    const float halo_x = float(p.sun0_px), halo_y = float(p.sun0_py);
+    const float halo_r = float(4.0 * p.sun_radius_px);
+    const float halo_inv2 = halo_r > 0 ? 1.0f / (halo_r * halo_r) : 0.0f;
     // Per row: the grid and the half-size sky interpolated vertically once (`gv`, 6 gw floats;
     // `hv`, 3 x half width), then each pixel interpolates horizontally.
     const int hw = cr1.width();
@@ -277,8 +283,11 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         const float* h1 = hv + 3 * half_x.i1[std::size_t(x)];
         const float hx = half_x.t[std::size_t(x)];
         float cloud = cloud_map ? cloud_map->at(x, y, 0) : 0.0f;
-        if (glare_window.contains(x, y))
-            cloud *= 1.0f - mf * glare_window.values.at(x - glare_window.x0, y - glare_window.y0, 0);
+        if (halo_clear && cloud > 0.0f) {
+            const float dx = float(x) + 0.5f - halo_x, dy = float(y) + 0.5f - halo_y;
+            const float q = (dx * dx + dy * dy) * halo_inv2;
+            if (q < 9.0f) cloud *= 1.0f - mf * fast_exp2(-1.442695f * q);
+        }
         const float mix = (1.0f - cloud) * tf, keep = 1.0f - mix;  // c + (1 - c)(1 - t) = 1 - (1 - c) t
         for (int c = 0; c < 3; ++c) {
             const float ratio = g0[c] + tx * (g1[c] - g0[c]);
