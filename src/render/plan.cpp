@@ -22,6 +22,8 @@ using analysis::detail::parallel_ranges;
 // Glare window: a smoothstep from kGlareIn to kGlareOut sun radii; the push-pull crop
 // reaches kFillMargin radii from the sun.
 constexpr double kGlareIn = 1.2, kGlareOut = 2.5, kFillMargin = 2.9;
+// The halo "clouds" cleared around a moved sun: a Gaussian of this many sun radii.
+constexpr double kHaloClear = 4.0;
 
 double lum3(const std::array<double, 4>& m) { return 0.2126 * m[0] + 0.7152 * m[1] + 0.0722 * m[2]; }
 
@@ -297,6 +299,19 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         }
         const glm::dvec3 centre = p.sun0;
         p.sun_disc_radiance0 = sky.sun_radiance(p.camera_pos, centre, p.sun0, 1.0);
+    }
+    if (!p.cloud_split.empty() && p.sun_radius_px > 0) {
+        ScopedTimer tm(timings, "Plan: cloud halo");
+        const double big_r = kHaloClear * p.sun_radius_px, inv2 = 1.0 / (big_r * big_r);
+        p.cloud_halo = ImageF::uninitialized(w, h, 1);
+        parallel_ranges(h, ctx, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y)
+                for (int x = 0; x < w; ++x) {
+                    const double dx = x + 0.5 - p.sun0_px, dy = y + 0.5 - p.sun0_py;
+                    const double q = (dx * dx + dy * dy) * inv2;
+                    p.cloud_halo.at(x, y, 0) = q < 9.0 ? float(p.cloud_split.at(x, y, 0) * std::exp(-q)) : 0.0f;
+                }
+        });
     }
     {
         ScopedTimer tm(timings, "Plan: photo log-average");

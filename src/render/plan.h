@@ -94,6 +94,12 @@ struct RelightPlan::Data {
     /// between relit photo clouds and the moved clear sky: the mask's own edges are hard
     /// wherever HYTA misjudges haze or twilight gradients, and the split showed them.
     ImageF cloud_split;
+    /// The part of cloud_split that is the photo sun's halo: cloud_split x exp(-(d / 4 r)^2),
+    /// d the distance from the photo's sun, r its radius (HYTA calls a bright hazy halo
+    /// cloud); once the sun moves it counts as clear sky. A wide, smooth weight: a window's
+    /// edge showed as a disc or a crescent where clear sky and kept clouds met. Empty
+    /// without a sun.
+    ImageF cloud_halo;
     /// The photo's sun and its glare as a layer (3 channels, photo units, on its crop): the
     /// photo minus its glare-free sky there (see plan.cpp). Removed from the photo's sky and
     /// added back at the new sun's position when the sun moves.

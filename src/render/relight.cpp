@@ -251,15 +251,10 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
             }
     }
     const ImageF* cloud_map = p.cloud_split.empty() ? nullptr : &p.cloud_split;
-    // Near the photo's sun "clouds" are mostly its halo (HYTA calls a bright hazy halo cloud):
-    // once the sun has moved they count as clear sky, by a Gaussian weight exp(-(d / R)^2)
-    // of the distance from the old sun, R = 4 sun radii: a wide, smooth falloff, since a
-    // window's edge showed as a disc or a crescent where clear sky and kept clouds met.
+    // Near the photo's sun "clouds" are mostly its halo: once the sun has moved their weight
+    // drops by the plan's cloud_halo (m x cloud x exp(-(d / 4 r)^2)).
     const float mf = float(moved);
-    const bool halo_clear = p.sun_radius_px > 0 && moved > 0.0;
-    const float halo_x = float(p.sun0_px), halo_y = float(p.sun0_py);
-    const float halo_r = float(4.0 * p.sun_radius_px);
-    const float halo_inv2 = halo_r > 0 ? 1.0f / (halo_r * halo_r) : 0.0f;
+    const bool halo_clear = !p.cloud_halo.empty() && moved > 0.0;
     // Per row: the grid and the half-size sky interpolated vertically once (`gv`, 6 gw floats;
     // `hv`, 3 x half width), then each pixel interpolates horizontally.
     const int hw = cr1.width();
@@ -283,11 +278,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         const float* h1 = hv + 3 * half_x.i1[std::size_t(x)];
         const float hx = half_x.t[std::size_t(x)];
         float cloud = cloud_map ? cloud_map->at(x, y, 0) : 0.0f;
-        if (halo_clear && cloud > 0.0f) {
-            const float dx = float(x) + 0.5f - halo_x, dy = float(y) + 0.5f - halo_y;
-            const float q = (dx * dx + dy * dy) * halo_inv2;
-            if (q < 9.0f) cloud *= 1.0f - mf * fast_exp2(-1.442695f * q);
-        }
+        if (halo_clear) cloud -= mf * p.cloud_halo.at(x, y, 0);
         const float mix = (1.0f - cloud) * tf, keep = 1.0f - mix;  // c + (1 - c)(1 - t) = 1 - (1 - c) t
         for (int c = 0; c < 3; ++c) {
             const float ratio = g0[c] + tx * (g1[c] - g0[c]);
