@@ -295,10 +295,11 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     // visibility. An unmoved sun leaves the photo as it is.
     const MapCrop& glare = p.glare;
     const bool remove_glare = !glare.values.empty() && moved > 0.0;
-    // The final sky of row y into `out` (3 w floats); gv, hv: scratch of prepare_row's sizes.
-    const auto sky_row = [&](int y, float* gv, float* hv, float* out) {
+    // The final sky of row y, pixels [x0, x1), into `out` (indexed by x, 3 w floats); gv, hv:
+    // scratch of prepare_row's sizes.
+    const auto sky_row = [&](int y, int x0, int x1, float* gv, float* hv, float* out) {
         prepare_row(y, gv, hv);
-        for (int x = 0; x < w; ++x) {
+        for (int x = x0; x < x1; ++x) {
             if (remove_glare && glare.contains(x, y)) {
                 const float* ph = photo.pixel(x, y);
                 const float* g = glare.values.pixel(x - glare.x0, y - glare.y0);
@@ -333,7 +334,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                         std::array<double, 4> q{};
                         std::vector<float> gv(gv_size), hv(hv_size), row(std::size_t(3 * w));
                         for (int y = r.y0; y < r.y1; ++y) {
-                            sky_row(y, gv.data(), hv.data(), row.data());
+                            sky_row(y, r.x0, r.x1, gv.data(), hv.data(), row.data());
                             for (int x = r.x0; x < r.x1; ++x) {
                                 const double a = alpha.at(x, y, 0);
                                 if (a <= 0.0) continue;
@@ -403,7 +404,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
             float* pl = pbl + w;
             for (int y = y0; y < y1; ++y) {
                 const float* ph = photo.row(y);
-                sky_row(y, gv.data(), hv.data(), sk.data());
+                sky_row(y, 0, w, gv.data(), hv.data(), sk.data());
                 // Foreground in planes (r, g, b rows) so the Hunt powers vectorise.
                 if (aerial) {
                     // The photo's haze H = min(S0, 0.8 P) (the in-scatter at the original
