@@ -88,7 +88,14 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
     }
     {
         ScopedTimer t(timings, "Horizon + camera");
+        // Cloud that stopped the sweep early joins the sky. The horizon, which the border
+        // decides, is found again unless the first one was trusted (and then limited the
+        // extension) and no reflection was cut away.
         sc.horizon = estimate_horizon(border, w, h, s.horizon);
+        const bool trusted = horizon_trusted(border, sc.horizon, h);
+        border = extend_sky_border(display, border, sc.horizon, s.sky, s.horizon.max_roll_deg, ctx);
+        if ((!trusted && border.extended_px > 0) || border.cut_px > 0)
+            sc.horizon = estimate_horizon(border, w, h, s.horizon);
         choose_vfov(s.camera, info, sc.camera);
         const std::string source = sc.camera.vfov_source;
         sc.camera = camera_from_horizon(sc.horizon, w, h, sc.camera.vfov_deg);
@@ -97,6 +104,8 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
     {
         ScopedTimer t(timings, "Sky mask + alpha");
         build_sky_mask(display, border, sc.horizon, s.sky, ctx, sc.sky_mask, sc.sky_alpha, sc.sky);
+        sc.sky.extended = border.extended_px;
+        sc.sky.cut = border.cut_px;
     }
     {
         ScopedTimer t(timings, "Sun");

@@ -84,6 +84,8 @@ json settings_json(const AnalysisSettings& s) {
                 {"gamma", s.sky.gamma}, {"blue_reset", s.sky.blue_reset},
                 {"median_size", s.sky.median_size}, {"refine", s.sky.refine},
                 {"not_sky_sigma", s.sky.not_sky_sigma}, {"is_sky_sigma", s.sky.is_sky_sigma},
+                {"extend", s.sky.extend}, {"extend_texture", s.sky.extend_texture},
+                {"extend_gap", s.sky.extend_gap}, {"barrier_support", s.sky.barrier_support},
                 {"alpha_radius", s.sky.alpha_radius}, {"alpha_epsilon", s.sky.alpha_epsilon}};
     j["clouds"] = {{"unimodal_std", s.clouds.unimodal_std}, {"unimodal_tau", s.clouds.unimodal_tau},
                    {"histogram_bins", s.clouds.histogram_bins}, {"blur_sigma", s.clouds.blur_sigma},
@@ -144,7 +146,8 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
                    {"vfov_deg", sc.camera.vfov_deg}, {"vfov_source", sc.camera.vfov_source}};
     j["sky"] = {{"threshold", sc.sky.threshold}, {"energy", sc.sky.energy},
                 {"sky_fraction", sc.sky.sky_fraction}, {"status", sc.sky.status},
-                {"refined_to_ground", sc.sky.refined_to_ground}, {"refined_to_sky", sc.sky.refined_to_sky}};
+                {"refined_to_ground", sc.sky.refined_to_ground}, {"refined_to_sky", sc.sky.refined_to_sky},
+                {"extended", sc.sky.extended}, {"cut", sc.sky.cut}};
     j["clouds"] = {{"threshold", sc.clouds.threshold}, {"method", sc.clouds.method},
                    {"ratio_std", sc.clouds.ratio_std}, {"cloud_fraction", sc.clouds.cloud_fraction}};
     j["depth"] = {{"source", sc.depth_info.source}, {"near_m", sc.depth_info.near_m}, {"far_m", sc.depth_info.far_m}};

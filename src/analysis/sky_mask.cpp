@@ -11,7 +11,8 @@
 //  - Below the border and above the horizon line, a pixel is sky when d < is_sky_sigma and
 //    it belongs to a small connected patch of such pixels (under 0.2 % of the image: sky
 //    seen through gaps in a tree line) or to a patch that touches the border from below
-//    (the border stopped early on a cloud edge in that column). Other large sky-coloured
+//    (the border stopped early on a cloud edge in that column) or comes within h/200 pixels
+//    of the sky (sky seen past a cable or a branch). Other large sky-coloured
 //    regions are usually hazy mountains or water and stay ground; nothing below the horizon
 //    becomes sky (a lake's reflection is the sky's colour).
 // Soft alpha: the guided filter (He et al. 2010) of the binary mask with the grey image as
@@ -106,9 +107,14 @@ void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizo
             std::nth_element(window.begin(), window.begin() + window.size() / 2, window.end());
             wide[std::size_t(x)] = window[window.size() / 2];
         }
+        // Nothing below a shore line found by extend_sky_border becomes sky.
+        const auto below_barrier = [&](int x, int y) {
+            return !border.barrier.empty() && y >= border.barrier[std::size_t(x)];
+        };
         for (int x = 0; x < w; ++x) {
             const int b = border.rows[std::size_t(x)], m = wide[std::size_t(x)];
-            for (int y = b; y < m; ++y)
+            const int up = border.barrier.empty() ? m : std::min(m, border.barrier[std::size_t(x)]);
+            for (int y = b; y < up; ++y)
                 if (mahalanobis(model, display.pixel(x, y)) < s.not_sky_sigma) {
                     mask.at(x, y, 0) = 1.0f;
                     ++stats.refined_to_sky;
@@ -140,7 +146,7 @@ void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizo
                             m[x] = 0.0f;
                             ++ground_counts[std::size_t(y)];
                         }
-                    } else if (d < s.is_sky_sigma && y + 0.5 < horizon_y(x + 0.5)) {
+                    } else if (d < s.is_sky_sigma && y + 0.5 < horizon_y(x + 0.5) && !below_barrier(x, y)) {
                         c[x] = 255;
                     }
                 }
@@ -153,12 +159,29 @@ void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizo
         std::vector<char> keep(std::size_t(std::max(n, 1)), 0);
         for (int i = 1; i < n; ++i) keep[std::size_t(i)] = cc_stats.at<int>(i, cv::CC_STAT_AREA) <= max_area;
         // Patches touching the sky just below the border (columns where a cloud edge stopped
-        // the border early) join the sky whatever their size.
+        // the border early), or within a few pixels of the sky (sky seen past a cable or a
+        // branch), join the sky whatever their size.
         for (int x = 0; x < w; ++x) {
             const int b = border.rows[std::size_t(x)];
             if (b > 0 && b < h) {
                 const int l = labels.at<int>(b, x);
                 if (l > 0) keep[std::size_t(l)] = 1;
+            }
+        }
+        {
+            const int reach = std::max(2, h / 200);
+            cv::Mat sky8(h, w, CV_8U), near;
+            for (int y = 0; y < h; ++y) {
+                const float* m = mask.row(y);
+                std::uint8_t* o = sky8.ptr<std::uint8_t>(y);
+                for (int x = 0; x < w; ++x) o[x] = m[x] > 0.5f ? 255 : 0;
+            }
+            cv::dilate(sky8, near, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1)));
+            for (int y = 0; y < h; ++y) {
+                const int* l = labels.ptr<int>(y);
+                const std::uint8_t* nr = near.ptr<std::uint8_t>(y);
+                for (int x = 0; x < w; ++x)
+                    if (l[x] > 0 && nr[x]) keep[std::size_t(l[x])] = 1;
             }
         }
         for (int y = 0; y < h; ++y) {

@@ -41,6 +41,15 @@ TEST_CASE("real photos: sky fraction, horizon and roll are sensible", "[analysis
         {"cumulus_sea_palm_island_01.png", 0.20, 0.45, 0.35, 0.60, 2.0},
         {"sun_visible_partly_cloudy_sea_rocks_01.jpg", 0.35, 0.60, 0.40, 0.60, 2.0},
         {"dawn_snow_peaks_dark_sky_01.jpg", 0.45, 0.75, 0.55, 0.85, 3.0},
+        // Cloud that stops the sweep (sky_extend.cpp): a dark storm deck over a road, orange
+        // and grey sunset clouds over a lake (the sweep alone: 32 % and 7 % sky), a dusk sky
+        // of dark cumulus only (the sweep alone: no sky).
+        {"overcast_storm_road_01.jpg", 0.40, 0.70, 0.55, 0.70, 2.0},
+        {"sunset_clouds_lake_boats_01.jpg", 0.25, 0.45, 0.25, 0.45, 2.0},
+        {"sky_only_dusk_cumulus_01.jpg", 0.65, 0.98, 0.60, 1.00, 2.0},
+        // A lake mirroring a twilight sky under a thin straight shore: the sweep took part of
+        // the reflection (horizon at 0.91); the shore line cuts it back.
+        {"twilight_clear_lake_reflection_01.jpg", 0.58, 0.72, 0.58, 0.72, 2.0},
     };
     for (const Case& c : cases) {
         INFO(c.name);

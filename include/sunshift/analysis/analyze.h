@@ -33,12 +33,31 @@ struct SkyBorder {
     double energy = 0.0;    ///< J_t at t
     bool found = false;     ///< false if no threshold split the image into sky and ground
     double texture_ratio = 0.0;  ///< mean gradient of the sky side over the ground side's
+    double extend_tau = 0.0;     ///< texture threshold of extend_sky_border (0 if not run)
+    std::int64_t extended_px = 0;  ///< pixels extend_sky_border added to the sky
+    std::int64_t cut_px = 0;       ///< sky pixels below a shore line it removed
+    int barrier_votes = 0;         ///< columns crossing that line (0: none found)
+    /// That line per column (first row that cannot be sky); empty when none was found.
+    std::vector<int> barrier;
 };
 
 /// Shen & Wang's border sweep over t in [t_min, t_max] (one pass over the image: see
 /// sky_border.cpp), then the median filter. `display` is RGB in [0, 1].
 SkyBorder find_sky_border(const ImageF& display, const SkySegmentSettings& settings,
                           const ExecContext& ctx);
+
+/// Extend the border down through smooth cloud that stopped the sweep, never across a
+/// straight shore or sea horizon (whose sky below is cut back to it) nor a trusted `horizon`
+/// of the unextended border (horizon_trusted); sky_extend.cpp.
+/// `max_roll_deg` bounds that line's slope.
+SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, const Horizon& horizon,
+                            const SkySegmentSettings& settings, double max_roll_deg,
+                            const ExecContext& ctx);
+
+/// Whether the horizon estimated from `border` can be relied on: an override, or a line or
+/// skyline below the top 5 % of a border holding at least 15 % of the image as sky (a
+/// border stopped early by cloud gives a horizon as wrong as itself).
+bool horizon_trusted(const SkyBorder& border, const Horizon& horizon, int height);
 
 /// The energy J_t = 1 / (gamma |S_s| + |S_g| + gamma l1_s + l1_g) of two colour classes
 /// given by their 3x3 covariance matrices (row-major). Exposed for tests.

@@ -85,6 +85,18 @@ struct SkySegmentSettings {
     double not_sky_sigma = 6.0;
     /// Mahalanobis distance within which a pixel below the border is sky.
     double is_sky_sigma = 2.0;
+    /// Beyond the paper: extend the border down through smooth, non-vegetation cells (grey,
+    /// dark or coloured cloud that stops the sweep at its first edge; sky_extend.cpp).
+    bool extend = true;
+    /// Texture threshold between the sky's and the ground's median cell texture (0 = the
+    /// sky's, 1 = the ground's).
+    double extend_texture = 0.25;
+    /// Longest run of textured cells a column's walk crosses (a cloud edge), fraction of
+    /// the image height.
+    double extend_gap = 0.02;
+    /// Fraction of the columns whose walks must cross one straight line for it to be a
+    /// shore or sea horizon (a barrier to the extension).
+    double barrier_support = 0.4;
     /// Soft alpha edge: guided filter (He et al. 2010) of the binary mask with the photo's
     /// luminance as guide; radius in pixels at 1000 px image height (scaled with the image).
     double alpha_radius = 6.0;

@@ -1,0 +1,268 @@
+// Extending the sky border through smooth cloud regions (beyond the paper).
+//
+// Shen & Wang's border is the first strong gradient of a column. The paper's blue reset
+// lets it pass bright white cloud, but grey cloud bases, dark storm decks and orange or
+// purple sunset clouds have blue below 128 and stop it at their first edge: everything
+// below becomes "ground" (rectangular cloud blocks once relit), and where every column
+// stops at once the photo is called sky-less. What separates a cloud from the ground
+// below it is texture at the finest scale: cloud interiors are smooth, while vegetation,
+// rock, buildings and ripples keep a pixel-scale gradient everywhere.
+//
+// On cells of f x f pixels (f ~ height / 400), T = mean |dI/dx| + |dI/dy| of the grey
+// image (8-bit units) at full resolution, then a 3 x 3 cell box. A cell is sky-like when
+//   T < tau = max(T_sky + k (T_ground - T_sky), 2.5),
+// T_sky the median T above the border (or of the top rows when there is none), T_ground
+// the median of the bottom quarter, k = settings.extend_texture (0.25); 2.5 is the texture
+// of a JPEG-smooth sky, so an all-sky or motion-blurred photo still has sky-like cells.
+// Bright neutral cells (cumulus tops, bumpy at the pixel scale) may reach 2.4 k. Never
+// sky-like: vegetation (green above red and blue) and silhouettes (darker than 45 % of the
+// sky's median luminance).
+//
+// Each column walks down from its border: sky-like cells extend the sky, runs of other
+// cells up to a gap (2 % of the height; cloud edges are thin lines of texture) are
+// crossed, a longer run ends it. Smooth water is the danger, so the walks are bounded:
+//  - by a trusted horizon of the unextended border (horizon_trusted);
+//  - by a shore: a near-level straight line that at least 40 % of the columns cross when
+//    walking from the top (Hough votes over slope and intercept). The mask adds no sky
+//    below it, and where the sweep's own sky reaches far below it (an eighth of the
+//    height, in 5 % of the columns: a reflection) that sky is cut back to it;
+//  - by ground: a walk that reaches the image bottom found none, and its column keeps its
+//    border unless 70 % of the columns do so (a photo of sky only).
+// A median over 2 % of the width removes single deep columns (a smooth pole). The result
+// is a border again, so the horizon, mask refinement and alpha that follow see one sky.
+#include <sunshift/analysis/analyze.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "analysis/filters.h"
+
+namespace sunshift::analysis {
+namespace {
+
+constexpr double kSmoothFloor = 2.5;  // texture of a JPEG-smooth sky, 8-bit units
+
+double median_of(std::vector<float> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+}
+
+}  // namespace
+
+bool horizon_trusted(const SkyBorder& border, const Horizon& horizon, int height) {
+    if (horizon.method == "override") return true;
+    if (border.rows.empty() || height <= 0) return false;
+    double sky = 0.0;
+    for (int b : border.rows) sky += b;
+    sky /= double(border.rows.size()) * height;
+    const bool below_top = 0.5 * (horizon.y_left_px + horizon.y_right_px) > 0.05 * height;
+    return below_top && sky >= 0.15 && (horizon.method == "line" || horizon.method == "skyline");
+}
+
+SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, const Horizon& horizon,
+                            const SkySegmentSettings& s, double max_roll_deg, const ExecContext& ctx) {
+    SkyBorder out = border;
+    const int w = display.width(), h = display.height();
+    if (!s.extend || w < 8 || h < 8) return out;
+    const int f = std::max(1, int(std::lround(h / 400.0)));
+    const int cw = (w + f - 1) / f, ch = (h + f - 1) / f;
+
+    // Per cell: mean absolute forward differences of the grey image, and the mean colour.
+    const ImageF grey = detail::grey_of(display, ctx);
+    ImageF texture(cw, ch, 1, 0.0f), colour(cw, ch, 3, 0.0f);
+    detail::parallel_ranges(ch, ctx, [&](int r0, int r1) {
+        for (int r = r0; r < r1; ++r) {
+            const int y0 = r * f, y1 = std::min(h, y0 + f);
+            for (int c = 0; c < cw; ++c) {
+                const int x0 = c * f, x1 = std::min(w, x0 + f);
+                double t = 0.0, rgb[3] = {0, 0, 0};
+                for (int y = y0; y < y1; ++y) {
+                    const float* g = grey.row(y);
+                    const float* gn = grey.row(std::min(h - 1, y + 1));
+                    const float* p = display.row(y);
+                    for (int x = x0; x < x1; ++x) {
+                        const int xn = std::min(w - 1, x + 1);
+                        t += std::fabs(g[xn] - g[x]) + std::fabs(gn[x] - g[x]);
+                        for (int k = 0; k < 3; ++k) rgb[k] += p[3 * x + k];
+                    }
+                }
+                const double n = double(y1 - y0) * (x1 - x0);
+                texture.at(c, r, 0) = float(255.0 * t / n);
+                for (int k = 0; k < 3; ++k) colour.at(c, r, k) = float(rgb[k] / n);
+            }
+        }
+    });
+    texture = detail::box_filter(texture, 1, ctx);
+
+    // The border in cell rows (the highest of the cell's columns).
+    std::vector<int> cell_border(static_cast<std::size_t>(cw));
+    for (int c = 0; c < cw; ++c) {
+        int b = h;
+        for (int x = c * f; x < std::min(w, c * f + f); ++x) b = std::min(b, border.rows[std::size_t(x)]);
+        cell_border[std::size_t(c)] = b / f;
+    }
+
+    // Reference texture levels.
+    std::vector<float> sky_t, ground_t, top_t, sky_l, top_l;
+    const auto lum_of = [](const float* p) { return 0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2]; };
+    for (int r = 0; r < ch; ++r)
+        for (int c = 0; c < cw; ++c) {
+            const float v = texture.at(c, r, 0);
+            if (r + 1 < cell_border[std::size_t(c)]) {
+                sky_t.push_back(v);
+                sky_l.push_back(lum_of(colour.pixel(c, r)));
+            }
+            if (r >= ch - ch / 4) ground_t.push_back(v);
+            if (r < std::max(1, ch / 10)) {
+                top_t.push_back(v);
+                top_l.push_back(lum_of(colour.pixel(c, r)));
+            }
+        }
+    const bool have_sky = sky_t.size() > std::size_t(cw * ch / 50);
+    const double t_ground = median_of(ground_t);
+    const double t_sky = have_sky ? median_of(sky_t) : median_of(top_t);
+    // Silhouettes: darker than 45 % of the sky's median (display units), or near black.
+    const double dark = std::max(0.06, 0.45 * (have_sky ? median_of(sky_l) : median_of(top_l)));
+    // JPEG-smooth sky measures 1-3 here whatever the ground: the floor keeps an all-sky or a
+    // motion-blurred photo (no texture contrast) from stopping every walk at once.
+    const double tau = std::max(t_sky + s.extend_texture * (t_ground - t_sky), kSmoothFloor);
+    // Bright neutral cells (cumulus tops, bumpy at the pixel scale) are allowed more.
+    const double tau_white = std::max(t_sky + 2.4 * s.extend_texture * (t_ground - t_sky), kSmoothFloor);
+    out.extend_tau = tau;
+
+    const auto sky_like = [&](int c, int r) {
+        const float* p = colour.pixel(c, r);
+        const float lum = lum_of(p);
+        const float mx = std::max({p[0], p[1], p[2]}), mn = std::min({p[0], p[1], p[2]});
+        const bool white = lum > 0.6f && mx - mn < 0.2f * mx;
+        if (texture.at(c, r, 0) >= (white ? tau_white : tau)) return false;
+        if (lum < dark) return false;                           // silhouette
+        return !(p[1] > 1.05f * p[0] && p[1] > 1.05f * p[2]);  // vegetation
+    };
+    const int gap = std::max(2, int(std::lround(s.extend_gap * ch)));
+    // One column's walk from its border down to `limit(c)` (exclusive): the row after the
+    // last sky-like cell. `crossed` receives the middle rows of the textured runs crossed.
+    const auto walk = [&](int c, int from, int limit, std::vector<int>* crossed) {
+        const int r0 = std::max(0, from);
+        int last = r0 - 1, run = 0;
+        for (int r = r0; r < limit; ++r) {
+            if (sky_like(c, r)) {
+                if (run > 0 && last >= r0 && crossed) crossed->push_back(r - (run + 1) / 2);
+                last = r;
+                run = 0;
+            } else if (++run > gap) {
+                break;
+            }
+        }
+        return last + 1;
+    };
+
+    // Pass 1, no limit: where are the thin textured lines the walks cross?
+    std::vector<std::vector<int>> crossings(static_cast<std::size_t>(cw));
+    for (int c = 0; c < cw; ++c) walk(c, 0, ch, &crossings[std::size_t(c)]);
+
+    // A straight line crossed by many columns is a shore or the sea's horizon with water
+    // below, as smooth as a cloud and never sky: Hough votes over slopes within the
+    // horizon's roll limit (one vote per column and line, +-1 cell), intercept at the
+    // centre column.
+    // Near level only (10 degrees at most): a tilted straight line crossed by smooth sky on
+    // both sides is more often a cable or a contrail than a shore.
+    const double max_slope = std::tan(std::min(max_roll_deg, 10.0) * std::numbers::pi / 180.0);
+    const int slopes = 1 + 2 * int(std::ceil(max_slope * cw / 2.0));  // 2 cells per step over the width
+    std::vector<int> votes(std::size_t(slopes) * std::size_t(ch + 2), 0), stamp(votes.size(), -1);
+    const auto slope_of = [&](int k) { return slopes > 1 ? max_slope * (2.0 * k / (slopes - 1) - 1.0) : 0.0; };
+    for (int c = 0; c < cw; ++c)
+        for (int r : crossings[std::size_t(c)])
+            for (int k = 0; k < slopes; ++k) {
+                const int b = int(std::lround(r - slope_of(k) * (c - 0.5 * cw)));
+                for (int d = -1; d <= 1; ++d) {
+                    if (b + d < 0 || b + d >= ch) continue;
+                    const std::size_t i = std::size_t(k) * (ch + 2) + std::size_t(b + d);
+                    if (stamp[i] != c) {
+                        stamp[i] = c;
+                        ++votes[i];
+                    }
+                }
+            }
+    int best = -1;
+    // Not in the top 5 % of the image: a frame line or a scan edge is crossed everywhere.
+    for (std::size_t i = 0; i < votes.size(); ++i)
+        if (int(i % std::size_t(ch + 2)) >= ch / 20 && votes[i] >= s.barrier_support * cw &&
+            (best < 0 || votes[i] > votes[std::size_t(best)]))
+            best = int(i);
+    // A horizon the sweep's border gives with confidence also ends every walk: tidal flats,
+    // beaches and a bay at dusk are as smooth as cloud.
+    std::vector<int> limit(static_cast<std::size_t>(cw), ch);
+    if (horizon_trusted(border, horizon, h)) {
+        const double t = horizon.theta_deg * std::numbers::pi / 180.0;
+        for (int c = 0; c < cw; ++c) {
+            const double x = (c + 0.5) * f;
+            const double y = 0.5 * h + (horizon.rho_px + std::sin(t) * (x - 0.5 * w)) / std::cos(t);
+            limit[std::size_t(c)] = std::clamp(int(std::floor(y / f)), 0, ch);
+        }
+    }
+    std::vector<int> shore(static_cast<std::size_t>(cw), ch);
+    bool cut = false;
+    if (best >= 0) {
+        const double a = slope_of(best / (ch + 2));
+        const int b = best % (ch + 2);
+        int deep = 0;
+        for (int c = 0; c < cw; ++c) {
+            const int line = std::clamp(int(std::lround(b + a * (c - 0.5 * cw))) - 1, 0, ch);
+            shore[std::size_t(c)] = line;
+            limit[std::size_t(c)] = std::min(limit[std::size_t(c)], line);
+            deep += cell_border[std::size_t(c)] > line + ch / 8;
+        }
+        // The sweep's sky below the line is a reflection when it reaches deep: an eighth of
+        // the height, in 5 % of the columns or more. (A level ridge of haze is crossed the
+        // same way; the sun's glare dipping a little below it is no lake.)
+        cut = deep >= 0.05 * cw;
+        out.barrier_votes = votes[std::size_t(best)];
+    }
+
+    // Pass 2 within the barrier; a median over 2 % of the width (at least 5 cells) so that a
+    // single column walking deep (a smooth pole, a gap in a cloud's edge) is not a sky.
+    // A walk that reaches the bottom of the image found no ground under its "sky": smooth
+    // dark land or a blurred foreground. Such columns keep their border unless most of the
+    // columns do it (a photo of sky only).
+    if (best >= 0) out.barrier.assign(std::size_t(w), h);
+    std::vector<int> ext(static_cast<std::size_t>(cw));
+    int open_columns = 0;
+    for (int c = 0; c < cw; ++c) {
+        ext[std::size_t(c)] = walk(c, cell_border[std::size_t(c)], limit[std::size_t(c)], nullptr);
+        open_columns += ext[std::size_t(c)] >= ch;
+    }
+    if (open_columns < 0.7 * cw)
+        for (int c = 0; c < cw; ++c)
+            if (ext[std::size_t(c)] >= ch) ext[std::size_t(c)] = cell_border[std::size_t(c)];
+    const int half = std::max(2, cw / 100);
+    std::vector<int> window;
+    for (int c = 0; c < cw; ++c) {
+        window.assign(ext.begin() + std::max(0, c - half), ext.begin() + std::min(cw, c + half + 1));
+        std::nth_element(window.begin(), window.begin() + window.size() / 2, window.end());
+        const int e = std::max(window[window.size() / 2], cell_border[std::size_t(c)]);
+        for (int x = c * f; x < std::min(w, c * f + f); ++x) {
+            int& row = out.rows[std::size_t(x)];
+            const int nb = std::min(h, e * f);
+            if (nb > row) {
+                out.extended_px += nb - row;
+                row = nb;
+            }
+            // The sweep's own sky below the shore (a reflection) is cut back to it.
+            if (best >= 0) {
+                const int line = std::min(h, (shore[std::size_t(c)] + 1) * f);
+                out.barrier[std::size_t(x)] = line;
+                if (cut && row > line) {
+                    out.cut_px += row - line;
+                    row = line;
+                }
+            }
+        }
+    }
+    if (out.extended_px > 0) out.found = true;
+    return out;
+}
+
+}  // namespace sunshift::analysis

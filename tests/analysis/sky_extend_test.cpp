@@ -1,0 +1,130 @@
+// Extension of the sky border through smooth cloud (sky_extend.cpp) on synthetic scenes
+// whose truth is known: a grey cloud deck that stops Shen & Wang's sweep, and a smooth lake
+// under a thin shore that must stay ground (and a reflection the sweep took, cut back).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <sunshift/analysis/analyze.h>
+#include <sunshift/core/rng.h>
+
+#include "analysis/analysis_fixture.h"
+
+using namespace sunshift;
+using namespace sunshift::analysis;
+
+namespace {
+
+// Faint per-pixel noise in [-0.5, 0.5) (counter-based, seeded by position).
+double noise(int x, int y, std::uint64_t seed) {
+    Rng rng(hash_key(seed, StageId::test, x, y, 0, 0));
+    return rng.uniform_double() - 0.5;
+}
+
+void set(ImageF& img, int x, int y, double r, double g, double b) {
+    float* p = img.pixel(x, y);
+    p[0] = float(std::clamp(r, 0.0, 1.0));
+    p[1] = float(std::clamp(g, 0.0, 1.0));
+    p[2] = float(std::clamp(b, 0.0, 1.0));
+}
+
+// Bright blue sky, then from a wavy line near row 25 down to a wavy skyline a smooth grey
+// cloud deck (blue well below 128, so the paper's blue reset does not let the sweep through
+// its edge, and its top edge is stronger than any gradient of the ground), then a textured
+// ground. The sweep's sky is ~10 % of the image, so its horizon is not trusted.
+double skyline(double x) { return 150.0 + 12.0 * std::sin(x / 23.0); }
+double deck_top(double x) { return 25.0 + 6.0 * std::sin(x / 17.0); }
+
+ImageF cloud_deck(int w, int h) {
+    ImageF img(w, h, 3);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double n = noise(x, y, 7);
+            if (y + 0.5 >= skyline(x + 0.5))
+                set(img, x, y, 0.30 + 0.25 * n, 0.32 + 0.25 * n, 0.12 + 0.10 * n);
+            else if (y + 0.5 >= deck_top(x + 0.5))
+                set(img, x, y, 0.31 + 0.004 * n, 0.31 + 0.004 * n, 0.33 + 0.004 * n);
+            else
+                set(img, x, y, 0.45 + 0.2 * y / h + 0.004 * n, 0.62 + 0.1 * y / h + 0.004 * n, 0.95 + 0.004 * n);
+        }
+    return img;
+}
+
+}  // namespace
+
+TEST_CASE("sky extension: a grey cloud deck that stops the sweep joins the sky", "[analysis][sky]") {
+    const int w = 320, h = 240;
+    const ImageF img = cloud_deck(w, h);
+    const ExecContext ctx(ExecSettings{2, 64, 0});
+    SkySegmentSettings s;
+    const SkyBorder sweep = find_sky_border(img, s, ctx);
+    std::vector<int> rows = sweep.rows;
+    std::nth_element(rows.begin(), rows.begin() + w / 2, rows.end());
+    INFO("sweep border median row " << rows[std::size_t(w / 2)]);
+    REQUIRE(rows[std::size_t(w / 2)] <= 32);  // the case this is for: stopped at the deck's top
+
+    const Horizon hz = estimate_horizon(sweep, w, h, HorizonSettings{});
+    const SkyBorder ext = extend_sky_border(img, sweep, hz, s, 35.0, ctx);
+    CHECK(ext.extended_px > 0);
+    int close = 0, deep = 0;
+    for (int x = 0; x < w; ++x) {
+        const double truth = std::ceil(skyline(x + 0.5) - 0.5);
+        close += std::fabs(ext.rows[std::size_t(x)] - truth) <= 3.0;
+        deep += ext.rows[std::size_t(x)] > truth + 3.0;
+    }
+    INFO(close << " of " << w << " columns within 3 px of the skyline, " << deep << " below it");
+    CHECK(close >= 0.9 * w);
+    CHECK(deep == 0);  // never into the textured ground
+
+    // Switched off, the border is the sweep's.
+    s.extend = false;
+    CHECK(extend_sky_border(img, sweep, hz, s, 35.0, ctx).rows == sweep.rows);
+}
+
+TEST_CASE("sky extension: a smooth lake under a thin shore stays ground; a reflection is cut", "[analysis][sky]") {
+    // Sky above row 200, a 3-row dark textured shore, then a lake mirroring the sky's
+    // gradient (as smooth as the sky) down to the bottom.
+    const int w = 480, h = 480, shore = 200;
+    ImageF img(w, h, 3);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double n = noise(x, y, 11);
+            if (y >= shore && y < shore + 3) {
+                set(img, x, y, 0.15 + 0.3 * n, 0.15 + 0.3 * n, 0.12 + 0.2 * n);
+            } else {
+                const double t = y < shore ? double(y) / shore : double(2 * shore + 3 - y) / shore;
+                const double k = y < shore ? 1.0 : 0.8;  // water reflects a little less
+                set(img, x, y, k * (0.55 + 0.3 * t) + 0.004 * n, k * (0.45 + 0.2 * t) + 0.004 * n,
+                    k * (0.80 - 0.1 * t) + 0.004 * n);
+            }
+        }
+    const ExecContext ctx;
+    SkySegmentSettings s;
+    SkyBorder border;
+    border.rows.assign(std::size_t(w), shore);
+    border.found = true;
+    const Horizon none;  // untrusted: only the shore can stop the walks
+
+    const SkyBorder ext = extend_sky_border(img, border, none, s, 35.0, ctx);
+    INFO("shore line crossed by " << ext.barrier_votes << " cell columns");
+    CHECK(ext.barrier_votes > 0);
+    REQUIRE(ext.barrier.size() == std::size_t(w));
+    int max_row = 0;
+    for (int x = 0; x < w; ++x) {
+        max_row = std::max(max_row, ext.rows[std::size_t(x)]);
+        CHECK(std::abs(ext.barrier[std::size_t(x)] - shore) <= 4);
+    }
+    CHECK(max_row <= shore + 4);
+    CHECK(ext.cut_px == 0);
+
+    // The sweep leaked into the lake in a fifth of the columns: cut back to the shore.
+    SkyBorder leaky = border;
+    for (int x = 0; x < w; x += 5) leaky.rows[std::size_t(x)] = 440;
+    const SkyBorder cut = extend_sky_border(img, leaky, none, s, 35.0, ctx);
+    CHECK(cut.cut_px > 0);
+    int worst = 0;
+    for (int x = 0; x < w; ++x) worst = std::max(worst, cut.rows[std::size_t(x)]);
+    CHECK(worst <= shore + 4);
+}
