@@ -116,7 +116,10 @@ int run_render(RenderOptions& o, const std::string& command_line) {
                    {"transfer", rs.transfer ? "1" : "0"},
                    {"transfer_t", std::to_string(frame.transfer_t)},
                    {"transfer_scale_deg", std::to_string(rs.transfer_scale_deg)},
+                   {"hunt", rs.hunt ? "1" : "0"},
                    {"hunt_s", std::to_string(frame.hunt_s)},
+                   {"foreground_gain", rs.foreground_gain},
+                   {"foreground_normals", rs.foreground_normals},
                    {"tonemap", rs.tonemap},
                    {"exposure_ev", std::to_string(rs.exposure_ev)},
                    {"adaptation", std::to_string(rs.adaptation)},
@@ -196,6 +199,11 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line) {
                     "irradiance (light on the ground) or sky (the paper's eq. 13 colour)")
         ->capture_default_str()
         ->check(CLI::IsMember({"irradiance", "sky"}));
+    cmd->add_option("--foreground-normals", o->relight.foreground_normals,
+                    "Surfaces the foreground's light falls on: hemisphere (spread over the upper "
+                    "hemisphere) or up (a horizontal ground)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"hemisphere", "up"}));
     cmd->add_option("--tonemap", o->relight.tonemap,
                     "reinhard (2002 global), reinhard-local (dodging and burning) or none")
         ->capture_default_str()

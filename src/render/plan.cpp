@@ -19,11 +19,47 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 using analysis::detail::parallel_ranges;
-// Glare window: a smoothstep from kGlareIn to kGlareOut sun radii; the push-pull crop
-// reaches kFillMargin radii from the sun.
-constexpr double kGlareIn = 1.2, kGlareOut = 2.5, kFillMargin = 2.9;
+// Glare layer, in sun radii: the background is fitted from kHaloFit out to kHaloOut, the
+// halo profile tapers to 0 from kHaloTaper to kHaloOut.
+constexpr double kHaloFit = 4.0, kHaloOut = 8.0, kHaloTaper = 6.0;
 // The halo "clouds" cleared around a moved sun: a Gaussian of this many sun radii.
 constexpr double kHaloClear = 4.0;
+
+// Solve A X = B for a symmetric positive (semi)definite 6 x 6 A (row-major) and 3 right-hand
+// sides (B, X row-major 6 x 3): Gaussian elimination with partial pivoting, after a ridge of
+// 1e-9 of the mean diagonal (a fit whose samples lie on a line is then still defined).
+// False when A is singular even so.
+bool solve_normal6(const double a_in[36], const double b_in[18], double x[18]) {
+    double a[36], b[18];
+    std::copy(a_in, a_in + 36, a);
+    std::copy(b_in, b_in + 18, b);
+    double trace = 0.0;
+    for (int i = 0; i < 6; ++i) trace += a[7 * i];
+    if (!(trace > 0.0)) return false;
+    for (int i = 0; i < 6; ++i) a[7 * i] += 1e-9 * trace / 6.0;
+    for (int col = 0; col < 6; ++col) {
+        int piv = col;
+        for (int r = col + 1; r < 6; ++r)
+            if (std::fabs(a[6 * r + col]) > std::fabs(a[6 * piv + col])) piv = r;
+        if (std::fabs(a[6 * piv + col]) < 1e-300) return false;
+        if (piv != col) {
+            for (int k = 0; k < 6; ++k) std::swap(a[6 * col + k], a[6 * piv + k]);
+            for (int k = 0; k < 3; ++k) std::swap(b[3 * col + k], b[3 * piv + k]);
+        }
+        for (int r = col + 1; r < 6; ++r) {
+            const double f = a[6 * r + col] / a[6 * col + col];
+            for (int k = col; k < 6; ++k) a[6 * r + k] -= f * a[6 * col + k];
+            for (int k = 0; k < 3; ++k) b[3 * r + k] -= f * b[3 * col + k];
+        }
+    }
+    for (int r = 5; r >= 0; --r)
+        for (int k = 0; k < 3; ++k) {
+            double v = b[3 * r + k];
+            for (int j = r + 1; j < 6; ++j) v -= a[6 * r + j] * x[3 * j + k];
+            x[3 * r + k] = v / a[6 * r + r];
+        }
+    return true;
+}
 
 double lum3(const std::array<double, 4>& m) { return 0.2126 * m[0] + 0.7152 * m[1] + 0.0722 * m[2]; }
 
@@ -51,16 +87,43 @@ double disc_visibility(const RelightPlan::Data& p, const glm::dvec3& sun, double
     return n > 0 ? vis / n : (el > 0 ? 1.0 : 0.0);
 }
 
+// Light on the foreground's surfaces from the sun (scaled by its visible fraction `vis`)
+// and the sky. "up": a horizontal ground, E = E_sun(normal incidence) sin(e) + E_sky. A
+// landscape is not a plane: with "hemisphere" the surface normals are spread uniformly over
+// the upper hemisphere, and the mean of max(0, n.l) over them is (1 + sin e) / 4 (1/2 with the
+// sun at the zenith, 1/4 at the horizon, where a wall facing it still takes it full on), and
+// the mean of the sky's view factor (1 + n.up) / 2 is 3/4. So a low sun loses its light far
+// more slowly than on a horizontal plane, and the scene keeps the sun's (reddened) colour
+// rather than the sky's blue; the change stays monotonic in the elevation.
+namespace {
+void surface_light(const RelightPlan::Data& p, const glm::dvec3& sun, glm::dvec3& direct, glm::dvec3& diffuse) {
+    const glm::dvec3 up = glm::normalize(p.camera_pos);
+    atmosphere::Rgb e_normal, e_sky;
+    // Normal = the sun: the direct term at normal incidence (cosine 1, horizon fade kept).
+    p.sky->sun_and_sky_irradiance(p.camera_pos, sun, sun, e_normal, e_sky);
+    atmosphere::Rgb e_up, e_sky_up;
+    p.sky->sun_and_sky_irradiance(p.camera_pos, up, sun, e_up, e_sky_up);
+    const double sin_e = std::max(0.0, glm::dot(up, sun));
+    if (p.hemisphere_normals) {
+        direct = e_normal * (0.25 * (1.0 + sin_e));
+        diffuse = e_sky_up * 0.75;
+    } else {
+        direct = e_up;
+        diffuse = e_sky_up;
+    }
+}
+}  // namespace
+
 glm::dvec3 ground_irradiance(const RelightPlan::Data& p, const glm::dvec3& sun, double vis) {
-    atmosphere::Rgb e_sun, e_sky;
-    p.sky->sun_and_sky_irradiance(p.camera_pos, glm::normalize(p.camera_pos), sun, e_sun, e_sky);
-    return e_sun * vis + e_sky;
+    glm::dvec3 direct, diffuse;
+    surface_light(p, sun, direct, diffuse);
+    return direct * vis + diffuse;
 }
 
 double direct_illuminance(const RelightPlan::Data& p, const glm::dvec3& sun) {
-    atmosphere::Rgb e_sun, e_sky;
-    p.sky->sun_and_sky_irradiance(p.camera_pos, glm::normalize(p.camera_pos), sun, e_sun, e_sky);
-    return std::max(0.0, 0.2126 * e_sun.x + 0.7152 * e_sun.y + 0.0722 * e_sun.z);
+    glm::dvec3 direct, diffuse;
+    surface_light(p, sun, direct, diffuse);
+    return std::max(0.0, 0.2126 * direct.x + 0.7152 * direct.y + 0.0722 * direct.z);
 }
 
 void AerialGrid::sample(int x, int y, float depth_m, float out[3]) const {
@@ -124,6 +187,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     p.default_azimuth_deg = s.default_azimuth_deg;
     p.sun_size = s.sun_size;
     p.aerial_requested = s.aerial_perspective;
+    p.hemisphere_normals = s.foreground_normals == "hemisphere";
     p.aerial_perspective = s.aerial_perspective && !sc.depth.empty();
     p.w = w;
     p.h = h;
@@ -203,15 +267,16 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     p.irradiance0 = ground_irradiance(p, p.sun0, p.vis0);
     p.sun_power0 = p.vis0 * direct_illuminance(p, p.sun0);
 
-    // The photo's sun and glare as a layer. Glare (the disc's clipped blob, the lens's rays
-    // and halo) is not sky: a moved sun takes it along, and the sky it covered must be
-    // restored. The glare-free sky B is the photo's sky around the glare filled inwards by
-    // push-pull (Gortler et al. 1996) over a window that is 1 within 1.2 r of the sun and
-    // falls smoothly to 0 at 2.5 r (r = the sun mask's radius, within 2-10 % of the frame
-    // height), non-sky pixels counting as unknown too: B continues the surrounding halo's
-    // colour and brightness, so the restored patch shows no edge. The glare is
-    // G = max(0, photo - B) x window x alpha. Earlier estimates from the render (k f(Cr0),
-    // matched on a ring) left a flat disc of the ring's colour inside the warm halo.
+    // The photo's sun and glare as a layer. Glare (the disc's clipped blob, the lens's halo
+    // and the sky's own aureole around it) is not where the new sun is: a moved sun takes
+    // it along, and the sky it covered must be restored. Model: photo = P + H(d) + rest on
+    // the sky within R = 8 r of the sun (r = the sun mask's radius, within 2-10 % of the
+    // height), P a smooth background (per channel, a quadratic in x and y fitted by least
+    // squares to the sky between 4 r and R, where the halo is faint), H a radial profile
+    // (the mean excess over P per ring of sky pixels, non-increasing outward, tapered to 0
+    // from 6 r to R). The layer is G = alpha x clamp(photo - P, 0, H(d)): taken out, the sky
+    // there is P plus whatever was not radial (rays, ghosts), and no disc or ring is left
+    // (a window of 2.5 r with a push-pull fill left a dark disc inside the rest of the halo).
     // HYTA marks the bright halo as cloud; near the old sun the frame treats such "clouds"
     // as clear sky once the sun has moved (relight.cpp).
     if (sc.sun.present && p.has_sky) {
@@ -219,84 +284,138 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         p.sun0_px = sc.sun.x;
         p.sun0_py = sc.sun.y;
         const double r = std::clamp(sc.sun.radius_px, 0.02 * h, 0.1 * h);
-        const double r_in = kGlareIn * r, r_out = kGlareOut * r, margin = kFillMargin * r;
+        const double r_fit = kHaloFit * r, r_out = kHaloOut * r, r_taper = kHaloTaper * r;
         const ImageF& alpha = sc.sky_alpha;
         const auto dist = [&](int x, int y) {
             const double dx = x + 0.5 - p.sun0_px, dy = y + 0.5 - p.sun0_py;
             return std::sqrt(dx * dx + dy * dy);
         };
-        const auto window = [&](double dd) {
-            const double u = std::clamp((r_out - dd) / (r_out - r_in), 0.0, 1.0);
-            return float(u * u * (3.0 - 2.0 * u));
-        };
-        // B by push-pull on a crop reaching `margin` beyond the window.
-        const int fx0 = std::max(0, int(p.sun0_px - margin)), fx1 = std::min(w, int(p.sun0_px + margin) + 1);
-        const int fy0 = std::max(0, int(p.sun0_py - margin)), fy1 = std::min(h, int(p.sun0_py + margin) + 1);
         const int gx0 = std::max(0, int(p.sun0_px - r_out)), gx1 = std::min(w, int(p.sun0_px + r_out) + 1);
         const int gy0 = std::max(0, int(p.sun0_py - r_out)), gy1 = std::min(h, int(p.sun0_py + r_out) + 1);
-        if (fx1 > fx0 && fy1 > fy0 && gx1 > gx0 && gy1 > gy0) {
-            ImageF crop = ImageF::uninitialized(fx1 - fx0, fy1 - fy0, 3), hole(fx1 - fx0, fy1 - fy0, 1);
-            parallel_ranges(fy1 - fy0, ctx, [&](int ya, int yb) {
-                for (int y = fy0 + ya; y < fy0 + yb; ++y)
-                    for (int x = fx0; x < fx1; ++x) {
-                        for (int c = 0; c < 3; ++c) crop.at(x - fx0, y - fy0, c) = photo.at(x, y, c);
-                        hole.at(x - fx0, y - fy0, 0) = std::max(window(dist(x, y)), 1.0f - alpha.at(x, y, 0));
-                    }
-            });
-            const ImageF fill = push_pull_fill(crop, hole, ctx);
+        // 1. Background P: normal equations of the 6 quadratic terms in u = (x - sx) / R,
+        // v = (y - sy) / R over sky pixels (alpha > 0.5) between 4 r and R, every other
+        // pixel each way; rows summed in a fixed order.
+        const auto basis = [&](double x, double y, double b[6]) {
+            const double u = (x - p.sun0_px) / r_out, v = (y - p.sun0_py) / r_out;
+            b[0] = 1.0; b[1] = u; b[2] = v; b[3] = u * u; b[4] = u * v; b[5] = v * v;
+        };
+        double ata[36] = {0}, atb[18] = {0}, samples = 0;
+        for (int y = gy0; y < gy1; y += 2)
+            for (int x = gx0; x < gx1; x += 2) {
+                const double dd = dist(x, y);
+                if (dd < r_fit || dd > r_out || alpha.at(x, y, 0) <= 0.5f) continue;
+                if (!sc.sun_mask.empty() && sc.sun_mask.at(x, y, 0) > 0.5f) continue;
+                double b[6];
+                basis(x + 0.5, y + 0.5, b);
+                for (int i = 0; i < 6; ++i) {
+                    for (int k = 0; k < 6; ++k) ata[6 * i + k] += b[i] * b[k];
+                    for (int c = 0; c < 3; ++c) atb[3 * i + c] += b[i] * photo.at(x, y, c);
+                }
+                samples += 1;
+            }
+        double coef[18] = {0};
+        const bool fitted = samples >= 64 && solve_normal6(ata, atb, coef);
+        if (fitted && gx1 > gx0 && gy1 > gy0) {
+            const auto background = [&](int x, int y, float out[3]) {
+                double b[6];
+                basis(x + 0.5, y + 0.5, b);
+                for (int c = 0; c < 3; ++c) {
+                    double v = 0.0;
+                    for (int i = 0; i < 6; ++i) v += coef[3 * i + c] * b[i];
+                    out[c] = float(std::clamp(v, 0.0, 1.0));
+                }
+            };
+            // 2. The radial profile of the excess over P (sky pixels, every other pixel).
+            const int bins = std::clamp(int(r_out / 2.0), 8, 2048);
+            const double bin_px = r_out / bins;
+            std::vector<double> sum(std::size_t(bins) * 3, 0.0), cnt(std::size_t(bins), 0.0);
+            for (int y = gy0; y < gy1; y += 2)
+                for (int x = gx0; x < gx1; x += 2) {
+                    const double a = alpha.at(x, y, 0);
+                    if (a <= 0.5) continue;
+                    const int bin = int(dist(x, y) / bin_px);
+                    if (bin >= bins) continue;
+                    float bg[3];
+                    background(x, y, bg);
+                    for (int c = 0; c < 3; ++c) sum[std::size_t(bin) * 3 + std::size_t(c)] += photo.at(x, y, c) - bg[c];
+                    cnt[std::size_t(bin)] += 1;
+                }
+            std::vector<float> halo(std::size_t(bins) * 3, 0.0f);
+            for (int c = 0; c < 3; ++c) {
+                float prev = -1.0f;
+                for (int b = 0; b < bins; ++b) {
+                    const std::size_t i = std::size_t(b) * 3 + std::size_t(c);
+                    float v = cnt[std::size_t(b)] > 0 ? float(sum[i] / cnt[std::size_t(b)]) : prev;
+                    v = std::max(v, 0.0f);
+                    if (prev >= 0.0f) v = std::min(v, prev);  // non-increasing outward
+                    halo[i] = v;
+                    if (cnt[std::size_t(b)] > 0 || prev >= 0.0f) prev = v;
+                }
+                // Bins before the first sky pixel (the centre behind a ridge) take the first value.
+                int first = -1;
+                for (int b = 0; b < bins && first < 0; ++b)
+                    if (cnt[std::size_t(b)] > 0) first = b;
+                for (int b = 0; b < first; ++b) halo[std::size_t(b) * 3 + std::size_t(c)] = halo[std::size_t(first) * 3 + std::size_t(c)];
+                for (int b = 0; b < bins; ++b) {
+                    const double rc = (b + 0.5) * bin_px;
+                    const double u = std::clamp((r_out - rc) / (r_out - r_taper), 0.0, 1.0);
+                    halo[std::size_t(b) * 3 + std::size_t(c)] *= float(u * u * (3.0 - 2.0 * u));
+                }
+            }
+            // 3. The layer G, and its screen form G / (1 - P) for the profile drawn later.
             p.glare.x0 = gx0;
             p.glare.y0 = gy0;
             p.glare.values = ImageF(gx1 - gx0, gy1 - gy0, 3, 0.0f);
+            std::vector<double> ssum(std::size_t(bins) * 3, 0.0), scnt(std::size_t(bins), 0.0);
             parallel_ranges(gy1 - gy0, ctx, [&](int ya, int yb) {
                 for (int y = gy0 + ya; y < gy0 + yb; ++y)
                     for (int x = gx0; x < gx1; ++x) {
-                        const float smooth = window(dist(x, y));
-                        const float win = smooth * alpha.at(x, y, 0);
-                        if (win <= 0.0f) continue;
-                        const float* bk = fill.pixel(x - fx0, y - fy0);
+                        const float a = alpha.at(x, y, 0);
+                        if (a <= 0.0f) continue;
+                        const int bin = int(dist(x, y) / bin_px);
+                        if (bin >= bins) continue;
+                        float bg[3];
+                        background(x, y, bg);
                         float* o = p.glare.values.pixel(x - gx0, y - gy0);
-                        for (int c = 0; c < 3; ++c) o[c] = win * std::max(0.0f, photo.at(x, y, c) - bk[c]);
+                        for (int c = 0; c < 3; ++c)
+                            o[c] = a * std::clamp(photo.at(x, y, c) - bg[c], 0.0f, halo[std::size_t(bin) * 3 + std::size_t(c)]);
                     }
             });
+            for (int y = gy0; y < gy1; y += 2)
+                for (int x = gx0; x < gx1; x += 2) {
+                    const double a = alpha.at(x, y, 0);
+                    if (a <= 0.5) continue;
+                    const int bin = int(dist(x, y) / bin_px);
+                    if (bin >= bins) continue;
+                    float bg[3];
+                    background(x, y, bg);
+                    const float* g = p.glare.values.pixel(x - gx0, y - gy0);
+                    for (int c = 0; c < 3; ++c)
+                        ssum[std::size_t(bin) * 3 + std::size_t(c)] +=
+                            std::min(1.0, g[c] / a / std::max(1e-3, 1.0 - bg[c]));
+                    scnt[std::size_t(bin)] += 1;
+                }
+            p.glare_profile.assign(std::size_t(bins) * 3, 0.0f);
+            for (int c = 0; c < 3; ++c) {
+                float prev = -1.0f;
+                for (int b = 0; b < bins; ++b) {
+                    const std::size_t i = std::size_t(b) * 3 + std::size_t(c);
+                    float v = scnt[std::size_t(b)] > 0 ? float(ssum[i] / scnt[std::size_t(b)]) : prev;
+                    v = std::max(v, 0.0f);
+                    if (prev >= 0.0f) v = std::min(v, prev);
+                    p.glare_profile[i] = v;
+                    if (scnt[std::size_t(b)] > 0 || prev >= 0.0f) prev = v;
+                }
+                int first = -1;
+                for (int b = 0; b < bins && first < 0; ++b)
+                    if (scnt[std::size_t(b)] > 0) first = b;
+                for (int b = 0; b < first; ++b)
+                    p.glare_profile[std::size_t(b) * 3 + std::size_t(c)] = p.glare_profile[std::size_t(first) * 3 + std::size_t(c)];
+            }
+            p.glare_bin_px = bin_px;
+            p.glare_radius_px = r_out;
         }
-        // Radial profile of the excess on sky pixels (alpha > 0.5), every other pixel each way.
-        const int bins = std::clamp(int(r_out), 8, 1024);
-        p.glare_bin_px = r_out / bins;
-        p.glare_radius_px = r_out;
         p.sun_radius_px = r;
-        std::vector<double> sum(std::size_t(bins) * 3, 0.0), cnt(std::size_t(bins), 0.0);
-        for (int y = gy0; y < gy1; y += 2)
-            for (int x = gx0; x < gx1; x += 2) {
-                const double a = alpha.at(x, y, 0);
-                if (a <= 0.5) continue;
-                const double dd = dist(x, y);
-                const int bin = int(dd / p.glare_bin_px);
-                if (bin >= bins) continue;
-                const float* g = p.glare.values.pixel(x - gx0, y - gy0);
-                for (int c = 0; c < 3; ++c) sum[std::size_t(bin) * 3 + std::size_t(c)] += g[c] / a;
-                cnt[std::size_t(bin)] += 1;
-            }
-        p.glare_profile.assign(std::size_t(bins) * 3, 0.0f);
-        for (int c = 0; c < 3; ++c) {
-            float prev = -1.0f;
-            for (int b = 0; b < bins; ++b) {
-                const std::size_t i = std::size_t(b) * 3 + std::size_t(c);
-                float v = cnt[std::size_t(b)] > 0 ? float(sum[i] / cnt[std::size_t(b)]) : prev;
-                if (v < 0.0f) v = 0.0f;                  // no sky yet from the centre out
-                if (prev >= 0.0f) v = std::min(v, prev);  // non-increasing
-                p.glare_profile[i] = v;
-                prev = v;
-            }
-        }
-        // A bin before the first sky pixel (the sun's centre behind the ridge) takes the
-        // first measured value.
-        for (int c = 0; c < 3; ++c) {
-            int first = -1;
-            for (int b = 0; b < bins && first < 0; ++b)
-                if (cnt[std::size_t(b)] > 0) first = b;
-            for (int b = 0; b < first; ++b)
-                p.glare_profile[std::size_t(b) * 3 + std::size_t(c)] = p.glare_profile[std::size_t(first) * 3 + std::size_t(c)];
-        }
         const glm::dvec3 centre = p.sun0;
         p.sun_disc_radiance0 = sky.sun_radiance(p.camera_pos, centre, p.sun0, 1.0);
     }

@@ -78,8 +78,8 @@ struct RelightPlan::Data {
     double el0 = 0, az0 = 0;  ///< original sun, camera-relative degrees
     glm::dvec3 sun0{0.0};
     double vis0 = 0;                       ///< visible fraction of the original sun disc
-    glm::dvec3 irradiance0{0.0};           ///< sun x vis + sky irradiance on the ground
-    double sun_power0 = 0;                 ///< vis x direct solar illuminance on the ground
+    glm::dvec3 irradiance0{0.0};           ///< sun x vis + sky light on the foreground's surfaces
+    double sun_power0 = 0;                 ///< vis x direct solar illuminance on those surfaces
 
     bool has_sky = false;
     double sky_weight = 0;                 ///< sum of the sky alpha
@@ -104,9 +104,10 @@ struct RelightPlan::Data {
     /// photo minus its glare-free sky there (see plan.cpp). Removed from the photo's sky and
     /// added back at the new sun's position when the sun moves.
     MapCrop glare;
-    /// Its radial mean profile (per channel, bins of glare_bin_px from the sun's centre over
-    /// sky pixels, non-increasing): the glare drawn around a moved sun, symmetric so that no
-    /// skyline that cut the photo's glare moves with it.
+    /// Its radial mean profile as a screen layer, G / (1 - B) in [0, 1] (1 on the clipped
+    /// core; per channel, bins of glare_bin_px from the sun's centre over sky pixels,
+    /// non-increasing): the glare drawn around a moved sun after the tone map, symmetric so
+    /// that no skyline that cut the photo's glare moves with it.
     std::vector<float> glare_profile;      ///< bins x 3
     double glare_bin_px = 1;
     double glare_radius_px = 0;            ///< outer radius of the glare window (2.5 sun radii)
@@ -115,6 +116,7 @@ struct RelightPlan::Data {
     glm::dvec3 sun_disc_radiance0{0.0};    ///< radiance at the original disc centre
 
     bool aerial_requested = false;         ///< the setting
+    bool hemisphere_normals = true;        ///< foreground_normals == "hemisphere"
     bool aerial_perspective = false;       ///< ... and a depth map to apply it with
     AerialGrid aerial0;                    ///< in-scatter at the original sun (if enabled)
     double log_photo = 0, log_samples = 0; ///< sum of log2(1e-4 + L) of the photo, every 2nd pixel

@@ -16,12 +16,16 @@
 // soft cloud mask blurred by 2 % of the frame height (plan.cpp).
 // The photo's sun and its glare are a layer G (plan.cpp): once the sun has moved (over 1
 // degree) they are taken out of the photo's sky and added back around the new sun after the
-// blend, with the new sun disc (rendered, limb-darkened, behind clouds).
+// blend, with the new sun disc (rendered, limb-darkened, behind clouds); the glare goes on
+// the tone-mapped frame as a screen layer (white where the photo clipped), sized by the new
+// disc's brightness.
 //
 // Foreground (6.2). Q = mean(Cf) / mean(Cs), mean(C'f) = Q mean(C's), C'f = Cf mean(C'f) /
 // mean(Cf) (eq. 13): a per-channel gain mean(C's) / mean(Cs), whose luminance we replace by
 // the ratio of the horizontal sun + sky illuminance (new / original sun), which falls
-// monotonically as the sun sets, keeping eq. 13's colour (--foreground-gain sky). By default
+// monotonically as the sun sets, keeping eq. 13's colour (--foreground-gain sky); the light
+// falls on surfaces spread over the upper hemisphere by default (--foreground-normals, see
+// plan.cpp), not on a horizontal plane that a setting sun no longer lights. By default
 // (irradiance) the colour comes from the irradiance ratio per channel as well: eq. 13's
 // colour follows the VISIBLE sky, which turns white toward the sun and blue away from it,
 // so a sideways move of the sun recoloured the ground by up to 6 % on the shared photos.
@@ -101,6 +105,8 @@ Status validate(const RelightSettings& s) {
         return Status::invalid_argument("--sun-elevation must be in [-90, 90]");
     if (s.foreground_gain != "irradiance" && s.foreground_gain != "sky")
         return Status::invalid_argument("--foreground-gain must be irradiance or sky");
+    if (s.foreground_normals != "hemisphere" && s.foreground_normals != "up")
+        return Status::invalid_argument("--foreground-normals must be hemisphere or up");
     if (!(s.adaptation >= 0.0 && s.adaptation <= 1.0)) return Status::invalid_argument("--adaptation must be in [0, 1]");
     if (s.tonemap != "reinhard" && s.tonemap != "reinhard-local" && s.tonemap != "none")
         return Status::invalid_argument("--tonemap must be reinhard, reinhard-local or none");
@@ -123,9 +129,11 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     if (plan.empty()) return Status::invalid_argument("relight: empty plan");
     const RelightPlan::Data& p = plan.data();
     if (s.altitude_m != p.altitude_m || s.sun_size != p.sun_size || s.default_elevation_deg != p.default_elevation_deg ||
-        s.default_azimuth_deg != p.default_azimuth_deg || s.aerial_perspective != p.aerial_requested)
+        s.default_azimuth_deg != p.default_azimuth_deg || s.aerial_perspective != p.aerial_requested ||
+        (s.foreground_normals == "hemisphere") != p.hemisphere_normals)
         return Status::invalid_argument(
-            "relight: altitude, sun size, default sun or aerial perspective differ from the plan's; make a new plan");
+            "relight: altitude, sun size, default sun, aerial perspective or foreground normals differ from the "
+            "plan's; make a new plan");
     const ImageF& photo = *p.photo;
     const analysis::Scene& sc = *p.scene;
     const atmosphere::Sky& sky = *p.sky;
@@ -475,7 +483,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     // unmoved sun is the photo's own).
     // The photo's glare at the new sun: an integer shift of its layer and a per-channel scale.
     int gcx = 0, gcy = 0;
-    float gscale[3] = {0, 0, 0};
+    float gscale[3] = {0, 0, 0}, gstretch = 1.0f;
     bool glare_moves = false;
     if (!glare.values.empty() && moved > 0.0) {
         double px1 = 0, py1 = 0;
@@ -484,17 +492,22 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
             gcx = int(std::lround(px1 - 0.5));
             gcy = int(std::lround(py1 - 0.5));
             // Colour: the disc's per-channel change over its luminance change (a rising sun
-            // whitens the warm glare of a low one); brightness: its luminance change, at most 1.
-            const double raw = luminance_of(l1) / luminance_of(l0), lum_ratio = std::min(1.0, raw);
+            // whitens the warm glare of a low one). Size: the lens spreads the disc's light
+            // as L PSF(d), and a power-law PSF ~ d^-4 (a lens's halo falls off steeply)
+            // puts any given level, the clip included, at a radius ~ L^(1/4): the profile is
+            // stretched by that (within [0.6, 1.4]) rather than dimmed, so a clipped sun stays
+            // white at its core and covers most of the sky its old glare was taken from.
+            const double raw = luminance_of(l1) / luminance_of(l0);
             for (int c = 0; c < 3; ++c) {
                 const double colour = (l0[c] > 0 && raw > 0) ? (l1[c] / l0[c]) / raw : 0.0;
-                gscale[c] = float(moved * vis_ratio * lum_ratio * colour);
+                gscale[c] = float(moved * vis_ratio * colour);
             }
+            gstretch = float(std::clamp(std::pow(std::max(raw, 1e-9), 1.0 / 4.0), 0.6, 1.4));
             glare_moves = gscale[0] > 0 || gscale[1] > 0 || gscale[2] > 0;
         }
     }
-    const int gbins = int(p.glare_profile.size() / 3), gr = int(p.glare_radius_px) + 1;
-    const float inv_bin = float(1.0 / p.glare_bin_px);
+    const int gbins = int(p.glare_profile.size() / 3), gr = int(gstretch * p.glare_radius_px) + 1;
+    const float inv_bin = float(1.0 / (gstretch * p.glare_bin_px));
 
     ensure_size(image, w, h, 3);
     frame.image = std::move(image);
@@ -524,19 +537,6 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                             on_disc = sp[0] > 0.0f || sp[1] > 0.0f || sp[2] > 0.0f;
                             const float a = alpha.at(x, y, 0) * float(moved);
                             for (int c = 0; c < 3; ++c) o[c] += a * sp[c];
-                        }
-                        if (glare_moves && std::abs(x - gcx) < gr && std::abs(y - gcy) < gr) {
-                            const float dd = std::sqrt(float((x - gcx) * (x - gcx) + (y - gcy) * (y - gcy)));
-                            const int bin = int(dd * inv_bin);
-                            if (bin < gbins) {
-                                // Over the foreground at a quarter strength: veiling glare
-                                // does cover it, but a full-strength disc over a dark ground
-                                // read as a stain (and false suns made one).
-                                const float a = alpha.at(x, y, 0);
-                                const float wgt = a + 0.25f * (1.0f - a);
-                                const float* gp = &p.glare_profile[std::size_t(bin) * 3];
-                                for (int c = 0; c < 3; ++c) o[c] += wgt * gscale[c] * gp[c];
-                            }
                         }
                         for (int c = 0; c < 3; ++c) {
                             o[c] *= expo;
@@ -584,6 +584,34 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
             else tonemap_reinhard(frame.image, k, white, ctx);
         } else {
             for (float& v : frame.image.data()) v = std::min(v, 1.0f);
+        }
+        // The photo's glare around the new sun, as a screen layer on the displayed frame:
+        // o = 1 - (1 - o)(1 - g), g = scale x profile(d / stretch). Glare is the camera's
+        // (bloom, veiling), not the scene's, so it is not in frame.hdr. Over the foreground at
+        // a quarter strength: veiling glare does cover it, but a full-strength disc over a
+        // dark ground read as a stain (and false suns made one).
+        if (glare_moves) {
+            const int y0 = std::max(0, gcy - gr), y1 = std::min(h, gcy + gr);
+            const int x0 = std::max(0, gcx - gr), x1 = std::min(w, gcx + gr);
+            if (y1 > y0 && x1 > x0)
+                parallel_ranges(y1 - y0, ctx, [&](int ya, int yb) {
+                    for (int y = y0 + ya; y < y0 + yb; ++y) {
+                        float* pi = frame.image.row(y);
+                        for (int x = x0; x < x1; ++x) {
+                            const float dd = std::sqrt(float((x - gcx) * (x - gcx) + (y - gcy) * (y - gcy)));
+                            const int bin = int(dd * inv_bin);
+                            if (bin >= gbins) continue;
+                            const float a = alpha.at(x, y, 0);
+                            const float wgt = a + 0.25f * (1.0f - a);
+                            const float* gp = &p.glare_profile[std::size_t(bin) * 3];
+                            for (int c = 0; c < 3; ++c) {
+                                const float g = std::min(1.0f, wgt * gscale[c] * gp[c]);
+                                float& o = pi[3 * x + c];
+                                o = 1.0f - (1.0f - std::min(o, 1.0f)) * (1.0f - g);
+                            }
+                        }
+                    }
+                });
         }
     }
     if (s.keep_aovs) {

@@ -357,13 +357,23 @@ TEST_CASE("a moved sun takes its glare along: the old place darkens, the new one
     s.sun_x = p.scene.sun.x;
     s.sun_y = std::max(5.0, p.scene.sun.y - 0.5 * p.img.rgb.height());  // half a frame higher
     const Frame moved = render_at(p, s);
-    const double old_before = disc_mean(same.image, p.scene.sun.x, p.scene.sun.y, 0.5 * r);
-    const double old_after = disc_mean(moved.image, p.scene.sun.x, p.scene.sun.y, 0.5 * r);
+    const double x0 = p.scene.sun.x, y0 = p.scene.sun.y;
+    const double old_before = disc_mean(same.image, x0, y0, 0.5 * r);
+    const double old_after = disc_mean(moved.image, x0, y0, 0.5 * r);
     const double new_before = disc_mean(same.image, s.sun_x, s.sun_y, 0.5 * r);
     const double new_after = disc_mean(moved.image, s.sun_x, s.sun_y, 0.5 * r);
-    INFO("old place " << old_before << " -> " << old_after << ", new place " << new_before << " -> " << new_after);
+    // The old place against the sky 4 radii to either side (the frame's exposure follows
+    // the foreground, so absolute values move with it): a sun stands out, its absence not.
+    const auto contrast = [&](const Frame& f) {
+        const double side = 0.5 * (disc_mean(f.image, x0 - 4 * r, y0, 0.5 * r) + disc_mean(f.image, x0 + 4 * r, y0, 0.5 * r));
+        return disc_mean(f.image, x0, y0, 0.5 * r) / std::max(side, 1e-6);
+    };
+    const double c_before = contrast(same), c_after = contrast(moved);
+    INFO("old place " << old_before << " -> " << old_after << " (contrast to its sides " << c_before << " -> "
+                      << c_after << "), new place " << new_before << " -> " << new_after);
     CHECK(old_before > 0.8);              // the photo's sun is clipped white
-    CHECK(old_after < 0.6 * old_before);  // ... and gone from there
+    CHECK(c_after < 0.8 * c_before);      // ... and gone from there (a faint halo stays)
+    CHECK(c_after < 1.2);
     CHECK(new_after > 1.3 * new_before);  // the glow is at the new sun
     CHECK(new_after > old_after);
 }

@@ -45,6 +45,10 @@ struct RelightSettings {
     /// Foreground gain: "irradiance" (sun + sky light on the ground, new / original, per
     /// channel) or "sky" (eq. 13's colour, irradiance luminance). See relight.cpp.
     std::string foreground_gain = "irradiance";
+    /// Surfaces the foreground's light falls on: "hemisphere" (normals spread uniformly over
+    /// the upper hemisphere: direct light x (1 + sin e) / 4, sky light x 3/4) or "up" (a
+    /// horizontal ground: direct light x sin e). See plan.cpp.
+    std::string foreground_normals = "hemisphere";
     bool sun_disk = true;
     /// reinhard (2002 global) | reinhard-local (2002 dodging and burning) | none
     std::string tonemap = "reinhard";
