@@ -293,15 +293,15 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         const int gx0 = std::max(0, int(p.sun0_px - r_out)), gx1 = std::min(w, int(p.sun0_px + r_out) + 1);
         const int gy0 = std::max(0, int(p.sun0_py - r_out)), gy1 = std::min(h, int(p.sun0_py + r_out) + 1);
         // 1. Background P: normal equations of the 6 quadratic terms in u = (x - sx) / R,
-        // v = (y - sy) / R over sky pixels (alpha > 0.5) between 4 r and R, every other
-        // pixel each way; rows summed in a fixed order.
+        // v = (y - sy) / R over sky pixels (alpha > 0.5) between 4 r and R, every 4th pixel
+        // each way (a quadratic needs few); rows summed in a fixed order.
         const auto basis = [&](double x, double y, double b[6]) {
             const double u = (x - p.sun0_px) / r_out, v = (y - p.sun0_py) / r_out;
             b[0] = 1.0; b[1] = u; b[2] = v; b[3] = u * u; b[4] = u * v; b[5] = v * v;
         };
         double ata[36] = {0}, atb[18] = {0}, samples = 0;
-        for (int y = gy0; y < gy1; y += 2)
-            for (int x = gx0; x < gx1; x += 2) {
+        for (int y = gy0; y < gy1; y += 4)
+            for (int x = gx0; x < gx1; x += 4) {
                 const double dd = dist(x, y);
                 if (dd < r_fit || dd > r_out || alpha.at(x, y, 0) <= 0.5f) continue;
                 if (!sc.sun_mask.empty() && sc.sun_mask.at(x, y, 0) > 0.5f) continue;
@@ -325,11 +325,57 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
                     out[c] = float(std::clamp(v, 0.0, 1.0));
                 }
             };
-            // 2. The radial profile of the excess over P (sky pixels, every other pixel).
             const int bins = std::clamp(int(r_out / 2.0), 8, 2048);
             const double bin_px = r_out / bins;
-            std::vector<double> sum(std::size_t(bins) * 3, 0.0), cnt(std::size_t(bins), 0.0);
-            for (int y = gy0; y < gy1; y += 2)
+            // Ring sums on every other pixel each way, in fixed chunks of rows whose partials
+            // are added in chunk order (deterministic for any thread count).
+            constexpr int kChunk = 32;
+            const int chunks = (gy1 - gy0 + kChunk - 1) / kChunk;
+            struct Rings {
+                std::vector<double> sum, cnt;
+            };
+            const auto ring_pass = [&](auto&& per_pixel) {
+                std::vector<Rings> part(static_cast<std::size_t>(chunks));
+                parallel_ranges(chunks, ctx, [&](int c0, int c1) {
+                    for (int k = c0; k < c1; ++k) {
+                        Rings& rg = part[std::size_t(k)];
+                        rg.sum.assign(std::size_t(bins) * 3, 0.0);
+                        rg.cnt.assign(std::size_t(bins), 0.0);
+                        for (int y = gy0 + k * kChunk; y < std::min(gy1, gy0 + (k + 1) * kChunk); ++y)
+                            per_pixel(y, rg);
+                    }
+                });
+                Rings total{std::vector<double>(std::size_t(bins) * 3, 0.0), std::vector<double>(std::size_t(bins), 0.0)};
+                for (const Rings& rg : part)
+                    for (std::size_t i = 0; i < rg.sum.size(); ++i) {
+                        total.sum[i] += rg.sum[i];
+                        if (i < rg.cnt.size()) total.cnt[i] += rg.cnt[i];
+                    }
+                return total;
+            };
+            // A radial mean profile from ring sums: non-increasing outward; bins before the
+            // first sky pixel (the centre behind a ridge) take the first value.
+            const auto profile_of = [&](const Rings& rg, std::vector<float>& out) {
+                out.assign(std::size_t(bins) * 3, 0.0f);
+                for (int c = 0; c < 3; ++c) {
+                    float prev = -1.0f;
+                    int first = -1;
+                    for (int b = 0; b < bins; ++b) {
+                        const std::size_t i = std::size_t(b) * 3 + std::size_t(c);
+                        const bool have = rg.cnt[std::size_t(b)] > 0;
+                        if (have && first < 0) first = b;
+                        float v = have ? float(rg.sum[i] / rg.cnt[std::size_t(b)]) : prev;
+                        v = std::max(v, 0.0f);
+                        if (prev >= 0.0f) v = std::min(v, prev);
+                        out[i] = v;
+                        if (have || prev >= 0.0f) prev = v;
+                    }
+                    for (int b = 0; b < first; ++b) out[std::size_t(b) * 3 + std::size_t(c)] = out[std::size_t(first) * 3 + std::size_t(c)];
+                }
+            };
+            // 2. The radial profile H of the excess over P, tapered to 0 from 6 r to R.
+            const Rings excess = ring_pass([&](int y, Rings& rg) {
+                if ((y - gy0) & 1) return;
                 for (int x = gx0; x < gx1; x += 2) {
                     const double a = alpha.at(x, y, 0);
                     if (a <= 0.5) continue;
@@ -337,81 +383,43 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
                     if (bin >= bins) continue;
                     float bg[3];
                     background(x, y, bg);
-                    for (int c = 0; c < 3; ++c) sum[std::size_t(bin) * 3 + std::size_t(c)] += photo.at(x, y, c) - bg[c];
-                    cnt[std::size_t(bin)] += 1;
+                    for (int c = 0; c < 3; ++c) rg.sum[std::size_t(bin) * 3 + std::size_t(c)] += photo.at(x, y, c) - bg[c];
+                    rg.cnt[std::size_t(bin)] += 1;
                 }
-            std::vector<float> halo(std::size_t(bins) * 3, 0.0f);
-            for (int c = 0; c < 3; ++c) {
-                float prev = -1.0f;
-                for (int b = 0; b < bins; ++b) {
-                    const std::size_t i = std::size_t(b) * 3 + std::size_t(c);
-                    float v = cnt[std::size_t(b)] > 0 ? float(sum[i] / cnt[std::size_t(b)]) : prev;
-                    v = std::max(v, 0.0f);
-                    if (prev >= 0.0f) v = std::min(v, prev);  // non-increasing outward
-                    halo[i] = v;
-                    if (cnt[std::size_t(b)] > 0 || prev >= 0.0f) prev = v;
-                }
-                // Bins before the first sky pixel (the centre behind a ridge) take the first value.
-                int first = -1;
-                for (int b = 0; b < bins && first < 0; ++b)
-                    if (cnt[std::size_t(b)] > 0) first = b;
-                for (int b = 0; b < first; ++b) halo[std::size_t(b) * 3 + std::size_t(c)] = halo[std::size_t(first) * 3 + std::size_t(c)];
-                for (int b = 0; b < bins; ++b) {
-                    const double rc = (b + 0.5) * bin_px;
-                    const double u = std::clamp((r_out - rc) / (r_out - r_taper), 0.0, 1.0);
-                    halo[std::size_t(b) * 3 + std::size_t(c)] *= float(u * u * (3.0 - 2.0 * u));
-                }
+            });
+            std::vector<float> halo;
+            profile_of(excess, halo);
+            for (int b = 0; b < bins; ++b) {
+                const double rc = (b + 0.5) * bin_px;
+                const double u = std::clamp((r_out - rc) / (r_out - r_taper), 0.0, 1.0);
+                for (int c = 0; c < 3; ++c) halo[std::size_t(b) * 3 + std::size_t(c)] *= float(u * u * (3.0 - 2.0 * u));
             }
-            // 3. The layer G, and its screen form G / (1 - P) for the profile drawn later.
+            // 3. The layer G, and (every other pixel) the ring sums of its screen form
+            // G / (1 - P), the profile drawn around a moved sun.
             p.glare.x0 = gx0;
             p.glare.y0 = gy0;
-            p.glare.values = ImageF(gx1 - gx0, gy1 - gy0, 3, 0.0f);
-            std::vector<double> ssum(std::size_t(bins) * 3, 0.0), scnt(std::size_t(bins), 0.0);
-            parallel_ranges(gy1 - gy0, ctx, [&](int ya, int yb) {
-                for (int y = gy0 + ya; y < gy0 + yb; ++y)
-                    for (int x = gx0; x < gx1; ++x) {
-                        const float a = alpha.at(x, y, 0);
-                        if (a <= 0.0f) continue;
-                        const int bin = int(dist(x, y) / bin_px);
-                        if (bin >= bins) continue;
-                        float bg[3];
-                        background(x, y, bg);
-                        float* o = p.glare.values.pixel(x - gx0, y - gy0);
-                        for (int c = 0; c < 3; ++c)
-                            o[c] = a * std::clamp(photo.at(x, y, c) - bg[c], 0.0f, halo[std::size_t(bin) * 3 + std::size_t(c)]);
-                    }
-            });
-            for (int y = gy0; y < gy1; y += 2)
-                for (int x = gx0; x < gx1; x += 2) {
-                    const double a = alpha.at(x, y, 0);
-                    if (a <= 0.5) continue;
+            p.glare.values = ImageF::uninitialized(gx1 - gx0, gy1 - gy0, 3);
+            const Rings screen = ring_pass([&](int y, Rings& rg) {
+                const bool sample_row = ((y - gy0) & 1) == 0;
+                float* o = p.glare.values.row(y - gy0);
+                for (int x = gx0; x < gx1; ++x) {
+                    float* g = o + 3 * (x - gx0);
+                    g[0] = g[1] = g[2] = 0.0f;
+                    const float a = alpha.at(x, y, 0);
+                    if (a <= 0.0f) continue;
                     const int bin = int(dist(x, y) / bin_px);
                     if (bin >= bins) continue;
                     float bg[3];
                     background(x, y, bg);
-                    const float* g = p.glare.values.pixel(x - gx0, y - gy0);
                     for (int c = 0; c < 3; ++c)
-                        ssum[std::size_t(bin) * 3 + std::size_t(c)] +=
-                            std::min(1.0, g[c] / a / std::max(1e-3, 1.0 - bg[c]));
-                    scnt[std::size_t(bin)] += 1;
+                        g[c] = a * std::clamp(photo.at(x, y, c) - bg[c], 0.0f, halo[std::size_t(bin) * 3 + std::size_t(c)]);
+                    if (!sample_row || ((x - gx0) & 1) || a <= 0.5f) continue;
+                    for (int c = 0; c < 3; ++c)
+                        rg.sum[std::size_t(bin) * 3 + std::size_t(c)] += std::min(1.0, g[c] / a / std::max(1e-3, 1.0 - bg[c]));
+                    rg.cnt[std::size_t(bin)] += 1;
                 }
-            p.glare_profile.assign(std::size_t(bins) * 3, 0.0f);
-            for (int c = 0; c < 3; ++c) {
-                float prev = -1.0f;
-                for (int b = 0; b < bins; ++b) {
-                    const std::size_t i = std::size_t(b) * 3 + std::size_t(c);
-                    float v = scnt[std::size_t(b)] > 0 ? float(ssum[i] / scnt[std::size_t(b)]) : prev;
-                    v = std::max(v, 0.0f);
-                    if (prev >= 0.0f) v = std::min(v, prev);
-                    p.glare_profile[i] = v;
-                    if (scnt[std::size_t(b)] > 0 || prev >= 0.0f) prev = v;
-                }
-                int first = -1;
-                for (int b = 0; b < bins && first < 0; ++b)
-                    if (scnt[std::size_t(b)] > 0) first = b;
-                for (int b = 0; b < first; ++b)
-                    p.glare_profile[std::size_t(b) * 3 + std::size_t(c)] = p.glare_profile[std::size_t(first) * 3 + std::size_t(c)];
-            }
+            });
+            profile_of(screen, p.glare_profile);
             p.glare_bin_px = bin_px;
             p.glare_radius_px = r_out;
         }
