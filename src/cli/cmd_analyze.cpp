@@ -25,7 +25,7 @@ struct AnalyzeOptions {
     bool angle_given = false, height_given = false;
     double vfov = 0.0;
     bool vfov_given = false;
-    bool no_refine = false;
+    bool no_refine = false, no_extend = false;
     double cloud_threshold = 0.0;
     bool cloud_threshold_given = false;
     std::string depth_kind;
@@ -56,6 +56,7 @@ int run_analyze(AnalyzeOptions& o) {
     }
     if (o.vfov_given) s.camera.vfov_deg = o.vfov;
     if (o.no_refine) s.sky.refine = false;
+    if (o.no_extend) s.sky.extend = false;
     if (o.cloud_threshold_given) s.clouds.threshold = o.cloud_threshold;
     if (!s.depth.file.empty() && !s.depth.model.empty())
         return report(Status::invalid_argument("--depth and --depth-model exclude each other"));
@@ -146,6 +147,7 @@ RunFn add_analyze_command(CLI::App& app) {
     cmd->add_option("--sky-gamma", o->settings.sky.gamma, "Weight of sky homogeneity in J_t")
         ->capture_default_str();
     cmd->add_flag("--no-sky-refine", o->no_refine, "Keep the paper's border mask (no colour refinement)");
+    cmd->add_flag("--no-sky-extend", o->no_extend, "Do not extend the sky border through cloud that stopped the sweep");
     cmd->add_option("--cloud-threshold", o->cloud_threshold, "Fixed HYTA threshold tau on normalised B/R")
         ->each([o](const std::string&) { o->cloud_threshold_given = true; });
     cmd->add_option("--depth", o->settings.depth.file, "Depth map to use (any format OIIO reads)");

@@ -395,7 +395,8 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
                 for (int c = 0; c < 3; ++c) halo[std::size_t(b) * 3 + std::size_t(c)] *= float(u * u * (3.0 - 2.0 * u));
             }
             // 3. The layer G, and (every other pixel) the ring sums of its screen form
-            // G / (1 - P), the profile drawn around a moved sun.
+            // G / (1 - P), the profile drawn around a moved sun; 1 - P at least 1/4, or a
+            // channel the sky nearly fills (a red evening sky) would paint a red disc.
             p.glare.x0 = gx0;
             p.glare.y0 = gy0;
             p.glare.values = ImageF::uninitialized(gx1 - gx0, gy1 - gy0, 3);
@@ -415,7 +416,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
                         g[c] = a * std::clamp(photo.at(x, y, c) - bg[c], 0.0f, halo[std::size_t(bin) * 3 + std::size_t(c)]);
                     if (!sample_row || ((x - gx0) & 1) || a <= 0.5f) continue;
                     for (int c = 0; c < 3; ++c)
-                        rg.sum[std::size_t(bin) * 3 + std::size_t(c)] += std::min(1.0, g[c] / a / std::max(1e-3, 1.0 - bg[c]));
+                        rg.sum[std::size_t(bin) * 3 + std::size_t(c)] += std::min(1.0, g[c] / a / std::max(0.25, 1.0 - bg[c]));
                     rg.cnt[std::size_t(bin)] += 1;
                 }
             });

@@ -17,8 +17,8 @@
 // The photo's sun and its glare are a layer G (plan.cpp): once the sun has moved (over 1
 // degree) they are taken out of the photo's sky and added back around the new sun after the
 // blend, with the new sun disc (rendered, limb-darkened, behind clouds); the glare goes on
-// the tone-mapped frame as a screen layer (white where the photo clipped), sized by the new
-// disc's brightness.
+// the tone-mapped frame as a screen layer (the profile's luminance in the new disc's colour,
+// white where the photo clipped), sized by the new disc's brightness.
 //
 // Foreground (6.2). Q = mean(Cf) / mean(Cs), mean(C'f) = Q mean(C's), C'f = Cf mean(C'f) /
 // mean(Cf) (eq. 13): a per-channel gain mean(C's) / mean(Cs), whose luminance we replace by
@@ -491,15 +491,16 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         if (cam.project(sun1, px1, py1) && luminance_of(l0) > 0) {
             gcx = int(std::lround(px1 - 0.5));
             gcy = int(std::lround(py1 - 0.5));
-            // Colour: the disc's per-channel change over its luminance change (a rising sun
-            // whitens the warm glare of a low one). Size: the lens spreads the disc's light
+            // Colour: the new disc's own (its radiance over its luminance), on the profile's
+            // luminance: the photo's halo also holds the colour of what it lit (golden cloud
+            // rims drew a red disc around a noon sun). Size: the lens spreads the disc's light
             // as L PSF(d), and a power-law PSF ~ d^-4 (a lens's halo falls off steeply)
             // puts any given level, the clip included, at a radius ~ L^(1/4): the profile is
             // stretched by that (within [0.6, 1.4]) rather than dimmed, so a clipped sun stays
             // white at its core and covers most of the sky its old glare was taken from.
             const double raw = luminance_of(l1) / luminance_of(l0);
             for (int c = 0; c < 3; ++c) {
-                const double colour = (l0[c] > 0 && raw > 0) ? (l1[c] / l0[c]) / raw : 0.0;
+                const double colour = luminance_of(l1) > 0 ? l1[c] / luminance_of(l1) : 0.0;
                 gscale[c] = float(moved * vis_ratio * colour);
             }
             gstretch = float(std::clamp(std::pow(std::max(raw, 1e-9), 1.0 / 4.0), 0.6, 1.4));
@@ -507,6 +508,8 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         }
     }
     const int gbins = int(p.glare_profile.size() / 3), gr = int(gstretch * p.glare_radius_px) + 1;
+    std::vector<float> glare_lum(static_cast<std::size_t>(gbins));
+    for (int i = 0; i < gbins; ++i) glare_lum[std::size_t(i)] = luminance(&p.glare_profile[std::size_t(i) * 3]);
     const float inv_bin = float(1.0 / (gstretch * p.glare_bin_px));
 
     ensure_size(image, w, h, 3);
@@ -603,9 +606,9 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                             if (bin >= gbins) continue;
                             const float a = alpha.at(x, y, 0);
                             const float wgt = a + 0.25f * (1.0f - a);
-                            const float* gp = &p.glare_profile[std::size_t(bin) * 3];
+                            const float gl = glare_lum[std::size_t(bin)];
                             for (int c = 0; c < 3; ++c) {
-                                const float g = std::min(1.0f, wgt * gscale[c] * gp[c]);
+                                const float g = std::min(1.0f, wgt * gscale[c] * gl);
                                 float& o = pi[3 * x + c];
                                 o = 1.0f - (1.0f - std::min(o, 1.0f)) * (1.0f - g);
                             }
