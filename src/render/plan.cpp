@@ -286,6 +286,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         const double r = std::clamp(sc.sun.radius_px, 0.02 * h, 0.1 * h);
         const double r_fit = kHaloFit * r, r_out = kHaloOut * r, r_taper = kHaloTaper * r;
         const ImageF& alpha = sc.sky_alpha;
+        const ImageF& cloud = sc.cloud_mask;
         const auto dist = [&](int x, int y) {
             const double dx = x + 0.5 - p.sun0_px, dy = y + 0.5 - p.sun0_py;
             return std::sqrt(dx * dx + dy * dy);
@@ -412,9 +413,12 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
                     if (bin >= bins) continue;
                     float bg[3];
                     background(x, y, bg);
+                    // Cloud keeps 3/4 of its excess: bright cumulus around the sun is more
+                    // than halo, and taking the ring's mean off it left a dark blob.
+                    const float keep = cloud.empty() ? 1.0f : 1.0f - 0.75f * cloud.at(x, y, 0);
                     for (int c = 0; c < 3; ++c)
-                        g[c] = a * std::clamp(photo.at(x, y, c) - bg[c], 0.0f, halo[std::size_t(bin) * 3 + std::size_t(c)]);
-                    if (!sample_row || ((x - gx0) & 1) || a <= 0.5f) continue;
+                        g[c] = a * keep * std::clamp(photo.at(x, y, c) - bg[c], 0.0f, halo[std::size_t(bin) * 3 + std::size_t(c)]);
+                    if (!sample_row || ((x - gx0) & 1) || a <= 0.5f || keep < 1.0f - 1e-3f) continue;
                     for (int c = 0; c < 3; ++c)
                         rg.sum[std::size_t(bin) * 3 + std::size_t(c)] += std::min(1.0, g[c] / a / std::max(0.25, 1.0 - bg[c]));
                     rg.cnt[std::size_t(bin)] += 1;

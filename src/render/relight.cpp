@@ -591,7 +591,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         // The photo's glare around the new sun, as a screen layer on the displayed frame:
         // o = 1 - (1 - o)(1 - g), g = scale x profile(d / stretch). Glare is the camera's
         // (bloom, veiling), not the scene's, so it is not in frame.hdr. Over the foreground at
-        // a quarter strength: veiling glare does cover it, but a full-strength disc over a
+        // a tenth of its strength: veiling glare does cover it, but a full-strength disc over a
         // dark ground read as a stain (and false suns made one).
         if (glare_moves) {
             const int y0 = std::max(0, gcy - gr), y1 = std::min(h, gcy + gr);
@@ -605,7 +605,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                             const int bin = int(dd * inv_bin);
                             if (bin >= gbins) continue;
                             const float a = alpha.at(x, y, 0);
-                            const float wgt = a + 0.25f * (1.0f - a);
+                            const float wgt = a + 0.1f * (1.0f - a);
                             const float gl = glare_lum[std::size_t(bin)];
                             for (int c = 0; c < 3; ++c) {
                                 const float g = std::min(1.0f, wgt * gscale[c] * gl);
