@@ -496,18 +496,23 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
             // rims drew a red disc around a noon sun). Size: the lens spreads the disc's light
             // as L PSF(d), and a power-law PSF ~ d^-4 (a lens's halo falls off steeply)
             // puts any given level, the clip included, at a radius ~ L^(1/4): the profile is
-            // stretched by that (within [0.6, 1.4]) rather than dimmed, so a clipped sun stays
-            // white at its core and covers most of the sky its old glare was taken from.
+            // stretched by that (within [0.6, 1]) rather than dimmed, so a clipped sun stays
+            // white at its core. Only the core is drawn, as a soft blob (a smooth fall from
+            // 0.4 to 1.8 sun radii, the profile squared): the whole profile, flat-topped out to
+            // 8 radii, read as a huge white disc (the photo's blob looks natural for its rays,
+            // which a radial mean has not); the wide aureole is the rendered sky's own.
             const double raw = luminance_of(l1) / luminance_of(l0);
             for (int c = 0; c < 3; ++c) {
                 const double colour = luminance_of(l1) > 0 ? l1[c] / luminance_of(l1) : 0.0;
                 gscale[c] = float(moved * vis_ratio * colour);
             }
-            gstretch = float(std::clamp(std::pow(std::max(raw, 1e-9), 1.0 / 4.0), 0.6, 1.4));
+            gstretch = float(std::clamp(std::pow(std::max(raw, 1e-9), 1.0 / 4.0), 0.6, 1.0));
             glare_moves = gscale[0] > 0 || gscale[1] > 0 || gscale[2] > 0;
         }
     }
-    const int gbins = int(p.glare_profile.size() / 3), gr = int(gstretch * p.glare_radius_px) + 1;
+    const int gbins = int(p.glare_profile.size() / 3),
+              gr = int(std::min(gstretch * p.glare_radius_px, 1.8 * gstretch * p.sun_radius_px)) + 1;
+    const float g_in = float(0.4 * gstretch * p.sun_radius_px), g_out = float(1.8 * gstretch * p.sun_radius_px);
     std::vector<float> glare_lum(static_cast<std::size_t>(gbins));
     for (int i = 0; i < gbins; ++i) glare_lum[std::size_t(i)] = luminance(&p.glare_profile[std::size_t(i) * 3]);
     const float inv_bin = float(1.0 / (gstretch * p.glare_bin_px));
@@ -606,7 +611,9 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                             if (bin >= gbins) continue;
                             const float a = alpha.at(x, y, 0);
                             const float wgt = a + 0.1f * (1.0f - a);
-                            const float gl = glare_lum[std::size_t(bin)];
+                            const float u = std::clamp((g_out - dd) / (g_out - g_in), 0.0f, 1.0f);
+                            const float gp = glare_lum[std::size_t(bin)];
+                            const float gl = gp * gp * u * u * (3.0f - 2.0f * u);
                             for (int c = 0; c < 3; ++c) {
                                 const float g = std::min(1.0f, wgt * gscale[c] * gl);
                                 float& o = pi[3 * x + c];
