@@ -70,6 +70,7 @@ sunshift_target_flags(sunshift_lib)
 add_executable(sunshift
     cli/args.cpp
     cli/cmd_analyze.cpp
+    cli/analysis_options.cpp
     cli/atmosphere_options.cpp
     cli/cmd_precompute.cpp
     cli/cmd_render.cpp

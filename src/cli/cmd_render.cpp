@@ -9,6 +9,7 @@
 #include <sunshift/io/image_io.h>
 #include <sunshift/render/relight.h>
 
+#include "analysis_options.h"
 #include "args.h"
 #include "atmosphere_options.h"
 #include "commands.h"
@@ -20,8 +21,8 @@ struct RenderOptions {
     CommonOptions common;
     AtmosphereOptions atmosphere;
     std::string input, output, aovs, strip;
-    std::string sun_click;  // analysis: --sun X,Y
-    bool no_sun = false;
+    AnalysisOptions analysis;  ///< photo input: analysed inline with these
+    bool analysis_given = false;
     std::string sun_to, sun_delta;
     double sun_elevation = 0.0, sun_azimuth = 0.0;
     bool elevation_given = false, azimuth_given = false;
@@ -76,6 +77,12 @@ int run_render(RenderOptions& o, const std::string& command_line) {
     analysis::Scene scene;
     io::LoadedImage photo;
     const bool bundle = fs::is_directory(o.input);
+    if (bundle && o.analysis_given)
+        return report(Status::invalid_argument(
+            "analysis options (--sun, --horizon, --vfov, --sky-*, --cloud-threshold, --depth*, ...) apply to a "
+            "photo input; a scene bundle was analysed already: re-run `sunshift analyze` or edit its scene.json"));
+    if (!bundle)
+        if (int rc = report(resolve_analysis(o.analysis))) return rc;
     if (bundle) {
         ScopedTimer t(&timings, "Load scene bundle");
         if (int rc = report(analysis::load_scene(o.input, scene, true, ctx))) return rc;
@@ -85,12 +92,11 @@ int run_render(RenderOptions& o, const std::string& command_line) {
     } else {
         {
             ScopedTimer t(&timings, "Decode + linearise");
-            if (int rc = report(io::read_image(o.input, photo, {}, ctx))) return rc;
+            if (int rc = report(io::read_image(o.input, photo, o.analysis.read, ctx))) return rc;
         }
-        analysis::AnalysisSettings as;
-        if (int rc = report(sun_flags(o.sun_click, o.no_sun, as.sun))) return rc;
         StageTimings analysis_t;
-        if (int rc = report(analysis::analyze(photo.rgb, photo.info, as, ctx, scene, &analysis_t))) return rc;
+        if (int rc = report(analysis::analyze(photo.rgb, photo.info, o.analysis.settings, ctx, scene, &analysis_t)))
+            return rc;
         timings.add("Analysis (inline)", analysis_t.total_ms());
     }
     atmosphere::AtmosphereLuts luts;
@@ -187,8 +193,7 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line) {
     cmd->add_option("--sun-azimuth", o->sun_azimuth, "New sun azimuth from the view direction, degrees")
         ->each([o](const std::string&) { o->azimuth_given = true; });
     cmd->add_option("--sun-delta", o->sun_delta, "Move the sun by dEl,dAz degrees");
-    cmd->add_option("--sun", o->sun_click, "Photo input: the photo's sun at X,Y (a click)");
-    cmd->add_flag("--no-sun", o->no_sun, "Photo input: the photo shows no sun");
+    add_analysis_options(*cmd, o->analysis);  // photo input only
     cmd->add_option("--sun-size", o->relight.sun_size, "Sun disc size scale")->capture_default_str();
     cmd->add_flag("--no-transfer", o->no_transfer, "No colour transfer: the rendered sky as is");
     cmd->add_option("--transfer-scale", o->relight.transfer_scale_deg,
@@ -220,7 +225,10 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line) {
     cmd->add_flag("--timings", o->timings, "Print the time of each stage in ms");
     add_atmosphere_options(*cmd, o->atmosphere);
     add_common_options(*cmd, o->common);
-    return [o, command_line] { return run_render(*o, command_line); };
+    return [o, cmd, command_line] {
+        o->analysis_given = analysis_options_given(*cmd);
+        return run_render(*o, command_line);
+    };
 }
 
 }  // namespace sunshift::cli

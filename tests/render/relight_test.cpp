@@ -5,6 +5,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
+
+#include <OpenImageIO/imageio.h>
 
 #include <sunshift/analysis/analyze.h>
 #include <sunshift/core/color.h>
@@ -289,7 +292,23 @@ TEST_CASE("sunshift render: bundle in, relit image out; bad placements refused",
     CHECK(r.exit_code == 1);
     r = test::run_cli("render '" + photo + "' --sun-to 1,two -o '" + (tmp / "x.png").string() + "'");
     CHECK(r.exit_code == 1);
+    // Analysis options: taken with a photo input (the inline analysis honours them: a
+    // horizon override reaches the output's camera), refused with a bundle (already analysed).
+    r = test::run_cli("render '" + (tmp / "scene").string() + "' --vfov 60 --sun-elevation 5 --sun-azimuth 0 -o '" +
+                      (tmp / "x.png").string() + "'");
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("photo input") != std::string::npos);
+    r = test::run_cli("render '" + photo + "' --horizon-angle 5 -o '" + (tmp / "x.png").string() + "'");
+    CHECK(r.exit_code == 1);  // --horizon-angle needs --horizon-height
     CHECK(!std::filesystem::exists(tmp / "x.png"));
+    r = test::run_cli("render '" + photo + "' --horizon-angle 5 --horizon-height 300 --no-sky-extend --sun-elevation 5 "
+                      "--sun-azimuth 0 -o '" + (tmp / "h.exr").string() + "' -q");
+    CHECK(r.exit_code == 0);
+    std::unique_ptr<OIIO::ImageInput> in(OIIO::ImageInput::open((tmp / "h.exr").string()).release());
+    REQUIRE(in);
+    const std::string camera = in->spec().get_string_attribute("sunshift:camera");
+    INFO("camera metadata: " << camera);
+    CHECK(camera.find("roll 5.0") != std::string::npos);
 }
 
 TEST_CASE("push-pull fill: known pixels kept, a hole in a constant filled with the constant", "[render]") {

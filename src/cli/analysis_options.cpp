@@ -1,0 +1,87 @@
+#include "analysis_options.h"
+
+#include "args.h"
+#include "commands.h"
+
+namespace sunshift::cli {
+
+void add_analysis_options(CLI::App& cmd_ref, AnalysisOptions& o) {
+    CLI::App* cmd = &cmd_ref;
+    cmd->add_option("--sun", o.sun, "The sun: a click X,Y (pixels); flood-fills the disc from there");
+    cmd->add_flag("--no-sun", o.no_sun, "The photo shows no sun (it is placed only at render time)");
+    cmd->add_option("--horizon", o.horizon, "Horizon override through two points x1,y1,x2,y2 (pixels)");
+    cmd->add_option("--horizon-angle", o.horizon_angle,
+                    "Horizon override: angle in degrees, positive descending to the right")
+        ->each([&o](const std::string&) { o.angle_given = true; });
+    cmd->add_option("--horizon-height", o.horizon_height,
+                    "Horizon override: row where it crosses the centre column (pixels)")
+        ->each([&o](const std::string&) { o.height_given = true; });
+    cmd->add_option("--vfov", o.vfov, "Vertical field of view, degrees (default: EXIF, else 80)")
+        ->each([&o](const std::string&) { o.vfov_given = true; });
+    cmd->add_option("--sky-blue-reset", o.settings.sky.blue_reset,
+                    "Ignore gradients where blue exceeds this (8-bit); 256 disables")
+        ->capture_default_str();
+    cmd->add_option("--sky-median", o.settings.sky.median_size, "Median filter of the sky border (odd)")
+        ->capture_default_str();
+    cmd->add_option("--sky-gamma", o.settings.sky.gamma, "Weight of sky homogeneity in J_t")
+        ->capture_default_str();
+    cmd->add_flag("--no-sky-refine", o.no_refine, "Keep the paper's border mask (no colour refinement)");
+    cmd->add_flag("--no-sky-extend", o.no_extend, "Do not extend the sky border through cloud that stopped the sweep");
+    cmd->add_option("--cloud-threshold", o.cloud_threshold, "Fixed HYTA threshold tau on normalised B/R")
+        ->each([&o](const std::string&) { o.cloud_threshold_given = true; });
+    cmd->add_option("--depth", o.settings.depth.file, "Depth map to use (any format OIIO reads)");
+    cmd->add_option("--depth-kind", o.depth_kind, "What --depth/--depth-model values are")
+        ->check(CLI::IsMember({"metric", "inverse", "relative"}));
+    cmd->add_option("--depth-model", o.settings.depth.model, "ONNX monocular depth model (OpenCV dnn)");
+    cmd->add_option("--depth-model-size", o.settings.depth.model_input, "Square input size of the model")
+        ->capture_default_str();
+    cmd->add_option("--camera-height", o.settings.depth.camera_height_m,
+                    "Classical depth: camera height above the ground, m")
+        ->capture_default_str();
+    cmd->add_option("--max-megapixels", o.read.max_megapixels, "Refuse larger photos, before decoding")
+        ->capture_default_str();
+}
+
+bool analysis_options_given(const CLI::App& cmd) {
+    for (const char* name : {"--sun", "--no-sun", "--horizon", "--horizon-angle", "--horizon-height", "--vfov", "--sky-blue-reset", "--sky-median", "--sky-gamma", "--no-sky-refine", "--no-sky-extend", "--cloud-threshold", "--depth", "--depth-kind", "--depth-model", "--depth-model-size", "--camera-height", "--max-megapixels"})
+        if (cmd.count(name) > 0) return true;
+    return false;
+}
+
+Status resolve_analysis(AnalysisOptions& o) {
+    analysis::AnalysisSettings& s = o.settings;
+    SUNSHIFT_RETURN_IF_ERROR(sun_flags(o.sun, o.no_sun, s.sun));
+    if (!o.horizon.empty()) {
+        double p[4];
+        if (!parse_numbers(o.horizon, 4, p))
+            return Status::invalid_argument("--horizon takes x1,y1,x2,y2 in pixels");
+        s.horizon.x1 = p[0];
+        s.horizon.y1 = p[1];
+        s.horizon.x2 = p[2];
+        s.horizon.y2 = p[3];
+    }
+    if (o.angle_given != o.height_given)
+        return Status::invalid_argument("--horizon-angle and --horizon-height go together");
+    if (o.angle_given) {
+        s.horizon.angle_deg = o.horizon_angle;
+        s.horizon.height_px = o.horizon_height;
+    }
+    if (o.vfov_given) s.camera.vfov_deg = o.vfov;
+    if (o.no_refine) s.sky.refine = false;
+    if (o.no_extend) s.sky.extend = false;
+    if (o.cloud_threshold_given) s.clouds.threshold = o.cloud_threshold;
+    if (!s.depth.file.empty() && !s.depth.model.empty())
+        return Status::invalid_argument("--depth and --depth-model exclude each other");
+    if (!s.depth.file.empty()) s.depth.source = analysis::DepthSource::file;
+    if (!s.depth.model.empty()) {
+        s.depth.source = analysis::DepthSource::model;
+        s.depth.kind = analysis::DepthKind::inverse;  // monocular networks predict inverse depth
+    }
+    if (!o.depth_kind.empty())
+        s.depth.kind = o.depth_kind == "metric"    ? analysis::DepthKind::metric
+                       : o.depth_kind == "inverse" ? analysis::DepthKind::inverse
+                                                   : analysis::DepthKind::relative;
+    return analysis::validate(s);
+}
+
+}  // namespace sunshift::cli

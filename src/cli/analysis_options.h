@@ -1,0 +1,43 @@
+// CLI options of the analysis, shared by `analyze` and by `render` with a photo input (which
+// analyses it inline): sun, horizon, field of view, sky, clouds, depth and the photo size
+// limit.
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include <sunshift/analysis/settings.h>
+#include <sunshift/core/status.h>
+#include <sunshift/io/image_io.h>
+
+namespace sunshift::cli {
+
+struct AnalysisOptions {
+    std::string sun;        ///< "X,Y"
+    bool no_sun = false;
+    std::string horizon;    ///< "x1,y1,x2,y2"
+    double horizon_angle = 0.0;
+    double horizon_height = 0.0;
+    bool angle_given = false, height_given = false;
+    double vfov = 0.0;
+    bool vfov_given = false;
+    bool no_refine = false, no_extend = false;
+    double cloud_threshold = 0.0;
+    bool cloud_threshold_given = false;
+    std::string depth_kind;
+    io::ReadSettings read;
+    analysis::AnalysisSettings settings;
+};
+
+/// Register the options on `cmd`; `o` must outlive the parse (it is captured).
+void add_analysis_options(CLI::App& cmd, AnalysisOptions& o);
+
+/// Whether any of those options was given on `cmd`'s command line.
+bool analysis_options_given(const CLI::App& cmd);
+
+/// Turn the parsed options into `o.settings` and validate them; invalid_argument names the
+/// flag.
+Status resolve_analysis(AnalysisOptions& o);
+
+}  // namespace sunshift::cli
