@@ -374,14 +374,18 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
                     for (int b = 0; b < first; ++b) out[std::size_t(b) * 3 + std::size_t(c)] = out[std::size_t(first) * 3 + std::size_t(c)];
                 }
             };
+            // The ring of (x, y), -1 beyond R.
+            const auto ring_of = [&](int x, int y) {
+                const int bin = int(dist(x, y) / bin_px);
+                return bin < bins ? bin : -1;
+            };
             // 2. The radial profile H of the excess over P, tapered to 0 from 6 r to R.
             const Rings excess = ring_pass([&](int y, Rings& rg) {
                 if ((y - gy0) & 1) return;
                 for (int x = gx0; x < gx1; x += 2) {
                     const double a = alpha.at(x, y, 0);
-                    if (a <= 0.5) continue;
-                    const int bin = int(dist(x, y) / bin_px);
-                    if (bin >= bins) continue;
+                    const int bin = a > 0.5 ? ring_of(x, y) : -1;
+                    if (bin < 0) continue;
                     float bg[3];
                     background(x, y, bg);
                     for (int c = 0; c < 3; ++c) rg.sum[std::size_t(bin) * 3 + std::size_t(c)] += photo.at(x, y, c) - bg[c];
@@ -408,9 +412,8 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
                     float* g = o + 3 * (x - gx0);
                     g[0] = g[1] = g[2] = 0.0f;
                     const float a = alpha.at(x, y, 0);
-                    if (a <= 0.0f) continue;
-                    const int bin = int(dist(x, y) / bin_px);
-                    if (bin >= bins) continue;
+                    const int bin = a > 0.0f ? ring_of(x, y) : -1;
+                    if (bin < 0) continue;
                     float bg[3];
                     background(x, y, bg);
                     // Cloud keeps 3/4 of its excess: bright cumulus around the sun is more
