@@ -28,8 +28,11 @@
 //    height, in 5 % of the columns: a reflection) that sky is cut back to it;
 //  - by ground: a walk that reaches the image bottom found none, and its column keeps its
 //    border unless 70 % of the columns do so (a photo of sky only).
-// A median over 2 % of the width removes single deep columns (a smooth pole). The result
-// is a border again, so the horizon, mask refinement and alpha that follow see one sky.
+// A median over 2 % of the width removes single deep columns (a smooth pole); a 1-D
+// closing over 5 % of the width on each side then fills narrow dips, columns that a dark cloud stopped
+// between columns that walked on (blocks of ground hanging in the sky once relit). The
+// result is a border again, so the horizon, mask refinement and alpha that follow see one
+// sky.
 #include <sunshift/analysis/analyze.h>
 
 #include <algorithm>
@@ -238,11 +241,60 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
         for (int c = 0; c < cw; ++c)
             if (ext[std::size_t(c)] >= ch) ext[std::size_t(c)] = cell_border[std::size_t(c)];
     const int half = std::max(2, cw / 100);
-    std::vector<int> window;
+    std::vector<int> window, depth(static_cast<std::size_t>(cw));
     for (int c = 0; c < cw; ++c) {
         window.assign(ext.begin() + std::max(0, c - half), ext.begin() + std::min(cw, c + half + 1));
         std::nth_element(window.begin(), window.begin() + window.size() / 2, window.end());
-        const int e = std::max(window[window.size() / 2], cell_border[std::size_t(c)]);
+        depth[std::size_t(c)] = std::max(window[window.size() / 2], cell_border[std::size_t(c)]);
+    }
+    // Dips: a dark cloud stops some walks while the columns on both sides walk on, which
+    // leaves blocks of "ground" hanging in the sky. Within `span` cells (5 % of the width)
+    // on each side, the deepest column whose depth its walk found (deeper than its sweep
+    // border: a tower or a tree between two stretches of the sweep's own sky is no dip,
+    // nor a column whose sweep stopped higher than the sides' did) bounds the dip; the dip is filled toward the shallower of the two sides (a 1-D
+    // closing), down to its last sky-like cell, when none of the cells it adds is
+    // vegetation and at most a quarter are as textured as the ground; the column then
+    // walks on.
+    const int span = std::max(3, int(std::lround(0.05 * cw)));
+    std::vector<int> filled = depth;
+    for (int c = 0; c < cw; ++c) {
+        int left = -1, right = -1, left_top = ch, right_top = ch;
+        for (int d = 1; d <= span; ++d) {
+            const int a = c - d, b = c + d;
+            if (a >= 0 && depth[std::size_t(a)] > cell_border[std::size_t(a)] + 1 && depth[std::size_t(a)] > left) {
+                left = depth[std::size_t(a)];
+                left_top = cell_border[std::size_t(a)];
+            }
+            if (b < cw && depth[std::size_t(b)] > cell_border[std::size_t(b)] + 1 && depth[std::size_t(b)] > right) {
+                right = depth[std::size_t(b)];
+                right_top = cell_border[std::size_t(b)];
+            }
+        }
+        // A column whose sweep stopped well above where the sides' sweeps stopped holds an
+        // object standing in the sky (a tower's top), not a cloud that the sides' walks
+        // passed: 2 % of the height.
+        if (cell_border[std::size_t(c)] + gap < std::min(left_top, right_top)) continue;
+        const int to = std::min({left, right, limit[std::size_t(c)]});
+        const int from = depth[std::size_t(c)];
+        // The deepest side may stand lower than this column's own ground (a sloping
+        // skyline): the fill ends at its last sky-like cell.
+        int end = to;
+        while (end > from && !sky_like(c, end - 1)) --end;
+        if (end <= from) continue;
+        int rough = 0;
+        bool green = false;
+        for (int r = from; r < end && !green; ++r) {
+            const float* p = colour.pixel(c, r);
+            green = p[1] > 1.05f * p[0] && p[1] > 1.05f * p[2];
+            rough += texture.at(c, r, 0) >= t_ground;
+        }
+        if (green || 4 * rough > end - from) continue;
+        // ... or the shallower side stands higher than this column's ground: walk on.
+        const int on = walk(c, end, limit[std::size_t(c)], nullptr);
+        filled[std::size_t(c)] = on >= ch && open_columns < 0.7 * cw ? end : std::max(end, on);
+    }
+    for (int c = 0; c < cw; ++c) {
+        const int e = filled[std::size_t(c)];
         for (int x = c * f; x < std::min(w, c * f + f); ++x) {
             int& row = out.rows[std::size_t(x)];
             const int nb = std::min(h, e * f);

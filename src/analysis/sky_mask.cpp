@@ -78,6 +78,81 @@ double mahalanobis(const ColourModel& m, const float* p) {
     return std::sqrt(std::max(0.0, q));
 }
 
+// Ground hanging in the sky: 8-connected ground regions that touch neither the bottom nor
+// a side of the image (where a photo's ground and the trees and walls that frame it
+// enter) and are smooth: dark cloud bases that the refinement's dark test or a stopped
+// column cut out of the sky. Trees are never filled (green mean colour), nor thin or
+// textured things held in the sky (the broken pieces of a mast or a wire: mean thickness,
+// area over the longer bounding-box side, under max(3, h / 500) px; branches, a lamp: mean
+// |dI/dx| + |dI/dy| over the region's interior at least kFloatingTexture 8-bit units). At
+// most 5 % of the image each.
+constexpr double kFloatingTexture = 6.0;
+
+std::int64_t fill_floating_ground(const ImageF& display, const ExecContext& ctx, ImageF& mask) {
+    const int w = display.width(), h = display.height();
+    cv::Mat ground(h, w, CV_8U);
+    for (int y = 0; y < h; ++y) {
+        const float* m = mask.row(y);
+        std::uint8_t* o = ground.ptr<std::uint8_t>(y);
+        for (int x = 0; x < w; ++x) o[x] = m[x] > 0.5f ? 0 : 255;
+    }
+    cv::Mat labels, cc, centroids;
+    const int n = cv::connectedComponentsWithStats(ground, labels, cc, centroids, 8, CV_32S);
+    std::vector<char> candidate(std::size_t(std::max(n, 1)), 0);
+    bool any = false;
+    for (int i = 1; i < n; ++i) {
+        const int x0 = cc.at<int>(i, cv::CC_STAT_LEFT), y0 = cc.at<int>(i, cv::CC_STAT_TOP);
+        const int x1 = x0 + cc.at<int>(i, cv::CC_STAT_WIDTH), y1 = y0 + cc.at<int>(i, cv::CC_STAT_HEIGHT);
+        const int area = cc.at<int>(i, cv::CC_STAT_AREA);
+        // Mean thickness across the region's long side: masts and wires are a few pixels.
+        const double thickness = double(area) / std::max(x1 - x0, y1 - y0);
+        const bool floating = x0 > 0 && x1 < w && y1 < h;
+        candidate[std::size_t(i)] = floating && area <= 0.05 * double(w) * h && thickness >= std::max(3.0, h / 500.0);
+        any = any || candidate[std::size_t(i)];
+    }
+    if (!any) return 0;
+    // Per region, in a fixed order: texture and mean colour (sums in double).
+    const ImageF grey = detail::grey_of(display, ctx);
+    // Texture over the interior only (the step into the sky at the region's edge is no
+    // texture of its own): pixels whose right and lower neighbours are in the region.
+    std::vector<double> texture(std::size_t(n), 0.0), inner(std::size_t(n), 0.0), rgb(3 * std::size_t(n), 0.0);
+    for (int y = 0; y < h; ++y) {
+        const int* l = labels.ptr<int>(y);
+        const int* ln = labels.ptr<int>(std::min(h - 1, y + 1));
+        const float* g = grey.row(y);
+        const float* gn = grey.row(std::min(h - 1, y + 1));
+        const float* p = display.row(y);
+        for (int x = 0; x < w; ++x) {
+            const std::size_t k = std::size_t(l[x]);
+            if (!candidate[k]) continue;
+            for (int c = 0; c < 3; ++c) rgb[3 * k + c] += p[3 * x + c];
+            const int xn = std::min(w - 1, x + 1);
+            if (l[xn] != l[x] || ln[x] != l[x]) continue;
+            texture[k] += std::fabs(g[xn] - g[x]) + std::fabs(gn[x] - g[x]);
+            inner[k] += 1.0;
+        }
+    }
+    for (int i = 1; i < n; ++i) {
+        if (!candidate[std::size_t(i)]) continue;
+        const double a = cc.at<int>(i, cv::CC_STAT_AREA);
+        const double r = rgb[3 * i] / a, g = rgb[3 * i + 1] / a, b = rgb[3 * i + 2] / a;
+        const bool green = g > 1.05 * r && g > 1.05 * b;
+        const double t = inner[std::size_t(i)] > 0 ? 255.0 * texture[std::size_t(i)] / inner[std::size_t(i)] : 1e9;
+        candidate[std::size_t(i)] = !green && t < kFloatingTexture;
+    }
+    std::int64_t added = 0;
+    for (int y = 0; y < h; ++y) {
+        const int* l = labels.ptr<int>(y);
+        float* m = mask.row(y);
+        for (int x = 0; x < w; ++x)
+            if (l[x] > 0 && candidate[std::size_t(l[x])]) {
+                m[x] = 1.0f;
+                ++added;
+            }
+    }
+    return added;
+}
+
 }  // namespace
 
 void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizon& horizon,
@@ -194,6 +269,8 @@ void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizo
                 }
         }
     }
+
+    if (s.refine) stats.refined_to_sky += fill_floating_ground(display, ctx, mask);
 
     double sky = 0.0;
     for (float v : mask.data()) sky += v;

@@ -156,3 +156,52 @@ TEST_CASE("an image with no sky and an all-sky image are reported and give usabl
         CHECK(st.sky_fraction == Approx(sky_only ? 1.0 : 0.0).margin(0.02));
     }
 }
+
+TEST_CASE("sky mask: smooth dark cloud hanging in the sky is sky; foliage, wires and texture are not", "[analysis][sky]") {
+    // A flat skyline at row 360 and four small things in the sky, none touching a side: a
+    // smooth dark cloud base (the refinement's dark test cuts it out of the sky), a
+    // dark-green blob, a dark blob with strong pixel texture, and a 2 px dark wire.
+    const int w = 640, h = 480;
+    ImageF img = test::synthetic_landscape(w, h, [](double) { return 360.0; });
+    const auto disc = [](int x, int y, int cx, int cy, int r) { return (x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r; };
+    for (int y = 0; y < 360; ++y)
+        for (int x = 0; x < w; ++x) {
+            float* p = img.pixel(x, y);
+            const float n = float(((x * 7 + y * 13) % 5) - 2);  // deterministic +-2 steps
+            if (disc(x, y, 120, 140, 22)) {
+                p[0] = 0.12f, p[1] = 0.10f, p[2] = 0.14f;                           // cloud base
+            } else if (disc(x, y, 300, 140, 18)) {
+                p[0] = 0.05f, p[1] = 0.16f, p[2] = 0.04f;                           // foliage
+            } else if (disc(x, y, 460, 140, 18)) {
+                const float v = 0.10f + 0.04f * n;                                   // textured
+                p[0] = v, p[1] = v, p[2] = v;
+            } else if (x > 80 && x < 560 && std::abs(y - (280 - (x - 80) / 8)) < 1) {
+                p[0] = 0.05f, p[1] = 0.05f, p[2] = 0.05f;                           // wire
+            }
+        }
+    const ExecContext ctx(ExecSettings{2, 64, 0});
+    SkySegmentSettings s;
+    SkyBorder b;  // the border an extension would give: the skyline everywhere
+    b.rows.assign(std::size_t(w), 360);
+    b.found = true;
+    Horizon hz;
+    hz.method = "line";
+    hz.rho_px = 360 - 0.5 * h;
+    hz.y_left_px = hz.y_right_px = 360;
+    ImageF mask, alpha;
+    SkyStats st;
+    build_sky_mask(img, b, hz, s, ctx, mask, alpha, st);
+    CHECK(st.refined_to_ground > 3000);  // the dark test cut out all four
+    CHECK(mask.at(120, 140, 0) == 1.0f);  // the cloud base is sky again
+    CHECK(mask.at(110, 130, 0) == 1.0f);
+    CHECK(mask.at(300, 140, 0) == 0.0f);  // foliage stays ground
+    CHECK(mask.at(460, 140, 0) == 0.0f);  // so does the textured blob
+    int wire = 0;
+    for (int x = 200; x < 520; x += 20) wire += mask.at(x, 280 - (x - 80) / 8, 0) == 0.0f;
+    CHECK(wire == 16);                    // and the wire
+
+    // Without refinement nothing was cut out, and nothing is filled.
+    s.refine = false;
+    build_sky_mask(img, b, hz, s, ctx, mask, alpha, st);
+    CHECK(mask.at(120, 140, 0) == 1.0f);
+}

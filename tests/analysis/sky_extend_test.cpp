@@ -1,6 +1,7 @@
 // Extension of the sky border through smooth cloud (sky_extend.cpp) on synthetic scenes
-// whose truth is known: a grey cloud deck that stops Shen & Wang's sweep, and a smooth lake
-// under a thin shore that must stay ground (and a reflection the sweep took, cut back).
+// whose truth is known: a grey cloud deck that stops Shen & Wang's sweep (also with dark
+// blobs that stop some of the walks), and a smooth lake under a thin shore that must stay
+// ground (and a reflection the sweep took, cut back).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -127,4 +128,36 @@ TEST_CASE("sky extension: a smooth lake under a thin shore stays ground; a refle
     int worst = 0;
     for (int x = 0; x < w; ++x) worst = std::max(worst, cut.rows[std::size_t(x)]);
     CHECK(worst <= shore + 4);
+}
+
+TEST_CASE("sky extension: columns a dark cloud stops between walking columns are filled", "[analysis][sky]") {
+    // The grey deck with three dark smooth blobs under its top edge (darker than 45 % of the
+    // sky: a silhouette to the walk, and longer than its gap), 10 px wide (3 % of the width): each stops the
+    // walks of its columns, and the 2 % median keeps the stop.
+    const int w = 320, h = 240;
+    ImageF img = cloud_deck(w, h);
+    const int blobs[3] = {60, 150, 250};
+    const auto in_blob = [&](int x, int y) {
+        for (int b : blobs)
+            if (x >= b && x < b + 10 && y >= deck_top(x + 0.5) + 4 && y < deck_top(x + 0.5) + 34) return true;
+        return false;
+    };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (in_blob(x, y)) set(img, x, y, 0.12, 0.11, 0.12);
+    const ExecContext ctx(ExecSettings{2, 64, 0});
+    SkySegmentSettings s;
+    const SkyBorder sweep = find_sky_border(img, s, ctx);
+    const Horizon hz = estimate_horizon(sweep, w, h, HorizonSettings{});
+    const SkyBorder ext = extend_sky_border(img, sweep, hz, s, 35.0, ctx);
+    int close = 0, deep = 0, n = 0;
+    for (int b : blobs)
+        for (int x = b; x < b + 10; ++x, ++n) {
+            const double truth = std::ceil(skyline(x + 0.5) - 0.5);
+            close += std::fabs(ext.rows[std::size_t(x)] - truth) <= 3.0;
+            deep += ext.rows[std::size_t(x)] > truth + 3.0;
+        }
+    INFO(close << " of " << n << " blob columns reach the skyline within 3 px, " << deep << " below it");
+    CHECK(close >= 0.9 * n);
+    CHECK(deep == 0);
 }
