@@ -36,6 +36,7 @@ add_library(sunshift_lib STATIC
     core/color.cpp
     core/exec.cpp
     core/image.cpp
+    core/quadratic_fit.cpp
     core/stats.cpp
     core/status.cpp
     core/timer.cpp

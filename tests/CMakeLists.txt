@@ -32,6 +32,7 @@ add_executable(sunshift_tests
     core/exec_test.cpp
     core/fast_math_test.cpp
     core/image_test.cpp
+    core/quadratic_fit_test.cpp
     core/rng_test.cpp
     core/stats_test.cpp
     io/bad_input_test.cpp

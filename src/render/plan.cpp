@@ -9,6 +9,7 @@
 #include <sunshift/core/color.h>
 #include <sunshift/core/fast_math.h>
 #include <sunshift/core/parallel.h>
+#include <sunshift/core/quadratic_fit.h>
 
 #include "analysis/filters.h"
 #include "render/plan.h"
@@ -24,42 +25,6 @@ using analysis::detail::parallel_ranges;
 constexpr double kHaloFit = 4.0, kHaloOut = 8.0, kHaloTaper = 6.0;
 // The halo "clouds" cleared around a moved sun: a Gaussian of this many sun radii.
 constexpr double kHaloClear = 4.0;
-
-// Solve A X = B for a symmetric positive (semi)definite 6 x 6 A (row-major) and 3 right-hand
-// sides (B, X row-major 6 x 3): Gaussian elimination with partial pivoting, after a ridge of
-// 1e-9 of the mean diagonal (a fit whose samples lie on a line is then still defined).
-// False when A is singular even so.
-bool solve_normal6(const double a_in[36], const double b_in[18], double x[18]) {
-    double a[36], b[18];
-    std::copy(a_in, a_in + 36, a);
-    std::copy(b_in, b_in + 18, b);
-    double trace = 0.0;
-    for (int i = 0; i < 6; ++i) trace += a[7 * i];
-    if (!(trace > 0.0)) return false;
-    for (int i = 0; i < 6; ++i) a[7 * i] += 1e-9 * trace / 6.0;
-    for (int col = 0; col < 6; ++col) {
-        int piv = col;
-        for (int r = col + 1; r < 6; ++r)
-            if (std::fabs(a[6 * r + col]) > std::fabs(a[6 * piv + col])) piv = r;
-        if (std::fabs(a[6 * piv + col]) < 1e-300) return false;
-        if (piv != col) {
-            for (int k = 0; k < 6; ++k) std::swap(a[6 * col + k], a[6 * piv + k]);
-            for (int k = 0; k < 3; ++k) std::swap(b[3 * col + k], b[3 * piv + k]);
-        }
-        for (int r = col + 1; r < 6; ++r) {
-            const double f = a[6 * r + col] / a[6 * col + col];
-            for (int k = col; k < 6; ++k) a[6 * r + k] -= f * a[6 * col + k];
-            for (int k = 0; k < 3; ++k) b[3 * r + k] -= f * b[3 * col + k];
-        }
-    }
-    for (int r = 5; r >= 0; --r)
-        for (int k = 0; k < 3; ++k) {
-            double v = b[3 * r + k];
-            for (int j = r + 1; j < 6; ++j) v -= a[6 * r + j] * x[3 * j + k];
-            x[3 * r + k] = v / a[6 * r + r];
-        }
-    return true;
-}
 
 double lum3(const std::array<double, 4>& m) { return 0.2126 * m[0] + 0.7152 * m[1] + 0.0722 * m[2]; }
 
@@ -296,35 +261,27 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         // 1. Background P: normal equations of the 6 quadratic terms in u = (x - sx) / R,
         // v = (y - sy) / R over sky pixels (alpha > 0.5) between 4 r and R, every 4th pixel
         // each way (a quadratic needs few); rows summed in a fixed order.
-        const auto basis = [&](double x, double y, double b[6]) {
-            const double u = (x - p.sun0_px) / r_out, v = (y - p.sun0_py) / r_out;
-            b[0] = 1.0; b[1] = u; b[2] = v; b[3] = u * u; b[4] = u * v; b[5] = v * v;
+        const auto uv = [&](double x, double y, double& u, double& v) {
+            u = (x - p.sun0_px) / r_out;
+            v = (y - p.sun0_py) / r_out;
         };
-        double ata[36] = {0}, atb[18] = {0}, samples = 0;
+        QuadraticFit3 fit;
         for (int y = gy0; y < gy1; y += 4)
             for (int x = gx0; x < gx1; x += 4) {
                 const double dd = dist(x, y);
                 if (dd < r_fit || dd > r_out || alpha.at(x, y, 0) <= 0.5f) continue;
                 if (!sc.sun_mask.empty() && sc.sun_mask.at(x, y, 0) > 0.5f) continue;
-                double b[6];
-                basis(x + 0.5, y + 0.5, b);
-                for (int i = 0; i < 6; ++i) {
-                    for (int k = 0; k < 6; ++k) ata[6 * i + k] += b[i] * b[k];
-                    for (int c = 0; c < 3; ++c) atb[3 * i + c] += b[i] * photo.at(x, y, c);
-                }
-                samples += 1;
+                double u, v;
+                uv(x + 0.5, y + 0.5, u, v);
+                fit.add(u, v, photo.pixel(x, y));
             }
-        double coef[18] = {0};
-        const bool fitted = samples >= 64 && solve_normal6(ata, atb, coef);
+        const bool fitted = fit.weight() >= 64 && fit.solve();
         if (fitted && gx1 > gx0 && gy1 > gy0) {
             const auto background = [&](int x, int y, float out[3]) {
-                double b[6];
-                basis(x + 0.5, y + 0.5, b);
-                for (int c = 0; c < 3; ++c) {
-                    double v = 0.0;
-                    for (int i = 0; i < 6; ++i) v += coef[3 * i + c] * b[i];
-                    out[c] = float(std::clamp(v, 0.0, 1.0));
-                }
+                double u, v, c[3];
+                uv(x + 0.5, y + 0.5, u, v);
+                fit.eval(u, v, c);
+                for (int k = 0; k < 3; ++k) out[k] = float(std::clamp(c[k], 0.0, 1.0));
             };
             const int bins = std::clamp(int(r_out / 2.0), 8, 2048);
             const double bin_px = r_out / bins;
