@@ -49,6 +49,7 @@ add_library(sunshift_lib STATIC
     pipeline/convert.cpp
     post/exposure.cpp
     render/plan.cpp
+    render/sun_guess.cpp
     render/pyramid.cpp
     render/relight.cpp
     render/tonemap.cpp

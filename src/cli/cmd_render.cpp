@@ -23,7 +23,7 @@ struct RenderOptions {
     std::string input, output, aovs, strip;
     AnalysisOptions analysis;  ///< photo input: analysed inline with these
     bool analysis_given = false;
-    std::string sun_to, sun_delta;
+    std::string sun_to, sun_delta, original_sun;
     double sun_elevation = 0.0, sun_azimuth = 0.0;
     bool elevation_given = false, azimuth_given = false;
     bool no_transfer = false, no_hunt = false, hdr = false, timings = false;
@@ -67,6 +67,14 @@ int run_render(RenderOptions& o, const std::string& command_line) {
         rs.placement = render::SunPlacement::angles;
         rs.elevation_deg = o.sun_elevation;
         rs.azimuth_deg = o.sun_azimuth;
+    }
+    if (!o.original_sun.empty()) {
+        double ea[2];
+        if (!parse_numbers(o.original_sun, 2, ea) || ea[0] < -90.0 || ea[0] > 90.0)
+            return report(Status::invalid_argument("--original-sun takes EL,AZ in degrees (elevation in [-90, 90])"));
+        rs.default_elevation_deg = ea[0];
+        rs.default_azimuth_deg = ea[1];
+        rs.guess_original_sun = false;
     }
     rs.transfer = !o.no_transfer;
     rs.keep_aovs = !o.aovs.empty();
@@ -118,12 +126,15 @@ int run_render(RenderOptions& o, const std::string& command_line) {
     ws.metadata = {{"input", fs::path(o.input).filename().string()},
                    {"sun_elevation_deg", std::to_string(frame.sun_elevation_deg)},
                    {"sun_azimuth_deg", std::to_string(frame.sun_azimuth_deg)},
+                   {"original_sun", frame.original_sun + " elevation " + std::to_string(frame.original_elevation_deg) +
+                                        " azimuth " + std::to_string(frame.original_azimuth_deg)},
                    {"sun_size", std::to_string(rs.sun_size)},
                    {"transfer", rs.transfer ? "1" : "0"},
                    {"transfer_t", std::to_string(frame.transfer_t)},
                    {"transfer_scale_deg", std::to_string(rs.transfer_scale_deg)},
                    {"hunt", rs.hunt ? "1" : "0"},
                    {"hunt_s", std::to_string(frame.hunt_s)},
+                   {"hunt_light", rs.hunt_light},
                    {"foreground_gain", rs.foreground_gain},
                    {"foreground_normals", rs.foreground_normals},
                    {"tonemap", rs.tonemap},
@@ -173,9 +184,13 @@ int run_render(RenderOptions& o, const std::string& command_line) {
         if (int rc = report(io::write_image(o.strip, strip, nullptr, ws, ctx))) return rc;
     }
     if (!o.common.quiet)
-        std::printf("wrote %s (%dx%d; sun at %.1f deg elevation, %.1f deg azimuth; transfer t %.2f, Hunt s %.2f)\n",
+        std::printf("wrote %s (%dx%d; sun at %.1f deg elevation, %.1f deg azimuth, from %.1f / %.1f deg (%s); "
+                    "transfer t %.2f, Hunt s %.2f)\n",
                     o.output.c_str(), photo.rgb.width(), photo.rgb.height(), frame.sun_elevation_deg,
-                    frame.sun_azimuth_deg, frame.transfer_t, frame.hunt_s);
+                    frame.sun_azimuth_deg, frame.original_elevation_deg, frame.original_azimuth_deg,
+                    frame.original_sun.c_str(), frame.transfer_t, frame.hunt_s);
+    if (!o.common.quiet && !o.original_sun.empty() && frame.original_sun == "photo")
+        std::fprintf(stderr, "note: --original-sun ignored: the photo's own sun was found\n");
     if (o.timings) std::printf("%s", timings.table().c_str());
     return kExitOk;
 }
@@ -193,6 +208,9 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line) {
     cmd->add_option("--sun-azimuth", o->sun_azimuth, "New sun azimuth from the view direction, degrees")
         ->each([o](const std::string&) { o->azimuth_given = true; });
     cmd->add_option("--sun-delta", o->sun_delta, "Move the sun by dEl,dAz degrees");
+    cmd->add_option("--original-sun", o->original_sun,
+                    "The photo's sun when it has none in view: EL,AZ degrees (azimuth 0 = view "
+                    "direction); default: behind the camera, at the height the sky suggests");
     add_analysis_options(*cmd, o->analysis);  // photo input only
     cmd->add_option("--sun-size", o->relight.sun_size, "Sun disc size scale")->capture_default_str();
     cmd->add_flag("--no-transfer", o->no_transfer, "No colour transfer: the rendered sky as is");
@@ -200,6 +218,11 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line) {
                     "Sun move (degrees) over which the sky goes from the photo's to the rendered one")
         ->capture_default_str();
     cmd->add_flag("--no-hunt", o->no_hunt, "No Hunt-effect desaturation of the foreground");
+    cmd->add_option("--hunt-light", o->relight.hunt_light,
+                    "Light whose fall desaturates the foreground: total (sun + sky) or sun (the paper's "
+                    "visible sun power: grey when the sun is hidden)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"total", "sun"}));
     cmd->add_option("--foreground-gain", o->relight.foreground_gain,
                     "irradiance (light on the ground) or sky (the paper's eq. 13 colour)")
         ->capture_default_str()

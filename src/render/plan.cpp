@@ -150,6 +150,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     p.altitude_m = s.altitude_m;
     p.default_elevation_deg = s.default_elevation_deg;
     p.default_azimuth_deg = s.default_azimuth_deg;
+    p.guess_original_sun = s.guess_original_sun;
     p.sun_size = s.sun_size;
     p.aerial_requested = s.aerial_perspective;
     p.hemisphere_normals = s.foreground_normals == "hemisphere";
@@ -166,9 +167,19 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     p.disc_radius_px = 0.5 * h * model.sun_angular_radius * s.sun_size / std::tan(0.5 * p.camera_settings.vfov_deg * kDeg);
 
     // The original sun (camera frame: azimuth 0 = view direction, since yaw = 0).
+    // A sunless photo: the default sun, at the height its sky suggests (sun_guess.cpp)
+    // unless the settings fix it.
     p.el0 = s.default_elevation_deg;
     p.az0 = s.default_azimuth_deg;
-    if (sc.sun.present) az_el(p.camera.direction(sc.sun.x, sc.sun.y), p.az0, p.el0);
+    p.original_sun = "default";
+    if (sc.sun.present) {
+        az_el(p.camera.direction(sc.sun.x, sc.sun.y), p.az0, p.el0);
+        p.original_sun = "photo";
+    } else if (s.guess_original_sun && sc.sky.sky_fraction >= 0.005) {
+        const auto m = weighted_mean_rgb(photo, sc.sky_alpha, ctx);
+        if (m[3] > 0) p.el0 = guess_sun_elevation({m[0] / m[3], m[1] / m[3], m[2] / m[3]});
+        p.original_sun = "guessed";
+    }
     p.sun0 = direction_from_az_el(p.az0, p.el0);
 
     constexpr int kSmall = RelightPlan::Data::kSmallFactor;
@@ -216,13 +227,37 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     if (!sc.cloud_mask.empty()) {
         ScopedTimer tm(timings, "Plan: cloud split");
         // At 1/4 size (the blur is wide: 0.5 % of the height there is still >= 1 px at 800 px),
-        // upsampled bilinearly.
+        // upsampled bilinearly. The cloud mask is limited to the sky alpha, so its blur fell
+        // toward 0 along the skyline: a band of "clear" sky there took the rendered sky (a
+        // glowing rim above the ground once the sky brightens). The blur is normalised by
+        // the alpha's (normalised convolution: the cloud cover of the sky nearby).
         const ImageF small = analysis::detail::downsample(sc.cloud_mask, 4, ctx);
-        p.cloud_split = analysis::detail::upsample(analysis::detail::gaussian_blur(small, 0.02 * h / 4.0, ctx), w, h, ctx);
+        const ImageF small_alpha = analysis::detail::downsample(sc.sky_alpha, 4, ctx);
+        const double sigma = 0.02 * h / 4.0;
+        ImageF cover = analysis::detail::gaussian_blur(small, sigma, ctx);
+        const ImageF support = analysis::detail::gaussian_blur(small_alpha, sigma, ctx);
+        for (std::size_t i = 0; i < cover.size(); ++i) {
+            const float a = support.data()[i];
+            cover.data()[i] = a > 1e-3f ? std::min(1.0f, cover.data()[i] / a) : 0.0f;
+        }
+        p.cloud_split = analysis::detail::upsample(cover, w, h, ctx);
     }
     {
         ScopedTimer tm(timings, "Plan: alpha pyramid");
         p.alpha_pyramid = gaussian_pyramid(sc.sky_alpha, blend_levels(w, h), ctx);
+    }
+    if (p.has_sky) {
+        // The foreground's own colours carried under its soft edge and into the sky
+        // (push-pull from the pixels of alpha <= 0.02; fully from alpha 0.3 on): a frame that
+        // brightens or darkens the foreground a lot relights these instead of the photo's sky
+        // colours there, which the gain would turn into a glowing (or a dark) fringe along
+        // the skyline (relight.cpp).
+        ScopedTimer tm(timings, "Plan: foreground fill");
+        ImageF hole = ImageF::uninitialized(w, h, 1);
+        const float* a = sc.sky_alpha.data().data();
+        float* o = hole.data().data();
+        for (std::size_t i = 0; i < hole.size(); ++i) o[i] = std::clamp((a[i] - 0.02f) / 0.28f, 0.0f, 1.0f);
+        p.foreground_fill = push_pull_fill(photo, hole, ctx);
     }
     if (p.aerial_perspective) {
         ScopedTimer tm(timings, "Plan: aerial perspective");

@@ -76,6 +76,8 @@ struct RelightPlan::Data {
     double disc_radius_px = 1.0;   ///< the disc's radius on the image, pixels
 
     double el0 = 0, az0 = 0;  ///< original sun, camera-relative degrees
+    bool guess_original_sun = true;
+    std::string original_sun;  ///< where el0, az0 come from: photo | guessed | default
     glm::dvec3 sun0{0.0};
     double vis0 = 0;                       ///< visible fraction of the original sun disc
     glm::dvec3 irradiance0{0.0};           ///< sun x vis + sky light on the foreground's surfaces
@@ -90,6 +92,7 @@ struct RelightPlan::Data {
     LabTransfer transfer;                  ///< f
     CoarseGrid f0;                         ///< f(cr0) on the frame's coarse grid
     std::vector<ImageF> alpha_pyramid;     ///< Gaussian pyramid of the sky alpha
+    ImageF foreground_fill;                ///< photo with its foreground pushed under the sky (empty: no sky)
     /// The soft cloud mask blurred (sigma 2 % of the frame height) for the frame's split
     /// between relit photo clouds and the moved clear sky: the mask's own edges are hard
     /// wherever HYTA misjudges haze or twilight gradients, and the split showed them.

@@ -29,10 +29,14 @@
 // (irradiance) the colour comes from the irradiance ratio per channel as well: eq. 13's
 // colour follows the VISIBLE sky, which turns white toward the sun and blue away from it,
 // so a sideways move of the sun recoloured the ground by up to 6 % on the shared photos.
-// Hunt effect (eq. 14): C''f = (C'f / L'f)^s L'f with s = (visible fraction ratio) x
-// (direct solar illuminance on the ground, new / original, at most 1)^(1/4): the paper's
-// "normalised cosine-weighted power of the visible sun", softened by the 4th root because the plain ratio already greys
-// a golden-hour scene (sun at 10 degrees: ratio 0.2), which real golden hours are not.
+// Hunt effect (eq. 14): C''f = (C'f / L'f)^s L'f with s = (illuminance on the foreground,
+// new / original, at most 1)^(1/4), the illuminance being the visible sun's AND the sky's
+// (--hunt-light total, the default: a hidden sun leaves the skylight, and the Hunt effect
+// follows the adapting luminance), or the paper's "normalised cosine-weighted power of the
+// visible sun" (--hunt-light sun: visible fraction ratio x direct illuminance ratio^(1/4),
+// which greys the scene completely whenever the sun is hidden). The 4th root because the
+// plain ratio already greys a golden-hour scene (sun at 10 degrees: ratio 0.2), which real
+// golden hours are not.
 //
 // Blend (6.3): Laplacian pyramids of C's and C''f (4 levels, pyramid.h), weighted by the
 // soft sky alpha's Gaussian pyramid, in the compressed domain x / (1 + x) (an HDR sky would
@@ -105,6 +109,8 @@ Status validate(const RelightSettings& s) {
         return Status::invalid_argument("--sun-elevation must be in [-90, 90]");
     if (s.foreground_gain != "irradiance" && s.foreground_gain != "sky")
         return Status::invalid_argument("--foreground-gain must be irradiance or sky");
+    if (s.hunt_light != "total" && s.hunt_light != "sun")
+        return Status::invalid_argument("hunt_light must be total or sun");
     if (s.foreground_normals != "hemisphere" && s.foreground_normals != "up")
         return Status::invalid_argument("--foreground-normals must be hemisphere or up");
     if (!(s.adaptation >= 0.0 && s.adaptation <= 1.0)) return Status::invalid_argument("--adaptation must be in [0, 1]");
@@ -129,7 +135,8 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     if (plan.empty()) return Status::invalid_argument("relight: empty plan");
     const RelightPlan::Data& p = plan.data();
     if (s.altitude_m != p.altitude_m || s.sun_size != p.sun_size || s.default_elevation_deg != p.default_elevation_deg ||
-        s.default_azimuth_deg != p.default_azimuth_deg || s.aerial_perspective != p.aerial_requested ||
+        s.default_azimuth_deg != p.default_azimuth_deg || s.guess_original_sun != p.guess_original_sun ||
+        s.aerial_perspective != p.aerial_requested ||
         (s.foreground_normals == "hemisphere") != p.hemisphere_normals)
         return Status::invalid_argument(
             "relight: altitude, sun size, default sun, aerial perspective or foreground normals differ from the "
@@ -160,6 +167,9 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     const double moved = std::clamp(angle / 1.0, 0.0, 1.0);  // 0 unmoved .. 1 beyond 1 degree
     frame.transfer_t = t;
     frame.sun_elevation_deg = el1;
+    frame.original_elevation_deg = p.el0;
+    frame.original_azimuth_deg = p.az0;
+    frame.original_sun = p.original_sun;
     frame.sun_azimuth_deg = az1;
 
     // The sky for the new sun through the photo's camera, in photo units: at 1/2 size for the
@@ -365,13 +375,25 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
             for (double& g : gain) g = gy > 0 ? g / gy * y_ratio : y_ratio;
         }
     }
-    const double p1 = vis1 * direct_illuminance(p, sun1);
-    // s = (visibility ratio) x (direct illuminance ratio)^(1/4): an occluded or set sun greys
-    // the scene; a low but visible one (golden hour) only a little.
+    // The new sun's visible fraction relative to the original's (also dims the moved glare).
     const double vis_ratio = p.vis0 > 0 ? std::clamp(vis1 / p.vis0, 0.0, 1.0) : (vis1 > 0 ? 1.0 : 0.0);
-    const double e_ratio =
-        p.sun_power0 > 0 ? std::clamp((p1 / std::max(vis1, 1e-12)) / (p.sun_power0 / p.vis0), 0.0, 1.0) : 1.0;
-    const double hs = s.hunt ? (vis1 > 0 ? vis_ratio * std::pow(e_ratio, 0.25) : 0.0) : 1.0;
+    double hs = 1.0;
+    if (s.hunt && s.hunt_light == "sun") {
+        // The paper's s: (visibility ratio) x (direct illuminance ratio)^(1/4): an occluded
+        // or set sun greys the scene; a low but visible one (golden hour) only a little.
+        const double p1 = vis1 * direct_illuminance(p, sun1);
+        const double e_ratio =
+            p.sun_power0 > 0 ? std::clamp((p1 / std::max(vis1, 1e-12)) / (p.sun_power0 / p.vis0), 0.0, 1.0) : 1.0;
+        hs = vis1 > 0 ? vis_ratio * std::pow(e_ratio, 0.25) : 0.0;
+    } else if (s.hunt) {
+        // The eye adapts to all the light (Hunt 1952: colourfulness falls with the adapting
+        // luminance), sun and sky: s = (E1 / E0)^(1/4) at most 1, E the foreground's
+        // illuminance (visible direct + sky) for the new and the original sun. A sun behind a
+        // cloud or a ridge leaves the skylight (s ~ 0.6-0.7 at noon), twilight greys the
+        // scene gradually (s ~ 0.2-0.3 with the sun at -5 degrees), and never to grey.
+        const double e0 = luminance_of(p.irradiance0), e1 = luminance_of(ground_irradiance(p, sun1, vis1));
+        hs = e0 > 0 ? std::pow(std::clamp(e1 / e0, 0.0, 1.0), 0.25) : 1.0;
+    }
     frame.hunt_s = hs;
 
     // Aerial perspective: the in-scatter at the new sun on the same grid as the plan's.
@@ -401,11 +423,21 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         const float g[3] = {float(gain[0]), float(gain[1]), float(gain[2])};
         const float hsf = float(hs);
         const bool hunt = hs < 1.0;
+        // Under the foreground's soft edge the photo holds sky colours; a frame that changes
+        // the foreground's light a lot relights the foreground's own colours there instead
+        // (the plan's push-pull fill), by beta = |log2 of the luminance gain| / 2 in [0, 1]
+        // (fully from a 4x change on): an unmoved sun (gain 1) relights the photo itself.
+        const double gy = kLumR * gain[0] + kLumG * gain[1] + kLumB * gain[2];
+        const float beta = p.foreground_fill.empty() || !(gy > 0)
+                               ? 0.0f
+                               : float(std::clamp(std::fabs(std::log2(gy)) / 2.0, 0.0, 1.0));
+        frame.edge_fill = beta;
         // Row by row in stages: the per-pixel sky (bilinear fetches), the foreground, then
         // the compression as flat loops over 3w floats that the compiler vectorises.
         parallel_ranges(h, ctx, [&](int y0, int y1) {
             std::vector<float> sk(std::size_t(3 * w)), fg(std::size_t(3 * w)), planes(std::size_t(4 * w));
             std::vector<float> haze(aerial ? std::size_t(3 * w) : 0), gv(gv_size), hv(hv_size);
+            std::vector<float> mixed(beta > 0.0f ? std::size_t(3 * w) : 0);
             float* pr = planes.data();
             float* pg = pr + w;
             float* pbl = pg + w;
@@ -413,6 +445,11 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
             for (int y = y0; y < y1; ++y) {
                 const float* ph = photo.row(y);
                 sky_row(y, 0, w, gv.data(), hv.data(), sk.data());
+                if (beta > 0.0f) {
+                    const float* fl = p.foreground_fill.row(y);
+                    for (int i = 0; i < 3 * w; ++i) mixed[std::size_t(i)] = ph[i] + beta * (fl[i] - ph[i]);
+                    ph = mixed.data();
+                }
                 // Foreground in planes (r, g, b rows) so the Hunt powers vectorise.
                 if (aerial) {
                     // The photo's haze H = min(S0, 0.8 P) (the in-scatter at the original

@@ -164,10 +164,26 @@ TEST_CASE("a sun moved behind the foreground shows no disc", "[render]") {
     CHECK(luminance(g.hdr.pixel(150, 60)) > 10.0f);
 }
 
-TEST_CASE("Hunt effect: a sun below the horizon leaves a grey foreground (s = 0)", "[render]") {
+TEST_CASE("Hunt effect: s falls with the sun and stays above grey; the paper's s greys a set sun", "[render]") {
     const Photo& p = palm_island();
     RelightSettings s;
     s.placement = SunPlacement::angles;
+    double last = 1.0;
+    for (double e : {40.0, 10.0, 2.0, -5.0}) {
+        s.elevation_deg = e;
+        const Frame g = render_at(p, s);
+        INFO("sun at " << e << " deg: s = " << g.hunt_s);
+        CHECK(g.hunt_s <= last);
+        CHECK(g.hunt_s > 0.1);  // the skylight keeps some colour
+        last = g.hunt_s;
+    }
+    CHECK(last < 0.5);  // twilight greys most of it
+    s.placement = SunPlacement::original;
+    CHECK(render_at(p, s).hunt_s == Approx(1.0));
+
+    // The paper's s: visible sun power only; below the horizon the foreground is grey.
+    s.placement = SunPlacement::angles;
+    s.hunt_light = "sun";
     s.elevation_deg = -5.0;
     const Frame f = render_at(p, s);
     CHECK(f.hunt_s == 0.0);

@@ -32,9 +32,11 @@ struct RelightSettings {
     SunPlacement placement = SunPlacement::original;
     double sun_x = 0.0, sun_y = 0.0;            ///< pixel
     double elevation_deg = 0.0, azimuth_deg = 0.0;  ///< angles, or deltas
-    /// Sun of a photo analysed with --no-sun (its "original" position): behind the camera,
-    /// high, so the visible sky is lit as on a clear afternoon.
+    /// Sun of a photo without one (its "original" position): behind the camera, high, so
+    /// the visible sky is lit as on a clear afternoon...
     double default_elevation_deg = 45.0, default_azimuth_deg = 180.0;
+    /// ... at the elevation guess_sun_elevation reads from the photo's sky, when it has one.
+    bool guess_original_sun = true;
     double sun_size = 1.0;         ///< disc size scale
     double altitude_m = 10.0;      ///< camera above the ground
     bool transfer = true;          ///< colour transfer (6.1); off = rendered sky only
@@ -42,6 +44,9 @@ struct RelightSettings {
     /// (t = 0) to the rendered one (t = 1) as the sun moves by `angle`.
     double transfer_scale_deg = 25.0;
     bool hunt = true;              ///< Hunt-effect desaturation (eq. 14)
+    /// Light whose fall drives it: "total" (visible sun + sky on the foreground) or "sun"
+    /// (the paper's visible sun power: a hidden sun gives a grey foreground). relight.cpp.
+    std::string hunt_light = "total";
     /// Foreground gain: "irradiance" (sun + sky light on the ground, new / original, per
     /// channel) or "sky" (eq. 13's colour, irradiance luminance). See relight.cpp.
     std::string foreground_gain = "irradiance";
@@ -62,6 +67,10 @@ struct RelightSettings {
     bool aerial_perspective = false;
     bool keep_aovs = false;  ///< fill Frame::aovs (copies of every layer)
 };
+
+/// The sun elevation (degrees) a sunless photo's sky suggests, from the sky's mean linear
+/// Rec.709 colour: brightness and redness (sun_guess.cpp). In [-2, 35].
+double guess_sun_elevation(const std::array<double, 3>& sky_mean);
 
 /// Range checks; invalid_argument names the field.
 Status validate(const RelightSettings& settings);
@@ -84,6 +93,9 @@ struct Frame {
     double sun_elevation_deg = 0.0, sun_azimuth_deg = 0.0;  ///< new sun, camera-relative
     double sun_visible = 0.0;  ///< visible fraction of the new sun disc
     double key_scale = 1.0;    ///< k of the tone map
+    double edge_fill = 0.0;    ///< beta: how much of the foreground fill replaced the photo under the sky edge
+    double original_elevation_deg = 0.0, original_azimuth_deg = 0.0;  ///< the photo's sun
+    std::string original_sun;  ///< where it comes from: photo | guessed | default
     FrameBuffers buffers;      ///< reused by the next relight() into this Frame
 };
 
