@@ -30,6 +30,19 @@ double lum3(const std::array<double, 4>& m) { return 0.2126 * m[0] + 0.7152 * m[
 
 }  // namespace
 
+ImageF cloud_cover(const ImageF& cloud_mask, const ImageF& sky_alpha, double sigma_px, const ExecContext& ctx) {
+    const int w = cloud_mask.width(), h = cloud_mask.height();
+    const ImageF small = analysis::detail::downsample(cloud_mask, 4, ctx);
+    const ImageF small_alpha = analysis::detail::downsample(sky_alpha, 4, ctx);
+    ImageF cover = analysis::detail::gaussian_blur(small, sigma_px / 4.0, ctx);
+    const ImageF support = analysis::detail::gaussian_blur(small_alpha, sigma_px / 4.0, ctx);
+    for (std::size_t i = 0; i < cover.size(); ++i) {
+        const float a = support.data()[i];
+        cover.data()[i] = a > 1e-3f ? std::min(1.0f, cover.data()[i] / a) : 0.0f;
+    }
+    return analysis::detail::upsample(cover, w, h, ctx);
+}
+
 void az_el(const glm::dvec3& d, double& az, double& el) {
     el = std::asin(std::clamp(d.z, -1.0, 1.0)) / kDeg;
     az = std::atan2(d.x, d.y) / kDeg;
@@ -226,21 +239,8 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     }
     if (!sc.cloud_mask.empty()) {
         ScopedTimer tm(timings, "Plan: cloud split");
-        // At 1/4 size (the blur is wide: 0.5 % of the height there is still >= 1 px at 800 px),
-        // upsampled bilinearly. The cloud mask is limited to the sky alpha, so its blur fell
-        // toward 0 along the skyline: a band of "clear" sky there took the rendered sky (a
-        // glowing rim above the ground once the sky brightens). The blur is normalised by
-        // the alpha's (normalised convolution: the cloud cover of the sky nearby).
-        const ImageF small = analysis::detail::downsample(sc.cloud_mask, 4, ctx);
-        const ImageF small_alpha = analysis::detail::downsample(sc.sky_alpha, 4, ctx);
-        const double sigma = 0.02 * h / 4.0;
-        ImageF cover = analysis::detail::gaussian_blur(small, sigma, ctx);
-        const ImageF support = analysis::detail::gaussian_blur(small_alpha, sigma, ctx);
-        for (std::size_t i = 0; i < cover.size(); ++i) {
-            const float a = support.data()[i];
-            cover.data()[i] = a > 1e-3f ? std::min(1.0f, cover.data()[i] / a) : 0.0f;
-        }
-        p.cloud_split = analysis::detail::upsample(cover, w, h, ctx);
+        // At 1/4 size (the blur is wide), normalised by the sky alpha (cloud_cover).
+        p.cloud_split = cloud_cover(sc.cloud_mask, sc.sky_alpha, 0.02 * h, ctx);
     }
     {
         ScopedTimer tm(timings, "Plan: alpha pyramid");

@@ -140,6 +140,12 @@ double direct_illuminance(const RelightPlan::Data& p, const glm::dvec3& sun);
 AerialGrid aerial_grid(const RelightPlan::Data& p, const glm::dvec3& sun, const ExecContext& ctx);
 
 /// Camera-relative azimuth and elevation (degrees) of a world direction.
+/// The cloud cover of the sky around each pixel, for the frame's cloud/clear split: the soft
+/// cloud mask blurred (Gaussian, sigma_px) and divided by the sky alpha's blur (normalised
+/// convolution), at 1/4 size, upsampled. The mask is limited to the sky alpha, so its plain
+/// blur fell toward 0 along the skyline: a band of "clear" sky took the rendered sky there.
+ImageF cloud_cover(const ImageF& cloud_mask, const ImageF& sky_alpha, double sigma_px, const ExecContext& ctx);
+
 void az_el(const glm::dvec3& d, double& az_deg, double& el_deg);
 
 }  // namespace sunshift::render

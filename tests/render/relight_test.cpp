@@ -16,6 +16,7 @@
 #include <sunshift/render/relight.h>
 
 #include "analysis/filters.h"
+#include "render/plan.h"
 #include "atmosphere/atmosphere_fixture.h"
 #include "support/image_compare.h"
 #include "support/test_env.h"
@@ -325,6 +326,72 @@ TEST_CASE("sunshift render: bundle in, relit image out; bad placements refused",
     const std::string camera = in->spec().get_string_attribute("sunshift:camera");
     INFO("camera metadata: " << camera);
     CHECK(camera.find("roll 5.0") != std::string::npos);
+
+    // A sunless analysis: the original sun is guessed from the sky, or set by --original-sun
+    // (recorded in the metadata); a bad one is a usage error.
+    r = test::run_cli("analyze '" + photo + "' --no-sun -o '" + (tmp / "nosun").string() + "' -q");
+    REQUIRE(r.exit_code == 0);
+    const auto original_of = [&](const std::string& flags) {
+        const auto out = tmp / "o.exr";
+        const auto rr = test::run_cli("render '" + (tmp / "nosun").string() + "' --sun-elevation 5 --sun-azimuth 0 " +
+                                      flags + " -o '" + out.string() + "' -q");
+        REQUIRE(rr.exit_code == 0);
+        std::unique_ptr<OIIO::ImageInput> f(OIIO::ImageInput::open(out.string()).release());
+        REQUIRE(f);
+        return f->spec().get_string_attribute("sunshift:original_sun");
+    };
+    const std::string guessed = original_of(""), given = original_of("--original-sun 30,90");
+    INFO("guessed: " << guessed << "; given: " << given);
+    CHECK(guessed.rfind("guessed elevation", 0) == 0);
+    CHECK(given.rfind("default elevation 30.0", 0) == 0);
+    CHECK(given.find("azimuth 90.0") != std::string::npos);
+    r = test::run_cli("render '" + (tmp / "nosun").string() + "' --original-sun 100,0 -o '" + (tmp / "x.png").string() + "'");
+    CHECK(r.exit_code == 1);
+    CHECK(!std::filesystem::exists(tmp / "x.png"));
+}
+
+TEST_CASE("sun guess of a sunless sky: lower for a darker or redder sky, grey is no sunset", "[render]") {
+    using C = std::array<double, 3>;
+    const double day = guess_sun_elevation(C{0.25, 0.38, 0.60});
+    const double dim = guess_sun_elevation(C{0.06, 0.09, 0.14});      // the same blue, 4x darker
+    const double dark = guess_sun_elevation(C{0.02, 0.03, 0.045});
+    const double golden = guess_sun_elevation(C{0.45, 0.36, 0.30});   // bright but red
+    const double grey = guess_sun_elevation(C{0.40, 0.40, 0.40});     // overcast
+    const double purple = guess_sun_elevation(C{0.35, 0.26, 0.52});   // blue hour
+    CHECK(day == Approx(35.0));
+    CHECK(dim < day);
+    CHECK(dark < dim);
+    CHECK(dark == Approx(-2.0));
+    CHECK(golden <= 4.0);
+    CHECK(grey == Approx(35.0));
+    CHECK(purple == Approx(-2.0));
+    // Monotonic in brightness for a fixed colour, always within [-2, 35].
+    double last = -10.0;
+    for (double k = 0.01; k < 2.0; k *= 1.3) {
+        const double e = guess_sun_elevation(C{0.3 * k, 0.4 * k, 0.6 * k});
+        CHECK(e >= last);
+        CHECK((e >= -2.0 && e <= 35.0));
+        last = e;
+    }
+}
+
+TEST_CASE("cloud cover for the split keeps its value up to the skyline", "[render]") {
+    // Sky above row 60 with a soft 8-row edge; clouds cover the sky uniformly (half, then
+    // all), limited to the alpha as the analysis does.
+    const int w = 160, h = 120;
+    ImageF alpha(w, h, 1);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) alpha.at(x, y, 0) = float(std::clamp((64.0 - y) / 8.0, 0.0, 1.0));
+    for (const float c : {0.5f, 1.0f}) {
+        ImageF cloud(w, h, 1);
+        for (std::size_t i = 0; i < cloud.size(); ++i) cloud.data()[i] = c * alpha.data()[i];
+        const ImageF cover = cloud_cover(cloud, alpha, 0.02 * h * 4, ExecContext());
+        for (int y = 0; y < 62; ++y)
+            for (int x = 0; x < w; x += 7) {
+                INFO("cover " << c << " at row " << y);
+                REQUIRE(cover.at(x, y, 0) == Approx(c).margin(0.03));
+            }
+    }
 }
 
 TEST_CASE("push-pull fill: known pixels kept, a hole in a constant filled with the constant", "[render]") {
