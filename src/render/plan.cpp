@@ -30,17 +30,19 @@ double lum3(const std::array<double, 4>& m) { return 0.2126 * m[0] + 0.7152 * m[
 
 }  // namespace
 
-ImageF cloud_cover(const ImageF& cloud_mask, const ImageF& sky_alpha, double sigma_px, const ExecContext& ctx) {
-    const int w = cloud_mask.width(), h = cloud_mask.height();
+float foreground_hole(float alpha) { return std::clamp((alpha - 0.02f) / 0.28f, 0.0f, 1.0f); }
+
+ImageF cloud_cover(const ImageF& cloud_mask, const ImageF& sky_alpha, double sigma_px, const ExecContext& ctx,
+                   const ImageF* alpha_quarter) {
     const ImageF small = analysis::detail::downsample(cloud_mask, 4, ctx);
-    const ImageF small_alpha = analysis::detail::downsample(sky_alpha, 4, ctx);
+    const ImageF small_alpha = alpha_quarter ? *alpha_quarter : analysis::detail::downsample(sky_alpha, 4, ctx);
     ImageF cover = analysis::detail::gaussian_blur(small, sigma_px / 4.0, ctx);
     const ImageF support = analysis::detail::gaussian_blur(small_alpha, sigma_px / 4.0, ctx);
     for (std::size_t i = 0; i < cover.size(); ++i) {
         const float a = support.data()[i];
         cover.data()[i] = a > 1e-3f ? std::min(1.0f, cover.data()[i] / a) : 0.0f;
     }
-    return analysis::detail::upsample(cover, w, h, ctx);
+    return cover;
 }
 
 void az_el(const glm::dvec3& d, double& az, double& el) {
@@ -240,7 +242,10 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     if (!sc.cloud_mask.empty()) {
         ScopedTimer tm(timings, "Plan: cloud split");
         // At 1/4 size (the blur is wide), normalised by the sky alpha (cloud_cover).
-        p.cloud_split = cloud_cover(sc.cloud_mask, sc.sky_alpha, 0.02 * h, ctx);
+        const ImageF cover = cloud_cover(sc.cloud_mask, sc.sky_alpha, 0.02 * h, ctx, &p.alpha_small);
+        p.cloud_split = ImageF(cover.width(), cover.height(), 2, 0.0f);
+        for (int y = 0; y < cover.height(); ++y)
+            for (int x = 0; x < cover.width(); ++x) p.cloud_split.at(x, y, 0) = cover.at(x, y, 0);
     }
     {
         ScopedTimer tm(timings, "Plan: alpha pyramid");
@@ -252,12 +257,31 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         // brightens or darkens the foreground a lot relights these instead of the photo's sky
         // colours there, which the gain would turn into a glowing (or a dark) fringe along
         // the skyline (relight.cpp).
+        // The fill is smooth: push-pull at 1/4 size from 4 x 4 box means of the photo
+        // weighted by its known part (no sky colour leaks in); the frame upsamples it and
+        // uses it in proportion to the full-size hole (foreground_hole).
         ScopedTimer tm(timings, "Plan: foreground fill");
-        ImageF hole = ImageF::uninitialized(w, h, 1);
-        const float* a = sc.sky_alpha.data().data();
-        float* o = hole.data().data();
-        for (std::size_t i = 0; i < hole.size(); ++i) o[i] = std::clamp((a[i] - 0.02f) / 0.28f, 0.0f, 1.0f);
-        p.foreground_fill = push_pull_fill(photo, hole, ctx);
+        const int sw = (w + kSmall - 1) / kSmall, sh = (h + kSmall - 1) / kSmall;
+        ImageF colour = ImageF::uninitialized(sw, sh, 3), small_hole = ImageF::uninitialized(sw, sh, 1);
+        parallel_ranges(sh, ctx, [&](int j0, int j1) {
+            for (int j = j0; j < j1; ++j)
+                for (int i = 0; i < sw; ++i) {
+                    double sum[3] = {0, 0, 0}, k = 0, n = 0;
+                    for (int y = j * kSmall; y < std::min(h, (j + 1) * kSmall); ++y) {
+                        const float* a = sc.sky_alpha.row(y);
+                        const float* ph = photo.row(y);
+                        for (int x = i * kSmall; x < std::min(w, (i + 1) * kSmall); ++x) {
+                            const double wk = 1.0 - foreground_hole(a[x]);
+                            for (int c = 0; c < 3; ++c) sum[c] += wk * ph[3 * x + c];
+                            k += wk;
+                            n += 1;
+                        }
+                    }
+                    for (int c = 0; c < 3; ++c) colour.at(i, j, c) = k > 1e-9 ? float(sum[c] / k) : 0.0f;
+                    small_hole.at(i, j, 0) = float(1.0 - k / n);
+                }
+        });
+        p.foreground_fill = push_pull_fill(colour, small_hole, ctx);
     }
     if (p.aerial_perspective) {
         ScopedTimer tm(timings, "Plan: aerial perspective");
@@ -429,16 +453,17 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     }
     if (!p.cloud_split.empty() && p.sun_radius_px > 0) {
         ScopedTimer tm(timings, "Plan: cloud halo");
+        // On the split's 1/4-size grid (pixel centres at 4 (i + 0.5)): the Gaussian is 4 sun
+        // radii wide, at least 0.08 h.
         const double big_r = kHaloClear * p.sun_radius_px, inv2 = 1.0 / (big_r * big_r);
-        p.cloud_halo = ImageF::uninitialized(w, h, 1);
-        parallel_ranges(h, ctx, [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y)
-                for (int x = 0; x < w; ++x) {
-                    const double dx = x + 0.5 - p.sun0_px, dy = y + 0.5 - p.sun0_py;
-                    const double q = (dx * dx + dy * dy) * inv2;
-                    p.cloud_halo.at(x, y, 0) = q < 9.0 ? float(p.cloud_split.at(x, y, 0) * std::exp(-q)) : 0.0f;
-                }
-        });
+        ImageF& split = p.cloud_split;
+        for (int j = 0; j < split.height(); ++j)
+            for (int i = 0; i < split.width(); ++i) {
+                const double dx = kSmall * (i + 0.5) - p.sun0_px, dy = kSmall * (j + 0.5) - p.sun0_py;
+                const double q = (dx * dx + dy * dy) * inv2;
+                split.at(i, j, 1) = q < 9.0 ? float(split.at(i, j, 0) * std::exp(-q)) : 0.0f;
+            }
+        p.has_cloud_halo = true;
     }
     {
         ScopedTimer tm(timings, "Plan: photo log-average");

@@ -92,17 +92,19 @@ struct RelightPlan::Data {
     LabTransfer transfer;                  ///< f
     CoarseGrid f0;                         ///< f(cr0) on the frame's coarse grid
     std::vector<ImageF> alpha_pyramid;     ///< Gaussian pyramid of the sky alpha
-    ImageF foreground_fill;                ///< photo with its foreground pushed under the sky (empty: no sky)
-    /// The soft cloud mask blurred (sigma 2 % of the frame height) for the frame's split
-    /// between relit photo clouds and the moved clear sky: the mask's own edges are hard
-    /// wherever HYTA misjudges haze or twilight gradients, and the split showed them.
+    /// The foreground's colours pushed under the sky (push-pull), 1/4 size; empty: no sky.
+    ImageF foreground_fill;
+    /// At 1/4 size (kSmallFactor), 2 channels. 0: the cloud cover for the frame's split
+    /// between relit photo clouds and the moved clear sky: the soft cloud mask blurred (sigma
+    /// 2 % of the frame height) and normalised by the sky alpha's blur (cloud_cover): the
+    /// mask's own edges are hard wherever HYTA misjudges haze or twilight gradients, and the
+    /// split showed them. 1: the part of it that is the photo sun's halo, cover x
+    /// exp(-(d / 4 r)^2), d the distance from the photo's sun, r its radius (HYTA calls a
+    /// bright hazy halo cloud); once the sun moves it counts as clear sky. A wide, smooth
+    /// weight: a window's edge showed as a disc or a crescent where clear sky and kept clouds
+    /// met. 0 without a sun (has_cloud_halo false).
     ImageF cloud_split;
-    /// The part of cloud_split that is the photo sun's halo: cloud_split x exp(-(d / 4 r)^2),
-    /// d the distance from the photo's sun, r its radius (HYTA calls a bright hazy halo
-    /// cloud); once the sun moves it counts as clear sky. A wide, smooth weight: a window's
-    /// edge showed as a disc or a crescent where clear sky and kept clouds met. Empty
-    /// without a sun.
-    ImageF cloud_halo;
+    bool has_cloud_halo = false;
     /// The photo's sun and its glare as a layer (3 channels, photo units, on its crop): the
     /// photo minus its glare-free sky there (see plan.cpp). Removed from the photo's sky and
     /// added back at the new sun's position when the sun moves.
@@ -139,13 +141,19 @@ double direct_illuminance(const RelightPlan::Data& p, const glm::dvec3& sun);
 /// The aerial-perspective grid of the plan's camera for a sun direction.
 AerialGrid aerial_grid(const RelightPlan::Data& p, const glm::dvec3& sun, const ExecContext& ctx);
 
-/// Camera-relative azimuth and elevation (degrees) of a world direction.
+/// How much of a pixel the foreground fill replaces, from its sky alpha: 0 up to 0.02,
+/// 1 from 0.3 on (the soft edge's sky side and the sky).
+float foreground_hole(float alpha);
+
 /// The cloud cover of the sky around each pixel, for the frame's cloud/clear split: the soft
 /// cloud mask blurred (Gaussian, sigma_px) and divided by the sky alpha's blur (normalised
-/// convolution), at 1/4 size, upsampled. The mask is limited to the sky alpha, so its plain
-/// blur fell toward 0 along the skyline: a band of "clear" sky took the rendered sky there.
-ImageF cloud_cover(const ImageF& cloud_mask, const ImageF& sky_alpha, double sigma_px, const ExecContext& ctx);
+/// convolution), at 1/4 size. The mask is limited to the sky alpha, so its plain blur fell
+/// toward 0 along the skyline: a band of "clear" sky took the rendered sky there.
+/// `alpha_quarter`: the alpha's 1/4-size downsample when the caller has it already.
+ImageF cloud_cover(const ImageF& cloud_mask, const ImageF& sky_alpha, double sigma_px, const ExecContext& ctx,
+                   const ImageF* alpha_quarter = nullptr);
 
+/// Camera-relative azimuth and elevation (degrees) of a world direction.
 void az_el(const glm::dvec3& d, double& az_deg, double& el_deg);
 
 }  // namespace sunshift::render

@@ -16,9 +16,9 @@ using analysis::detail::parallel_ranges;
 
 }  // namespace
 
-ExpandTaps::ExpandTaps(int n, int m) : i0(std::size_t(n)), i1(std::size_t(n)), t(std::size_t(n)) {
+ExpandTaps::ExpandTaps(int n, int m, int factor) : i0(std::size_t(n)), i1(std::size_t(n)), t(std::size_t(n)) {
     for (int i = 0; i < n; ++i) {
-        const float f = std::clamp((float(i) + 0.5f) * 0.5f - 0.5f, 0.0f, float(m - 1));
+        const float f = std::clamp((float(i) + 0.5f) / float(factor) - 0.5f, 0.0f, float(m - 1));
         const int a = std::min(int(f), std::max(0, m - 2));
         i0[std::size_t(i)] = a;
         i1[std::size_t(i)] = std::min(a + 1, m - 1);

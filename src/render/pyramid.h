@@ -12,12 +12,12 @@ namespace sunshift::render {
 int pyramid_levels(int w, int h);
 
 /// Bilinear EXPAND taps along one axis: index i of a level of size n reads the coarser
-/// level (size m) at i0[i] and i1[i], weight t[i] on the second (pixel centres of the coarse
-/// level sit at 2i + 0.5 of the fine one).
+/// level (size m, `factor` times coarser) at i0[i] and i1[i], weight t[i] on the second
+/// (pixel centres of the coarse level sit at factor (i + 0.5) of the fine one).
 struct ExpandTaps {
     std::vector<int> i0, i1;
     std::vector<float> t;
-    ExpandTaps(int n, int m);
+    ExpandTaps(int n, int m, int factor = 2);
 };
 
 /// Make `img` w x h x c, keeping its memory when it already has that size (contents then

@@ -270,11 +270,15 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     }
     const ImageF* cloud_map = p.cloud_split.empty() ? nullptr : &p.cloud_split;
     // Near the photo's sun "clouds" are mostly its halo: once the sun has moved their weight
-    // drops by the plan's cloud_halo (m x cloud x exp(-(d / 4 r)^2)).
+    // drops by the plan's halo part of the cover (m x cover x exp(-(d / 4 r)^2)).
     const float mf = float(moved);
-    const bool halo_clear = !p.cloud_halo.empty() && moved > 0.0;
+    const bool halo_clear = cloud_map && p.has_cloud_halo && moved > 0.0;
+    // The 1/4-size maps (cloud cover, foreground fill): bilinear taps per column and row.
+    const int qw = (w + kSmall - 1) / kSmall, qh = (h + kSmall - 1) / kSmall;
+    const ExpandTaps quarter_x(w, qw, kSmall), quarter_y(h, qh, kSmall);
     // Per row: the grid and the half-size sky interpolated vertically once (`gv`, 6 gw floats;
-    // `hv`, 3 x half width), then each pixel interpolates horizontally.
+    // `hv`, 3 x half width, then the cover's 2 x quarter width), then each pixel
+    // interpolates horizontally.
     const int hw = cr1.width();
     const auto prepare_row = [&](int y, float* gv, float* hv) {
         const int j = y >> rp.shift;
@@ -286,6 +290,13 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         const float* c1 = cr1.row(half_y.i1[std::size_t(y)]);
         const float hy = half_y.t[std::size_t(y)];
         for (int i = 0; i < 3 * hw; ++i) hv[i] = c0[i] + hy * (c1[i] - c0[i]);
+        if (cloud_map) {
+            const float* q0 = cloud_map->row(quarter_y.i0[std::size_t(y)]);
+            const float* q1 = cloud_map->row(quarter_y.i1[std::size_t(y)]);
+            const float qy = quarter_y.t[std::size_t(y)];
+            float* cv = hv + 3 * hw;
+            for (int i = 0; i < 2 * qw; ++i) cv[i] = q0[i] + qy * (q1[i] - q0[i]);
+        }
     };
     const auto sky_pixel = [&](int x, int y, const float* gv, const float* hv, const float* cs_px, float o[3]) {
         const int i = x >> rp.shift;
@@ -295,8 +306,14 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         const float* h0 = hv + 3 * half_x.i0[std::size_t(x)];
         const float* h1 = hv + 3 * half_x.i1[std::size_t(x)];
         const float hx = half_x.t[std::size_t(x)];
-        float cloud = cloud_map ? cloud_map->at(x, y, 0) : 0.0f;
-        if (halo_clear) cloud -= mf * p.cloud_halo.at(x, y, 0);
+        float cloud = 0.0f;
+        if (cloud_map) {
+            const float* q0 = hv + 3 * hw + 2 * quarter_x.i0[std::size_t(x)];
+            const float* q1 = hv + 3 * hw + 2 * quarter_x.i1[std::size_t(x)];
+            const float qx = quarter_x.t[std::size_t(x)];
+            cloud = q0[0] + qx * (q1[0] - q0[0]);
+            if (halo_clear) cloud -= mf * (q0[1] + qx * (q1[1] - q0[1]));
+        }
         const float mix = (1.0f - cloud) * tf, keep = 1.0f - mix;  // c + (1 - c)(1 - t) = 1 - (1 - c) t
         for (int c = 0; c < 3; ++c) {
             const float ratio = g0[c] + tx * (g1[c] - g0[c]);
@@ -328,7 +345,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
             }
         }
     };
-    const std::size_t gv_size = std::size_t(6 * gw), hv_size = std::size_t(3 * hw);
+    const std::size_t gv_size = std::size_t(6 * gw), hv_size = std::size_t(3 * hw + 2 * qw);
 
     // Foreground gain (eq. 13, replaced in luminance, see the file comment) and Hunt's s.
     std::array<double, 3> gain{1.0, 1.0, 1.0};
@@ -432,6 +449,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                                ? 0.0f
                                : float(std::clamp(std::fabs(std::log2(gy)) / 2.0, 0.0, 1.0));
         frame.edge_fill = beta;
+        const ImageF& fill = p.foreground_fill;
         // Row by row in stages: the per-pixel sky (bilinear fetches), the foreground, then
         // the compression as flat loops over 3w floats that the compiler vectorises.
         parallel_ranges(h, ctx, [&](int y0, int y1) {
@@ -446,8 +464,28 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                 const float* ph = photo.row(y);
                 sky_row(y, 0, w, gv.data(), hv.data(), sk.data());
                 if (beta > 0.0f) {
-                    const float* fl = p.foreground_fill.row(y);
-                    for (int i = 0; i < 3 * w; ++i) mixed[std::size_t(i)] = ph[i] + beta * (fl[i] - ph[i]);
+                    const float* f0 = fill.row(quarter_y.i0[std::size_t(y)]);
+                    const float* f1 = fill.row(quarter_y.i1[std::size_t(y)]);
+                    const float ty = quarter_y.t[std::size_t(y)];
+                    const float* a = sc.sky_alpha.row(y);
+                    for (int x = 0; x < w; ++x) {
+                        const float k = beta * foreground_hole(a[x]);
+                        float* o = mixed.data() + 3 * x;
+                        if (k <= 0.0f) {
+                            for (int c = 0; c < 3; ++c) o[c] = ph[3 * x + c];
+                            continue;
+                        }
+                        const int i0 = 3 * quarter_x.i0[std::size_t(x)], i1 = 3 * quarter_x.i1[std::size_t(x)];
+                        const float* a0 = f0 + i0;
+                        const float* a1 = f0 + i1;
+                        const float* b0 = f1 + i0;
+                        const float* b1 = f1 + i1;
+                        const float tx = quarter_x.t[std::size_t(x)];
+                        for (int c = 0; c < 3; ++c) {
+                            const float top = a0[c] + tx * (a1[c] - a0[c]), bot = b0[c] + tx * (b1[c] - b0[c]);
+                            o[c] = ph[3 * x + c] + k * (top + ty * (bot - top) - ph[3 * x + c]);
+                        }
+                    }
                     ph = mixed.data();
                 }
                 // Foreground in planes (r, g, b rows) so the Hunt powers vectorise.

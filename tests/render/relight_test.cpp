@@ -385,10 +385,11 @@ TEST_CASE("cloud cover for the split keeps its value up to the skyline", "[rende
     for (const float c : {0.5f, 1.0f}) {
         ImageF cloud(w, h, 1);
         for (std::size_t i = 0; i < cloud.size(); ++i) cloud.data()[i] = c * alpha.data()[i];
-        const ImageF cover = cloud_cover(cloud, alpha, 0.02 * h * 4, ExecContext());
-        for (int y = 0; y < 62; ++y)
-            for (int x = 0; x < w; x += 7) {
-                INFO("cover " << c << " at row " << y);
+        const ImageF cover = cloud_cover(cloud, alpha, 0.02 * h * 4, ExecContext());  // 1/4 size
+        REQUIRE(cover.width() == w / 4);
+        for (int y = 0; y < 15; ++y)  // cells of rows 0-59
+            for (int x = 0; x < w / 4; x += 3) {
+                INFO("cover " << c << " at cell row " << y);
                 REQUIRE(cover.at(x, y, 0) == Approx(c).margin(0.03));
             }
     }
