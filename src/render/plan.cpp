@@ -32,17 +32,40 @@ double lum3(const std::array<double, 4>& m) { return 0.2126 * m[0] + 0.7152 * m[
 
 float foreground_hole(float alpha) { return std::clamp((alpha - 0.02f) / 0.28f, 0.0f, 1.0f); }
 
-ImageF cloud_cover(const ImageF& cloud_mask, const ImageF& sky_alpha, double sigma_px, const ExecContext& ctx,
-                   const ImageF* alpha_quarter) {
-    const ImageF small = analysis::detail::downsample(cloud_mask, 4, ctx);
-    const ImageF small_alpha = alpha_quarter ? *alpha_quarter : analysis::detail::downsample(sky_alpha, 4, ctx);
+ImageF cloud_cover(const ImageF& cloud_mask, const ImageF& sky_alpha, const ImageF& sun_mask, double sigma_px,
+                   const ExecContext& ctx) {
+    // 4 x 4 box means of cloud x (1 - sun) and alpha x (1 - sun): the sun's own pixels say
+    // nothing of the cloud cover there.
+    const int w = cloud_mask.width(), h = cloud_mask.height(), qw = (w + 3) / 4, qh = (h + 3) / 4;
+    ImageF small = ImageF::uninitialized(qw, qh, 1), small_alpha = ImageF::uninitialized(qw, qh, 1);
+    parallel_ranges(qh, ctx, [&](int j0, int j1) {
+        for (int j = j0; j < j1; ++j)
+            for (int i = 0; i < qw; ++i) {
+                double c = 0.0, a = 0.0, n = 0.0;
+                for (int y = 4 * j; y < std::min(h, 4 * j + 4); ++y)
+                    for (int x = 4 * i; x < std::min(w, 4 * i + 4); ++x) {
+                        const double k = sun_mask.empty() ? 1.0 : 1.0 - std::clamp(double(sun_mask.at(x, y, 0)), 0.0, 1.0);
+                        c += k * cloud_mask.at(x, y, 0);
+                        a += k * sky_alpha.at(x, y, 0);
+                        n += 1.0;
+                    }
+                small.at(i, j, 0) = float(c / n);
+                small_alpha.at(i, j, 0) = float(a / n);
+            }
+    });
     ImageF cover = analysis::detail::gaussian_blur(small, sigma_px / 4.0, ctx);
     const ImageF support = analysis::detail::gaussian_blur(small_alpha, sigma_px / 4.0, ctx);
+    // Where the blur has little support (deep in a large sun mask, or far below the sky) the
+    // cover is pushed in from around (push-pull), not taken as clear.
+    ImageF hole(cover.width(), cover.height(), 1, 0.0f);
+    bool holes = false;
     for (std::size_t i = 0; i < cover.size(); ++i) {
         const float a = support.data()[i];
         cover.data()[i] = a > 1e-3f ? std::min(1.0f, cover.data()[i] / a) : 0.0f;
+        hole.data()[i] = std::clamp(1.0f - a / 0.05f, 0.0f, 1.0f);
+        holes = holes || hole.data()[i] > 0.0f;
     }
-    return cover;
+    return holes ? push_pull_fill(cover, hole, ctx) : cover;
 }
 
 void az_el(const glm::dvec3& d, double& az, double& el) {
@@ -242,7 +265,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     if (!sc.cloud_mask.empty()) {
         ScopedTimer tm(timings, "Plan: cloud split");
         // At 1/4 size (the blur is wide), normalised by the sky alpha (cloud_cover).
-        const ImageF cover = cloud_cover(sc.cloud_mask, sc.sky_alpha, 0.02 * h, ctx, &p.alpha_small);
+        const ImageF cover = cloud_cover(sc.cloud_mask, sc.sky_alpha, sc.sun_mask, 0.02 * h, ctx);
         p.cloud_split = ImageF(cover.width(), cover.height(), 2, 0.0f);
         for (int y = 0; y < cover.height(); ++y)
             for (int x = 0; x < cover.width(); ++x) p.cloud_split.at(x, y, 0) = cover.at(x, y, 0);
@@ -457,13 +480,27 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         // radii wide, at least 0.08 h.
         const double big_r = kHaloClear * p.sun_radius_px, inv2 = 1.0 / (big_r * big_r);
         ImageF& split = p.cloud_split;
+        // Only a sun in clear sky: where the sky 4 to 8 sun radii around it is mostly cloud
+        // (cover above 0.6, alpha-weighted), the "cloud" at the sun is cloud too, and clearing
+        // it left a blue hole in an overcast once the sun moved. (The glare layer still takes
+        // the halo's light out.)
+        double cover = 0.0, weight = 0.0;
         for (int j = 0; j < split.height(); ++j)
+            for (int i = 0; i < split.width(); ++i) {
+                const double dx = kSmall * (i + 0.5) - p.sun0_px, dy = kSmall * (j + 0.5) - p.sun0_py;
+                const double d = std::sqrt(dx * dx + dy * dy) / p.sun_radius_px;
+                if (d < kHaloFit || d > kHaloOut) continue;
+                const double a = p.alpha_small.at(i, j, 0);
+                cover += a * split.at(i, j, 0);
+                weight += a;
+            }
+        p.has_cloud_halo = !(weight > 0.0 && cover / weight > 0.6);
+        for (int j = 0; j < split.height() && p.has_cloud_halo; ++j)
             for (int i = 0; i < split.width(); ++i) {
                 const double dx = kSmall * (i + 0.5) - p.sun0_px, dy = kSmall * (j + 0.5) - p.sun0_py;
                 const double q = (dx * dx + dy * dy) * inv2;
                 split.at(i, j, 1) = q < 9.0 ? float(split.at(i, j, 0) * std::exp(-q)) : 0.0f;
             }
-        p.has_cloud_halo = true;
     }
     {
         ScopedTimer tm(timings, "Plan: photo log-average");

@@ -149,9 +149,11 @@ float foreground_hole(float alpha);
 /// cloud mask blurred (Gaussian, sigma_px) and divided by the sky alpha's blur (normalised
 /// convolution), at 1/4 size. The mask is limited to the sky alpha, so its plain blur fell
 /// toward 0 along the skyline: a band of "clear" sky took the rendered sky there.
-/// `alpha_quarter`: the alpha's 1/4-size downsample when the caller has it already.
-ImageF cloud_cover(const ImageF& cloud_mask, const ImageF& sky_alpha, double sigma_px, const ExecContext& ctx,
-                   const ImageF* alpha_quarter = nullptr);
+/// The sun mask's pixels (may be empty) carry no weight (the analysis clears the cloud mask
+/// there, and a large sun would read as a clear hole in an overcast); places without support
+/// take the cover around them (push-pull).
+ImageF cloud_cover(const ImageF& cloud_mask, const ImageF& sky_alpha, const ImageF& sun_mask, double sigma_px,
+                   const ExecContext& ctx);
 
 /// Camera-relative azimuth and elevation (degrees) of a world direction.
 void az_el(const glm::dvec3& d, double& az_deg, double& el_deg);

@@ -385,13 +385,25 @@ TEST_CASE("cloud cover for the split keeps its value up to the skyline", "[rende
     for (const float c : {0.5f, 1.0f}) {
         ImageF cloud(w, h, 1);
         for (std::size_t i = 0; i < cloud.size(); ++i) cloud.data()[i] = c * alpha.data()[i];
-        const ImageF cover = cloud_cover(cloud, alpha, 0.02 * h * 4, ExecContext());  // 1/4 size
+        const ImageF cover = cloud_cover(cloud, alpha, ImageF(), 0.02 * h * 4, ExecContext());  // 1/4 size
         REQUIRE(cover.width() == w / 4);
         for (int y = 0; y < 15; ++y)  // cells of rows 0-59
             for (int x = 0; x < w / 4; x += 3) {
                 INFO("cover " << c << " at cell row " << y);
                 REQUIRE(cover.at(x, y, 0) == Approx(c).margin(0.03));
             }
+        // A large sun in that overcast (its pixels cleared of cloud, as the analysis does)
+        // reads as the cover around it, not as a clear hole.
+        ImageF sun(w, h, 1, 0.0f);
+        for (int y = 10; y < 40; ++y)
+            for (int x = 60; x < 100; ++x) {
+                sun.at(x, y, 0) = 1.0f;
+                cloud.at(x, y, 0) = 0.0f;
+            }
+        const ImageF with_sun = cloud_cover(cloud, alpha, sun, 0.02 * h * 4, ExecContext());
+        INFO("cover " << c << " at the sun's centre");
+        CHECK(with_sun.at(20, 6, 0) == Approx(c).margin(0.05));
+        CHECK(cloud_cover(cloud, alpha, ImageF(), 0.02 * h * 4, ExecContext()).at(20, 6, 0) < 0.5f * c);
     }
 }
 
