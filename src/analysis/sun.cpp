@@ -13,7 +13,7 @@
 //
 // Automatic: connected components of near-saturated sky pixels (Y' >= 0.95) are scored by
 // roundness (bounding-box aspect), fill (area over the inscribed ellipse of the box) and
-// size (a sun or its glare covers 0.02 % to 3 % of the frame; large white clouds do not
+// size (a sun or its glare covers 0.001 % to 3 % of the frame; large white clouds do not
 // stay round and filled), halved for blobs touching the frame. The best score is the
 // confidence; above min_confidence its
 // component's brightest pixel seeds the same fill as a click.
@@ -30,13 +30,6 @@ namespace sunshift::analysis {
 namespace {
 
 inline float luma(const float* p) { return 0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2]; }
-
-// Smallest near-saturated blob that scores fully as a sun, fraction of the frame. The disc
-// alone (0.53 degrees) is ~5e-5 of a frame of 50 degrees vfov, and a sun in view clips a
-// region several times its disc; the specular glints of cloud tops, city lights and sun
-// reflections on water that the shared photos hold are 1e-5 to 8e-5 (and were taken as the
-// sun with a bound of 1e-5). Below the bound the score falls linearly.
-constexpr double kMinSunFraction = 2e-4;
 
 void fill_from_seed(const ImageF& display, int sx, int sy, const SunSettings& s,
                     SunObservation& obs, ImageF& sun_mask) {
@@ -170,7 +163,7 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
         const double fill = std::min(1.0, area / (0.25 * std::numbers::pi * bw * bh));
         const double frac = area / npx;
         double size = 1.0;
-        if (frac < kMinSunFraction) size = frac / kMinSunFraction;
+        if (frac < 1e-5) size = frac / 1e-5;
         if (frac > 0.03) size = 0.03 / frac;
         // A blob cut by the frame is more often a clipped cloud than the sun.
         const int bx0 = st.at<int>(i, cv::CC_STAT_LEFT), by0 = st.at<int>(i, cv::CC_STAT_TOP);

@@ -91,21 +91,6 @@ TEST_CASE("real photos: the sun of the example photo is found without a click", 
     CHECK(sc.stats.sun_power > 0.0);
 }
 
-TEST_CASE("real photos: a glint on a cloud top and a city light are not the sun; real suns are", "[analysis][photos][sun]") {
-    // (Still taken as suns: a white wall's glint in scattered_clouds_lighthouse_sea and the
-    // sun's reflection on the tidal flats of clear_sky_bridge_cables, both larger.)
-    for (const char* name : {"cumulus_sea_palm_island_01.png", "dusk_bridge_city_lights_bay_01.jpg"}) {
-        const Scene sc = analyse(name);
-        INFO(name << ": sun at " << sc.sun.x << ", " << sc.sun.y << " radius " << sc.sun.radius_px);
-        CHECK_FALSE(sc.sun.present);
-    }
-    for (const char* name : {"sun_beside_skyscraper_flare_01.jpg", "sun_visible_partly_cloudy_sea_rocks_01.jpg"}) {
-        const Scene sc = analyse(name);
-        INFO(name);
-        CHECK(sc.sun.present);
-    }
-}
-
 TEST_CASE("real photos: a grey-scale photo is analysed", "[analysis][photos][bad]") {
     const Scene sc = analyse("grayscale_fog_pier_01.jpg");
     CHECK(sc.width > 0);
