@@ -488,8 +488,8 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         for (int j = 0; j < split.height(); ++j)
             for (int i = 0; i < split.width(); ++i) {
                 const double dx = kSmall * (i + 0.5) - p.sun0_px, dy = kSmall * (j + 0.5) - p.sun0_py;
-                const double d = std::sqrt(dx * dx + dy * dy) / p.sun_radius_px;
-                if (d < kHaloFit || d > kHaloOut) continue;
+                const double radii = std::sqrt(dx * dx + dy * dy) / p.sun_radius_px;
+                if (radii < kHaloFit || radii > kHaloOut) continue;
                 const double a = p.alpha_small.at(i, j, 0);
                 cover += a * split.at(i, j, 0);
                 weight += a;

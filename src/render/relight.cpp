@@ -298,7 +298,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
             for (int i = 0; i < 2 * qw; ++i) cv[i] = q0[i] + qy * (q1[i] - q0[i]);
         }
     };
-    const auto sky_pixel = [&](int x, int y, const float* gv, const float* hv, const float* cs_px, float o[3]) {
+    const auto sky_pixel = [&](int x, const float* gv, const float* hv, const float* cs_px, float o[3]) {
         const int i = x >> rp.shift;
         const float tx = float(x & (rp.step - 1)) / float(rp.step);
         const float* g0 = gv + 6 * i;
@@ -339,9 +339,9 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                 const float* ph = photo.pixel(x, y);
                 const float* g = glare.values.pixel(x - glare.x0, y - glare.y0);
                 const float cs[3] = {ph[0] - mf * g[0], ph[1] - mf * g[1], ph[2] - mf * g[2]};
-                sky_pixel(x, y, gv, hv, cs, out + 3 * x);
+                sky_pixel(x, gv, hv, cs, out + 3 * x);
             } else {
-                sky_pixel(x, y, gv, hv, photo.pixel(x, y), out + 3 * x);
+                sky_pixel(x, gv, hv, photo.pixel(x, y), out + 3 * x);
             }
         }
     };
@@ -464,8 +464,8 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                 const float* ph = photo.row(y);
                 sky_row(y, 0, w, gv.data(), hv.data(), sk.data());
                 if (beta > 0.0f) {
-                    const float* f0 = fill.row(quarter_y.i0[std::size_t(y)]);
-                    const float* f1 = fill.row(quarter_y.i1[std::size_t(y)]);
+                    const float* fill0 = fill.row(quarter_y.i0[std::size_t(y)]);
+                    const float* fill1 = fill.row(quarter_y.i1[std::size_t(y)]);
                     const float ty = quarter_y.t[std::size_t(y)];
                     const float* a = sc.sky_alpha.row(y);
                     for (int x = 0; x < w; ++x) {
@@ -476,10 +476,10 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                             continue;
                         }
                         const int i0 = 3 * quarter_x.i0[std::size_t(x)], i1 = 3 * quarter_x.i1[std::size_t(x)];
-                        const float* a0 = f0 + i0;
-                        const float* a1 = f0 + i1;
-                        const float* b0 = f1 + i0;
-                        const float* b1 = f1 + i1;
+                        const float* a0 = fill0 + i0;
+                        const float* a1 = fill0 + i1;
+                        const float* b0 = fill1 + i0;
+                        const float* b1 = fill1 + i1;
                         const float tx = quarter_x.t[std::size_t(x)];
                         for (int c = 0; c < 3; ++c) {
                             const float top = a0[c] + tx * (a1[c] - a0[c]), bot = b0[c] + tx * (b1[c] - b0[c]);
