@@ -78,6 +78,21 @@ double mahalanobis(const ColourModel& m, const float* p) {
     return std::sqrt(std::max(0.0, q));
 }
 
+// Set the pixels of the kept labels (label > 0) to sky; returns how many.
+std::int64_t mark_sky(const cv::Mat& labels, const std::vector<char>& keep, ImageF& mask) {
+    std::int64_t marked = 0;
+    for (int y = 0; y < mask.height(); ++y) {
+        const int* l = labels.ptr<int>(y);
+        float* m = mask.row(y);
+        for (int x = 0; x < mask.width(); ++x)
+            if (l[x] > 0 && keep[std::size_t(l[x])]) {
+                m[x] = 1.0f;
+                ++marked;
+            }
+    }
+    return marked;
+}
+
 // Ground hanging in the sky: 8-connected ground regions that touch neither the bottom nor
 // a side of the image (where a photo's ground and the trees and walls that frame it
 // enter) and are smooth: dark cloud bases that the refinement's dark test or a stopped
@@ -140,17 +155,7 @@ std::int64_t fill_floating_ground(const ImageF& display, const ExecContext& ctx,
         const double t = inner[std::size_t(i)] > 0 ? 255.0 * texture[std::size_t(i)] / inner[std::size_t(i)] : 1e9;
         candidate[std::size_t(i)] = !green && t < kFloatingTexture;
     }
-    std::int64_t added = 0;
-    for (int y = 0; y < h; ++y) {
-        const int* l = labels.ptr<int>(y);
-        float* m = mask.row(y);
-        for (int x = 0; x < w; ++x)
-            if (l[x] > 0 && candidate[std::size_t(l[x])]) {
-                m[x] = 1.0f;
-                ++added;
-            }
-    }
-    return added;
+    return mark_sky(labels, candidate, mask);
 }
 
 }  // namespace
@@ -259,15 +264,7 @@ void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizo
                     if (l[x] > 0 && nr[x]) keep[std::size_t(l[x])] = 1;
             }
         }
-        for (int y = 0; y < h; ++y) {
-            const int* l = labels.ptr<int>(y);
-            float* m = mask.row(y);
-            for (int x = 0; x < w; ++x)
-                if (l[x] > 0 && keep[std::size_t(l[x])]) {
-                    m[x] = 1.0f;
-                    ++stats.refined_to_sky;
-                }
-        }
+        stats.refined_to_sky += mark_sky(labels, keep, mask);
     }
 
     if (s.refine) stats.refined_to_sky += fill_floating_ground(display, ctx, mask);
