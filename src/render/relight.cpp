@@ -13,7 +13,8 @@
 //     C's = (1 - t) Cs f(Cr_new) / f(Cr_orig) + t P,   t = 1 - exp(-(angle / scale)^2),
 // so t = 0 (sun unmoved) returns the photo's sky exactly and t -> 1 the paper's. Cloud
 // pixels keep the relit photo clouds whatever t (no cloud renderer yet); the split uses the
-// soft cloud mask blurred by 2 % of the frame height (plan.cpp).
+// cloud cover around each pixel, the soft cloud mask blurred by 2 % of the frame height and
+// normalised by the sky alpha's blur, at 1/4 size (cloud_cover, plan.cpp).
 // The photo's sun and its glare are a layer G (plan.cpp): once the sun has moved (over 1
 // degree) they are taken out of the photo's sky and added back around the new sun after the
 // blend, with the new sun disc (rendered, limb-darkened, behind clouds); the glare goes on
