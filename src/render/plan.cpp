@@ -204,6 +204,13 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     p.cos_disc = std::cos(model.sun_angular_radius * s.sun_size);
     p.disc_radius_px = 0.5 * h * model.sun_angular_radius * s.sun_size / std::tan(0.5 * p.camera_settings.vfov_deg * kDeg);
 
+    {
+        // The photo's mean sky colour (also the sunless photo's sun guess below).
+        ScopedTimer tm(timings, "Plan: sky statistics");
+        p.photo_sky = weighted_mean_rgb(photo, sc.sky_alpha, ctx);
+        p.sky_weight = p.photo_sky[3];
+        p.has_sky = p.sky_weight > 1e-3 * w * h;
+    }
     // The original sun (camera frame: azimuth 0 = view direction, since yaw = 0).
     // A sunless photo: the default sun, at the height its sky suggests (sun_guess.cpp)
     // unless the settings fix it.
@@ -214,7 +221,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         az_el(p.camera.direction(sc.sun.x, sc.sun.y), p.az0, p.el0);
         p.original_sun = "photo";
     } else if (s.guess_original_sun && sc.sky.sky_fraction >= 0.005) {
-        const auto m = weighted_mean_rgb(photo, sc.sky_alpha, ctx);
+        const auto& m = p.photo_sky;
         if (m[3] > 0) p.el0 = guess_sun_elevation({m[0] / m[3], m[1] / m[3], m[2] / m[3]});
         p.original_sun = "guessed";
     }
@@ -237,9 +244,6 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     {
         ScopedTimer tm(timings, "Plan: sky statistics");
         p.alpha_small = analysis::detail::downsample(sc.sky_alpha, kSmall, ctx);
-        p.photo_sky = weighted_mean_rgb(photo, sc.sky_alpha, ctx);
-        p.sky_weight = p.photo_sky[3];
-        p.has_sky = p.sky_weight > 1e-3 * w * h;
         const auto r0_sky = weighted_mean_rgb(p.cr0, p.alpha_small, ctx);
         // Exposure of the renders in photo units (a sky-less photo: middle grey 0.18 for the sky).
         if (p.has_sky && lum3(r0_sky) > 0) {
