@@ -14,6 +14,7 @@ add_library(sunshift_lib STATIC
     analysis/analyze.cpp
     analysis/bundle.cpp
     analysis/clouds.cpp
+    analysis/cloud_texture.cpp
     analysis/depth.cpp
     analysis/display.cpp
     analysis/filters.cpp

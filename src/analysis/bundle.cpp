@@ -89,7 +89,8 @@ json settings_json(const AnalysisSettings& s) {
                 {"alpha_radius", s.sky.alpha_radius}, {"alpha_epsilon", s.sky.alpha_epsilon}};
     j["clouds"] = {{"unimodal_std", s.clouds.unimodal_std}, {"unimodal_tau", s.clouds.unimodal_tau},
                    {"histogram_bins", s.clouds.histogram_bins}, {"blur_sigma", s.clouds.blur_sigma},
-                   {"noise_scale", s.clouds.noise_scale}, {"noise_octaves", s.clouds.noise_octaves}};
+                   {"noise_scale", s.clouds.noise_scale}, {"noise_octaves", s.clouds.noise_octaves},
+                   {"texture", s.clouds.texture}, {"texture_factor", s.clouds.texture_factor}};
     if (s.clouds.threshold) j["clouds"]["threshold"] = *s.clouds.threshold;
     const char* kinds[] = {"metric", "inverse", "relative"};
     const char* sources[] = {"classical", "file", "model"};
@@ -149,7 +150,9 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
                 {"refined_to_ground", sc.sky.refined_to_ground}, {"refined_to_sky", sc.sky.refined_to_sky},
                 {"extended", sc.sky.extended}, {"cut", sc.sky.cut}};
     j["clouds"] = {{"threshold", sc.clouds.threshold}, {"method", sc.clouds.method},
-                   {"ratio_std", sc.clouds.ratio_std}, {"cloud_fraction", sc.clouds.cloud_fraction}};
+                   {"ratio_std", sc.clouds.ratio_std}, {"cloud_fraction", sc.clouds.cloud_fraction},
+                   {"texture_applied", sc.clouds.texture_applied}, {"clear_texture", sc.clouds.clear_texture},
+                   {"texture_to_cloud", sc.clouds.to_cloud_px}};
     j["depth"] = {{"source", sc.depth_info.source}, {"near_m", sc.depth_info.near_m}, {"far_m", sc.depth_info.far_m}};
     j["statistics"] = {{"sky_mean_rgb", sc.stats.sky_mean}, {"foreground_mean_rgb", sc.stats.foreground_mean},
                        {"sky_lab_mean", sc.stats.sky_lab_mean}, {"sky_lab_std", sc.stats.sky_lab_std},
@@ -260,6 +263,9 @@ Status load_scene(const std::string& dir, Scene& sc, bool check_photo, const Exe
             s.clouds.method = get_or<std::string>(c, "method", "");
             s.clouds.ratio_std = get_or(c, "ratio_std", 0.0);
             s.clouds.cloud_fraction = get_or(c, "cloud_fraction", 0.0);
+            s.clouds.texture_applied = get_or(c, "texture_applied", false);
+            s.clouds.clear_texture = get_or(c, "clear_texture", 0.0);
+            s.clouds.to_cloud_px = get_or<std::int64_t>(c, "texture_to_cloud", 0);
         }
         if (j.contains("depth")) {
             s.depth_info.source = get_or<std::string>(j["depth"], "source", "");

@@ -40,6 +40,12 @@ ImageF upsample(const ImageF& src, int width, int height, const ExecContext& ctx
 /// Minimum over the (2r+1)^2 window (erosion), separable.
 ImageF min_filter(const ImageF& src, int radius, const ExecContext& ctx);
 
+/// Vegetation: green above both red and blue by 5 % (display or linear values alike; the
+/// sky and grey cloud never are, foliage nearly always is). T is float or double.
+template <class T> inline bool is_green(T r, T g, T b) {
+    return g > T(1.05) * r && g > T(1.05) * b;
+}
+
 /// Luminance-like grey (0.299 R + 0.587 G + 0.114 B, as Shen & Wang on display values).
 ImageF grey_of(const ImageF& rgb, const ExecContext& ctx);
 

@@ -142,7 +142,7 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
         const bool white = lum > 0.6f && mx - mn < 0.2f * mx;
         if (texture.at(c, r, 0) >= (white ? tau_white : tau)) return false;
         if (lum < dark) return false;                           // silhouette
-        return !(p[1] > 1.05f * p[0] && p[1] > 1.05f * p[2]);  // vegetation
+        return !detail::is_green(p[0], p[1], p[2]);  // vegetation
     };
     const int gap = std::max(2, int(std::lround(s.extend_gap * ch)));
     // One column's walk from its border down to `limit(c)` (exclusive): the row after the
@@ -251,10 +251,10 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     // leaves blocks of "ground" hanging in the sky. Within `span` cells (5 % of the width)
     // on each side, the deepest column whose depth its walk found (deeper than its sweep
     // border: a tower or a tree between two stretches of the sweep's own sky is no dip,
-    // nor a column whose sweep stopped higher than the sides' did) bounds the dip; the dip is filled toward the shallower of the two sides (a 1-D
-    // closing), down to its last sky-like cell, when none of the cells it adds is
-    // vegetation and at most a quarter are as textured as the ground; the column then
-    // walks on.
+    // nor a column whose sweep stopped higher than the sides' did) bounds the dip. The dip
+    // is filled toward the shallower of the two sides (a 1-D closing), down to its last
+    // sky-like cell, when none of the cells it adds is vegetation and at most a quarter
+    // are as textured as the ground; the column then walks on.
     const int span = std::max(3, int(std::lround(0.05 * cw)));
     std::vector<int> filled = depth;
     for (int c = 0; c < cw; ++c) {
@@ -285,7 +285,7 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
         bool green = false;
         for (int r = from; r < end && !green; ++r) {
             const float* p = colour.pixel(c, r);
-            green = p[1] > 1.05f * p[0] && p[1] > 1.05f * p[2];
+            green = detail::is_green(p[0], p[1], p[2]);
             rough += texture.at(c, r, 0) >= t_ground;
         }
         if (green || 4 * rough > end - from) continue;

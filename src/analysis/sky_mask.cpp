@@ -151,7 +151,7 @@ std::int64_t fill_floating_ground(const ImageF& display, const ExecContext& ctx,
         if (!candidate[std::size_t(i)]) continue;
         const double a = cc.at<int>(i, cv::CC_STAT_AREA);
         const double r = rgb[3 * i] / a, g = rgb[3 * i + 1] / a, b = rgb[3 * i + 2] / a;
-        const bool green = g > 1.05 * r && g > 1.05 * b;
+        const bool green = detail::is_green(r, g, b);
         const double t = inner[std::size_t(i)] > 0 ? 255.0 * texture[std::size_t(i)] / inner[std::size_t(i)] : 1e9;
         candidate[std::size_t(i)] = !green && t < kFloatingTexture;
     }

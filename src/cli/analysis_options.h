@@ -25,6 +25,7 @@ struct AnalysisOptions {
     bool no_refine = false, no_extend = false;
     double cloud_threshold = 0.0;
     bool cloud_threshold_given = false;
+    bool no_cloud_texture = false;
     std::string depth_kind;
     io::ReadSettings read;
     analysis::AnalysisSettings settings;

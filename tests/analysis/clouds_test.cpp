@@ -98,3 +98,66 @@ TEST_CASE("soft cloud mask: hard inside, zero far away, noisy soft edge, seeded"
     const ImageF none = soft_cloud_mask(m, ImageF(200, 200, 1, 0.0f), s, ExecContext());
     for (float v : none.data()) CHECK(v == 0.0f);
 }
+
+namespace {
+// A clear blue sky with a smooth vertical gradient and mild noise (+-1 level), holding a
+// disc of grey-blue cloud as blue as the sky (HYTA calls it clear) but textured: its grey
+// jumps by +-12 levels from pixel to pixel (a counter hash, no RNG state).
+ImageF sky_with_textured_cloud() {
+    ImageF img(160, 120, 3);
+    for (int y = 0; y < 120; ++y)
+        for (int x = 0; x < 160; ++x) {
+            const unsigned hsh = (unsigned(x) * 73856093u) ^ (unsigned(y) * 19349663u);
+            const double noise = double(hsh % 3) - 1.0;
+            const bool cloud = std::hypot(x - 100.0, y - 50.0) < 22.0;
+            const double base = 90.0 + 0.3 * y + (cloud ? double(hsh % 25) - 12.0 - 20.0 : noise);
+            float* p = img.pixel(x, y);
+            p[0] = float(std::round(base) / 255.0);
+            p[1] = float(std::round(base * 1.3) / 255.0);
+            p[2] = float(std::round(base * 1.9) / 255.0);
+        }
+    return img;
+}
+}  // namespace
+
+TEST_CASE("texture correction: textured grey-blue cloud that HYTA calls clear becomes cloud", "[analysis][clouds]") {
+    const ImageF img = sky_with_textured_cloud();
+    const ImageF sky_mask(160, 120, 1, 1.0f);
+    const ExecContext ctx;
+    ImageF bin;
+    CloudStats st = detect_clouds(img, sky_mask, CloudSettings{}, ctx, bin);
+    int disc = 0, disc_cloud = 0, far = 0, far_cloud = 0;
+    const auto count = [&](const ImageF& b) {
+        disc = disc_cloud = far = far_cloud = 0;
+        for (int y = 0; y < 120; ++y)
+            for (int x = 0; x < 160; ++x) {
+                const double d = std::hypot(x - 100.0, y - 50.0);
+                if (d < 18.0) ++disc, disc_cloud += b.at(x, y, 0) > 0.5f;
+                if (d > 30.0) ++far, far_cloud += b.at(x, y, 0) > 0.5f;
+            }
+    };
+    count(bin);
+    REQUIRE(disc_cloud < 0.05 * disc);  // HYTA alone: the blue cloud is "clear"
+    ImageF corrected = bin;
+    correct_clouds_by_texture(img, sky_mask, CloudSettings{}, ctx, corrected, st);
+    CHECK(st.texture_applied);
+    CHECK(st.clear_texture < 3.0);  // the smooth sky's floor (noise of +-1 level, gradient 0.3)
+    count(corrected);
+    CHECK(disc_cloud > 0.95 * disc);  // the textured disc is cloud
+    CHECK(far_cloud < 0.01 * far);    // the smooth clear sky stays clear
+    CHECK(st.to_cloud_px > 0);
+    CHECK(st.cloud_fraction == Approx(double(st.to_cloud_px) / (160.0 * 120.0)).margin(1e-9));
+    // Off by the flag; and with no clear reference (all cloud) nothing changes.
+    CloudSettings off;
+    off.texture = false;
+    ImageF untouched = bin;
+    CloudStats st2 = detect_clouds(img, sky_mask, CloudSettings{}, ctx, untouched);
+    correct_clouds_by_texture(img, sky_mask, off, ctx, untouched, st2);
+    CHECK(untouched == bin);
+    CHECK(!st2.texture_applied);
+    ImageF all(160, 120, 1, 1.0f);
+    CloudStats st3;
+    correct_clouds_by_texture(img, sky_mask, CloudSettings{}, ctx, all, st3);
+    CHECK(!st3.texture_applied);
+    for (float v : all.data()) REQUIRE(v == 1.0f);
+}

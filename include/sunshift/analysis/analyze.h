@@ -111,6 +111,13 @@ CloudStats detect_clouds(const ImageF& display, const ImageF& sky_mask,
                          const CloudSettings& settings, const ExecContext& ctx,
                          ImageF& cloud_binary);
 
+/// Texture correction of HYTA's binary mask (beyond the paper; see cloud_texture.cpp):
+/// clear sky pixels textured well above the clear sky's noise floor become cloud. Updates the
+/// texture fields and cloud_fraction of `stats`.
+void correct_clouds_by_texture(const ImageF& display, const ImageF& sky_mask,
+                               const CloudSettings& settings, const ExecContext& ctx,
+                               ImageF& cloud_binary, CloudStats& stats);
+
 /// The soft cloud mask of 5.2.1: M + (G * M - M) * noise, G a large Gaussian, noise a seeded
 /// Perlin texture in [0, 1], limited to the sky alpha.
 ImageF soft_cloud_mask(const ImageF& cloud_binary, const ImageF& sky_alpha,

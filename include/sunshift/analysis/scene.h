@@ -72,7 +72,10 @@ struct CloudStats {
     double threshold = 0.0;      ///< tau used
     std::string method;          ///< "unimodal", "mce" or "flag"
     double ratio_std = 0.0;      ///< std(lambda_N) over sky pixels
-    double cloud_fraction = 0.0; ///< of the sky pixels
+    double cloud_fraction = 0.0; ///< of the sky pixels (after the texture correction)
+    bool texture_applied = false;   ///< the texture correction ran (enough clear sky)
+    double clear_texture = 0.0;     ///< T_clear: clear sky's texture floor (8-bit units)
+    std::int64_t to_cloud_px = 0;   ///< textured "clear" pixels made cloud
 };
 
 /// Colour statistics for recolouring (paper 6.1, 6.2), linear Rec.709.

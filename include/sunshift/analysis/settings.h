@@ -115,6 +115,12 @@ struct CloudSettings {
     /// Perlin noise feature size, fraction of the image diagonal.
     double noise_scale = 0.02;
     int noise_octaves = 3;
+    /// Texture correction of HYTA (cloud_texture.cpp): textured "clear" sky is cloud.
+    /// --no-cloud-texture turns it off.
+    bool texture = true;
+    /// A clear pixel is cloud when its texture exceeds this multiple of the clear sky's
+    /// texture floor (and the floor + 1.5 8-bit levels). > 1
+    double texture_factor = 3.0;
 };
 
 /// Where the depth comes from (paper 4.2; our classical default needs no model).

@@ -1,0 +1,94 @@
+// Texture correction of HYTA's cloud mask (beyond the paper).
+//
+// HYTA separates clouds from clear sky by colour alone (lambda_N = normalised B / R), which
+// is right for a daytime sky and wrong for grey-blue clouds: a storm deck's or dusk
+// cumulus's shaded parts and the rims of most clouds keep B > R and read as clear, so a
+// relight replaces them by rendered clear sky and the clouds thin out or vanish. Clear sky
+// is smooth at every small scale (its colour changes over tens of degrees; only sensor
+// noise and JPEG blocking are left), clouds are not. With T the local mean of
+// |dg/dx| + |dg/dy| (g the 8-bit display grey; only pairs of sky pixels count, so the
+// skyline adds nothing) over a window of radius r = h / 150 (at least 2):
+//  - T_clear, the 25th percentile of T over HYTA's clear pixels, is the sky's own noise
+//    floor whatever the exposure or the JPEG quality;
+//  - a clear pixel whose T exceeds max(k T_clear, T_clear + 1.5) is cloud (k =
+//    settings.texture_factor, 3): cloud edges, cirrus, textured dark cloud.
+// The reference needs HYTA's clear pixels to be at least 5 % of the sky (else nothing
+// changes: an overcast is cloud already). The converse (a smooth "cloud" glow at twilight
+// is clear) was tried and dropped: smooth overcast decks and fog whose colour HYTA splits
+// pass the same test (storm, fog and partly cloudy photos lost 60-99 % of their cloud).
+#include <sunshift/analysis/analyze.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+
+#include "analysis/filters.h"
+
+namespace sunshift::analysis {
+
+void correct_clouds_by_texture(const ImageF& display, const ImageF& sky_mask, const CloudSettings& s,
+                               const ExecContext& ctx, ImageF& cloud_binary, CloudStats& st) {
+    const int w = display.width(), h = display.height();
+    if (!s.texture || w < 3 || h < 3) return;
+    // Gradient of sky-sky pairs (8-bit units) and its validity.
+    ImageF grad(w, h, 1, 0.0f), valid(w, h, 1, 0.0f);
+    const auto grey = [&](int x, int y) {
+        const float* p = display.pixel(x, y);
+        return 255.0f * (0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2]);
+    };
+    detail::parallel_ranges(h - 1, ctx, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y)
+            for (int x = 0; x + 1 < w; ++x) {
+                if (sky_mask.at(x, y, 0) < 0.5f || sky_mask.at(x + 1, y, 0) < 0.5f ||
+                    sky_mask.at(x, y + 1, 0) < 0.5f)
+                    continue;
+                const float g = grey(x, y);
+                grad.at(x, y, 0) = std::fabs(grey(x + 1, y) - g) + std::fabs(grey(x, y + 1) - g);
+                valid.at(x, y, 0) = 1.0f;
+            }
+    });
+    const int r = std::max(2, int(std::lround(h / 150.0)));
+    const ImageF gsum = detail::box_filter(grad, r, ctx);
+    const ImageF vsum = detail::box_filter(valid, r, ctx);
+    // T where at least a third of the window is valid, else -1 (unknown).
+    ImageF tex(w, h, 1, -1.0f);
+    for (std::size_t i = 0; i < tex.size(); ++i)
+        if (vsum.data()[i] > 0.33f) tex.data()[i] = gsum.data()[i] / vsum.data()[i];
+
+    std::int64_t sky = 0, clear = 0;
+    std::vector<float> clear_t;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (sky_mask.at(x, y, 0) < 0.5f) continue;
+            ++sky;
+            if (cloud_binary.at(x, y, 0) > 0.5f) continue;
+            ++clear;
+            const float t = tex.at(x, y, 0);
+            if (t >= 0.0f && ((x ^ y) & 1) == 0) clear_t.push_back(t);  // every other pixel
+        }
+    if (sky == 0 || double(clear) < 0.05 * double(sky) || clear_t.empty()) return;
+    std::nth_element(clear_t.begin(), clear_t.begin() + clear_t.size() / 4, clear_t.end());
+    const double t_clear = clear_t[clear_t.size() / 4];
+    st.clear_texture = t_clear;
+    st.texture_applied = true;
+
+    // Textured clear pixels -> cloud.
+    const double rough = std::max(s.texture_factor * t_clear, t_clear + 1.5);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (sky_mask.at(x, y, 0) < 0.5f) continue;
+            float& c = cloud_binary.at(x, y, 0);
+            if (c <= 0.5f && tex.at(x, y, 0) > rough) {
+                c = 1.0f;
+                ++st.to_cloud_px;
+            }
+        }
+    std::int64_t clouds = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) clouds += sky_mask.at(x, y, 0) >= 0.5f && cloud_binary.at(x, y, 0) > 0.5f;
+    st.cloud_fraction = double(clouds) / double(sky);
+}
+
+}  // namespace sunshift::analysis
