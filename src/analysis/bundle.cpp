@@ -135,7 +135,15 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
     json j;
     j["schema"] = "sunshift-scene";
     j["version"] = kSceneSchemaVersion;
-    j["photo"] = {{"path", sc.photo_path}, {"hash", sc.photo_hash}, {"width", sc.width}, {"height", sc.height}};
+    // A relative photo path is stored relative to the bundle, not to today's working
+    // directory: render-farm jobs and the editor open bundles from elsewhere.
+    std::string photo = sc.photo_path;
+    if (!photo.empty() && fs::path(photo).is_relative()) {
+        const fs::path rel = fs::absolute(fs::path(photo), ec).lexically_normal().lexically_relative(
+            fs::absolute(d, ec).lexically_normal());
+        if (!ec && !rel.empty()) photo = rel.generic_string();
+    }
+    j["photo"] = {{"path", photo}, {"hash", sc.photo_hash}, {"width", sc.width}, {"height", sc.height}};
     j["sun"] = {{"present", sc.sun.present}, {"source", sc.sun.source}, {"x_px", sc.sun.x},
                 {"y_px", sc.sun.y}, {"radius_px", sc.sun.radius_px}, {"area_px", sc.sun.area_px},
                 {"clipped", sc.sun.clipped}, {"clipped_fraction", sc.sun.clipped_fraction},
@@ -201,6 +209,15 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
         if (!out) return Status::io_error((d / "scene.json").string() + ": cannot write");
     }
     return file.commit();
+}
+
+std::string resolve_photo_path(const std::string& dir, const Scene& sc) {
+    const fs::path p(sc.photo_path);
+    if (!p.is_relative()) return p.string();
+    const fs::path in_bundle = fs::path(dir) / p;
+    std::error_code ec;
+    if (!fs::exists(in_bundle, ec) && fs::exists(p, ec)) return p.string();
+    return in_bundle.string();
 }
 
 Status load_scene(const std::string& dir, Scene& sc, bool check_photo, const ExecContext& /*ctx*/) {
@@ -277,9 +294,7 @@ Status load_scene(const std::string& dir, Scene& sc, bool check_photo, const Exe
     }
     if (check_photo) {
         std::string hash;
-        fs::path photo(s.photo_path);
-        if (photo.is_relative() && !fs::exists(photo)) photo = d / photo;
-        const Status hs = file_content_hash(photo.string(), hash);
+        const Status hs = file_content_hash(resolve_photo_path(dir, s), hash);
         if (!hs.is_ok()) return Status::bad_input(dir + ": the scene's photo " + s.photo_path + " cannot be read");
         if (hash != s.photo_hash)
             return Status::bad_input(dir + ": the photo " + s.photo_path +

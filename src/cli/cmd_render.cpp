@@ -94,9 +94,7 @@ int run_render(RenderOptions& o, const std::string& command_line) {
     if (bundle) {
         ScopedTimer t(&timings, "Load scene bundle");
         if (int rc = report(analysis::load_scene(o.input, scene, true, ctx))) return rc;
-        fs::path p(scene.photo_path);
-        if (p.is_relative() && !fs::exists(p)) p = fs::path(o.input) / p;
-        if (int rc = report(io::read_image(p.string(), photo, {}, ctx))) return rc;
+        if (int rc = report(io::read_image(analysis::resolve_photo_path(o.input, scene), photo, {}, ctx))) return rc;
     } else {
         {
             ScopedTimer t(&timings, "Decode + linearise");

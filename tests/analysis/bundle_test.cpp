@@ -117,6 +117,40 @@ TEST_CASE("scene bundle round trip; edited horizon and maps are honoured", "[ana
     CHECK(back.cloud_mask.at(10, 10, 0) == 1.0f);
 }
 
+TEST_CASE("a relative photo path is stored relative to the bundle: it loads from any working directory", "[analysis][bundle]") {
+    test::TempDir tmp;
+    fs::create_directories(tmp / "work" / "photos");
+    fs::create_directories(tmp / "elsewhere");
+    const fs::path before = fs::current_path();
+    struct Restore {
+        fs::path p;
+        ~Restore() { fs::current_path(p); }
+    } restore{before};
+    // Analysed from tmp/work with the photo given as "photos/p.png", the bundle in out/scene.
+    fs::current_path(tmp / "work");
+    const ImageF display = test::synthetic_landscape(160, 120, [](double x) { return 50 + 10 * std::sin(x / 20); });
+    io::WriteSettings ws;
+    ws.dither = false;
+    REQUIRE(io::write_image("photos/p.png", test::to_linear(display), nullptr, ws).is_ok());
+    io::LoadedImage img;
+    REQUIRE(io::read_image("photos/p.png", img).is_ok());
+    Scene sc;
+    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(), sc).is_ok());
+    REQUIRE(sc.photo_path == "photos/p.png");
+    REQUIRE(save_scene("out/scene", sc, img.rgb).is_ok());
+    nlohmann::json j;
+    { std::ifstream in(tmp / "work" / "out" / "scene" / "scene.json"); j = nlohmann::json::parse(in); }
+    CHECK(j["photo"]["path"] == "../../photos/p.png");
+    // Loaded (photo hash checked) from another directory.
+    fs::current_path(tmp / "elsewhere");
+    Scene back;
+    const std::string dir = (tmp / "work" / "out" / "scene").string();
+    const Status st = load_scene(dir, back);
+    INFO(st.message());
+    REQUIRE(st.is_ok());
+    CHECK(fs::equivalent(resolve_photo_path(dir, back), tmp / "work" / "photos" / "p.png"));
+}
+
 TEST_CASE("bad bundles are refused with a clear message", "[analysis][bundle][bad]") {
     test::TempDir tmp;
     analyse_synthetic(tmp / "photo.png", tmp / "scene");

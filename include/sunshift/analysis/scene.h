@@ -95,7 +95,9 @@ struct DepthInfo {
 
 struct Scene {
     // The photo.
-    std::string photo_path;     ///< as given
+    /// As given to the analysis; a bundle stores a relative path relative to its own folder
+    /// (so it renders from any working directory), see resolve_photo_path.
+    std::string photo_path;
     std::string photo_hash;     ///< content hash of the file (16 hex digits)
     int width = 0, height = 0;  ///< upright size
 
@@ -131,6 +133,11 @@ Status save_scene(const std::string& dir, const Scene& scene, const ImageF& line
 /// have the scene's size; a missing map is an error naming it.
 Status load_scene(const std::string& dir, Scene& scene, bool check_photo = true,
                   const ExecContext& ctx = {});
+
+/// The file of a loaded bundle's photo: an absolute path as it is; a relative one against
+/// the bundle folder `dir`, or (bundles written before paths were stored that way) against
+/// the working directory when only that exists.
+std::string resolve_photo_path(const std::string& dir, const Scene& scene);
 
 /// An RGB picture for people: the photo with sky tinted blue, clouds tinted white, the sun
 /// mask yellow and the horizon in red.
