@@ -23,7 +23,6 @@
 #include <cstdint>
 #include <vector>
 
-
 #include "analysis/filters.h"
 
 namespace sunshift::analysis {
@@ -85,10 +84,7 @@ void correct_clouds_by_texture(const ImageF& display, const ImageF& sky_mask, co
                 ++st.to_cloud_px;
             }
         }
-    std::int64_t clouds = 0;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) clouds += sky_mask.at(x, y, 0) >= 0.5f && cloud_binary.at(x, y, 0) > 0.5f;
-    st.cloud_fraction = double(clouds) / double(sky);
+    st.cloud_fraction = double(sky - clear + st.to_cloud_px) / double(sky);
 }
 
 }  // namespace sunshift::analysis
