@@ -17,6 +17,19 @@
 // stay round and filled), halved for blobs touching the frame. The best score is the
 // confidence; above min_confidence its
 // component's brightest pixel seeds the same fill as a click.
+//
+// Glow test (automatic only). A clipped blob is as often a glint (the sun's reflection on a
+// wall, on wet sand, a lit cloud top, a city light at dusk) as the sun, and size, shape and
+// brightness do not tell them apart. A real sun, even behind cloud, lights the sky around it:
+// its glare falls off with the distance in every direction the sky is seen. With R the
+// filled region's radius (at least 1 % of the diagonal), in 32 directions the mean display
+// luminance of sky samples at 1.5 k R and 3 k R (each a 5 x 5 grid over 0.6 k R) is compared
+// for k = 1 and 2: the direction falls off when the nearer is brighter by more than 0.02,
+// rises in the opposite case. A scale's score is (falls - rises) / tested directions; the
+// falloff is the lower of the scales that have at least 8 tested directions (1 when none
+// has: the glare fills the sky). Below min_falloff there is no sun. On the shared photos the
+// real suns score 0.18-1 (the lowest: a sun hidden behind cloud with rays) and four of the
+// glints -0.55-0.0.
 #include <sunshift/analysis/analyze.h>
 
 #include <algorithm>
@@ -94,6 +107,48 @@ void fill_from_seed(const ImageF& display, int sx, int sy, const SunSettings& s,
     obs.peak_luminance = brightest;
 }
 
+// The glow test of the file comment: the lower of the two scales' scores, or 1 when no
+// scale has enough sky to test.
+double glow_falloff(const ImageF& display, const ImageF& sky_mask, bool use_mask, double cx, double cy,
+                    double radius) {
+    const int w = display.width(), h = display.height();
+    const double r = std::max(radius, 0.01 * std::hypot(double(w), double(h)));
+    // Mean luminance of the sky samples of a 5 x 5 grid of spacing `step` around (x, y);
+    // false when fewer than half of them are sky inside the frame.
+    const auto patch = [&](double x, double y, double step, double& mean) {
+        double sum = 0.0;
+        int n = 0;
+        for (int j = -2; j <= 2; ++j)
+            for (int i = -2; i <= 2; ++i) {
+                const int px = int(std::floor(x + step * i)), py = int(std::floor(y + step * j));
+                if (px < 0 || py < 0 || px >= w || py >= h) continue;
+                if (use_mask && sky_mask.at(px, py, 0) <= 0.5f) continue;
+                sum += luma(display.pixel(px, py));
+                ++n;
+            }
+        if (2 * n < 25) return false;
+        mean = sum / n;
+        return true;
+    };
+    double falloff = 1.0;
+    for (double k : {1.0, 2.0}) {
+        int tested = 0, falls = 0, rises = 0;
+        for (int a = 0; a < 32; ++a) {
+            const double angle = 2.0 * std::numbers::pi * (a + 0.5) / 32.0;
+            const double c = std::cos(angle), sn = std::sin(angle);
+            double near = 0.0, far = 0.0;
+            if (!patch(cx + 1.5 * k * r * c, cy + 1.5 * k * r * sn, 0.15 * k * r, near) ||
+                !patch(cx + 3.0 * k * r * c, cy + 3.0 * k * r * sn, 0.15 * k * r, far))
+                continue;
+            ++tested;
+            falls += near - far > 0.02;
+            rises += far - near > 0.02;
+        }
+        if (tested >= 8) falloff = std::min(falloff, double(falls - rises) / tested);
+    }
+    return falloff;
+}
+
 }  // namespace
 
 Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettings& s,
@@ -135,6 +190,7 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
         fill_from_seed(display, bx, by, s, obs, sun_mask);
         obs.source = "click";
         obs.confidence = 1.0;
+        obs.falloff = 1.0;
         return Status::ok();
     }
 
@@ -193,8 +249,18 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
                 }
             }
     fill_from_seed(display, bx, by, s, obs, sun_mask);
-    obs.source = "auto";
     obs.confidence = best_score;
+    obs.falloff = glow_falloff(display, sky_mask, use_mask, obs.x, obs.y, obs.radius_px);
+    if (obs.falloff < s.min_falloff) {  // a glint: no glow around it
+        const double falloff = obs.falloff;
+        obs = SunObservation{};
+        obs.source = "none";
+        obs.confidence = best_score;
+        obs.falloff = falloff;
+        sun_mask = ImageF(w, h, 1, 0.0f);
+        return Status::ok();
+    }
+    obs.source = "auto";
     return Status::ok();
 }
 

@@ -75,6 +75,51 @@ TEST_CASE("automatic detection finds a compact saturated disc and rejects none",
     CHECK(o.source == "none");
 }
 
+TEST_CASE("automatic detection: a clipped glint with no glow around it is no sun", "[analysis][sun]") {
+    // The same compact clipped disc, once with the sun's glare around it, once alone on a
+    // flat sky (a glint: a reflection, a lamp) and once at the top of a white cloud.
+    const ImageF sun = sky_with_sun(400, 300, 200.0, 120.0, 6.0);
+    ImageF glint(400, 300, 3), cloud_top(400, 300, 3);
+    for (int y = 0; y < 300; ++y)
+        for (int x = 0; x < 400; ++x) {
+            const double d = std::hypot(x + 0.5 - 200.0, y + 0.5 - 120.0);
+            const bool disc = d <= 6.0;
+            const bool cloud = y >= 120 && std::hypot(x + 0.5 - 200.0, y + 0.5 - 170.0) < 70.0;
+            float* g = glint.pixel(x, y);
+            float* c = cloud_top.pixel(x, y);
+            g[0] = c[0] = disc ? 1.0f : 0.35f;
+            g[1] = c[1] = disc ? 1.0f : 0.55f;
+            g[2] = c[2] = disc ? 1.0f : 0.90f;
+            if (cloud && !disc) c[0] = c[1] = c[2] = 0.85f;
+        }
+    const ImageF sky(400, 300, 1, 1.0f);
+    SunObservation o;
+    ImageF mask;
+    REQUIRE(detect_sun(sun, sky, SunSettings{}, ExecContext(), o, mask).is_ok());
+    CHECK(o.present);
+    CHECK(o.falloff >= 0.5);
+    for (const ImageF* img : {&glint, &cloud_top}) {
+        REQUIRE(detect_sun(*img, sky, SunSettings{}, ExecContext(), o, mask).is_ok());
+        CHECK(!o.present);
+        CHECK(o.source == "none");
+        CHECK(o.confidence >= 0.5);  // it was the best candidate, and its shape is a sun's
+        CHECK(o.falloff < 0.1);
+        for (float v : mask.data()) REQUIRE(v == 0.0f);
+    }
+    // The test can be switched off; a click is always trusted.
+    SunSettings lenient;
+    lenient.min_falloff = -1.0;
+    REQUIRE(detect_sun(glint, sky, lenient, ExecContext(), o, mask).is_ok());
+    CHECK(o.present);
+    SunSettings click;
+    click.mode = SunMode::click;
+    click.click_x = 200;
+    click.click_y = 120;
+    REQUIRE(detect_sun(glint, sky, click, ExecContext(), o, mask).is_ok());
+    CHECK(o.present);
+    CHECK(o.falloff == 1.0);
+}
+
 TEST_CASE("bad clicks: outside the image, or far from any bright blob", "[analysis][sun][bad]") {
     const ImageF img = sky_with_sun(400, 300, 100.0, 100.0, 10.0);
     SunObservation o;

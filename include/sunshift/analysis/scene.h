@@ -31,6 +31,10 @@ struct SunObservation {
     double clipped_fraction = 0.0;
     double confidence = 0.0;    ///< 1 for a click; detector score for auto
     double peak_luminance = 0.0;  ///< display luminance of the brightest pixel, [0, 1]
+    /// Automatic detection's glow test (sun.cpp), in [-1, 1]: how consistently the sky's
+    /// luminance falls off around the candidate; below SunSettings::min_falloff it was
+    /// rejected as a glint. 1 for a click or an untestable candidate, 0 when none.
+    double falloff = 0.0;
 };
 
 /// The horizon as the paper parameterises it, plus the equivalent crossings.

@@ -38,6 +38,9 @@ struct SunSettings {
     double clip_level = 254.5 / 255.0;
     /// Automatic detection reports a sun only above this confidence. [0, 1]
     double min_confidence = 0.5;
+    /// ... and only when the sky's luminance falls off around it (the glow test of
+    /// sun.cpp: a glint on a wall, wet sand or a cloud top has no glare). [-1, 1]
+    double min_falloff = 0.1;
 };
 
 /// Horizon line and camera orientation (paper 4.1, 4.3).
