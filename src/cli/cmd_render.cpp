@@ -130,6 +130,7 @@ int run_render(RenderOptions& o, const std::string& command_line) {
                    {"transfer", rs.transfer ? "1" : "0"},
                    {"transfer_t", std::to_string(frame.transfer_t)},
                    {"transfer_scale_deg", std::to_string(rs.transfer_scale_deg)},
+                   {"transfer_shift", rs.transfer_shift},
                    {"hunt", rs.hunt ? "1" : "0"},
                    {"hunt_s", std::to_string(frame.hunt_s)},
                    {"hunt_light", rs.hunt_light},
@@ -215,6 +216,11 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line) {
     cmd->add_option("--transfer-scale", o->relight.transfer_scale_deg,
                     "Sun move (degrees) over which the sky goes from the photo's to the rendered one")
         ->capture_default_str();
+    cmd->add_option("--transfer-shift", o->relight.transfer_shift,
+                    "The new render's change of mean colour and brightness: full (passed through) or "
+                    "scaled (by the transfer's std ratio, as Reinhard's f alone does)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"full", "scaled"}));
     cmd->add_flag("--no-hunt", o->no_hunt, "No Hunt-effect desaturation of the foreground");
     cmd->add_option("--hunt-light", o->relight.hunt_light,
                     "Light whose fall desaturates the foreground: total (sun + sky) or sun (the paper's "

@@ -210,6 +210,18 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         p.photo_sky = weighted_mean_rgb(photo, sc.sky_alpha, ctx);
         p.sky_weight = p.photo_sky[3];
         p.has_sky = p.sky_weight > 1e-3 * w * h;
+        // Monochrome: a per-tile flag, AND-combined (order-independent).
+        p.grayscale = deterministic_reduce(
+            photo.roi(), ctx, true,
+            [&](const Roi& r) {
+                for (int y = r.y0; y < r.y1; ++y) {
+                    const float* c = photo.row(y) + 3 * r.x0;
+                    for (int x = 0; x < r.x1 - r.x0; ++x, c += 3)
+                        if (c[0] != c[1] || c[1] != c[2]) return false;
+                }
+                return true;
+            },
+            [](bool a, bool b) { return a && b; });
     }
     // The original sun (camera frame: azimuth 0 = view direction, since yaw = 0).
     // A sunless photo: the default sun, at the height its sky suggests (sun_guess.cpp)

@@ -83,6 +83,9 @@ struct RelightPlan::Data {
     glm::dvec3 irradiance0{0.0};           ///< sun x vis + sky light on the foreground's surfaces
     double sun_power0 = 0;                 ///< vis x direct solar illuminance on those surfaces
 
+    /// Every pixel has R = G = B (a black-and-white photo): the frame is made grey too, since
+    /// the atmosphere's colour has nothing to land on in a monochrome picture.
+    bool grayscale = false;
     bool has_sky = false;
     double sky_weight = 0;                 ///< sum of the sky alpha
     std::array<double, 4> photo_sky{};     ///< alpha-weighted photo sky sum (r, g, b, sum a)

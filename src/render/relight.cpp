@@ -110,6 +110,8 @@ Status validate(const RelightSettings& s) {
         return Status::invalid_argument("--sun-elevation must be in [-90, 90]");
     if (s.foreground_gain != "irradiance" && s.foreground_gain != "sky")
         return Status::invalid_argument("--foreground-gain must be irradiance or sky");
+    if (s.transfer_shift != "full" && s.transfer_shift != "scaled")
+        return Status::invalid_argument("--transfer-shift must be full or scaled");
     if (s.hunt_light != "total" && s.hunt_light != "sun")
         return Status::invalid_argument("hunt_light must be total or sun");
     if (s.foreground_normals != "hemisphere" && s.foreground_normals != "up")
@@ -208,7 +210,21 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
     CoarseGrid f1;
     {
         ScopedTimer tm(timings, "Colour transfer grid");
-        f1 = transfer_grid(cr1_small, p.transfer, w, h, ctx);
+        // f maps the render at the original sun onto the photo's sky statistics, scaling
+        // deviations from the render's mean mu0 by k = sd_photo / sd_render (per lαβ
+        // channel). The new render's own mean mu1 differs from mu0 by the sun's change; f
+        // as it is scales that change by k as well, so a photo whose sky is nearly uniform
+        // (k << 1: a dark dawn, an overcast) hardly brightens or reddens. "full" keeps k for
+        // the deviations and passes the change of mean through:
+        //     f1(x) = (x - mu1) k + mu_photo + (mu1 - mu0),
+        // which is f itself at the original sun (mu1 = mu0).
+        LabTransfer f = p.transfer;
+        if (s.transfer_shift == "full" && angle >= 1e-9) {
+            double mu1[3], sd1[3];
+            lab_statistics(cr1_small, p.alpha_small, ctx, mu1, sd1);
+            f = p.transfer.shifted(mu1);
+        }
+        f1 = transfer_grid(cr1_small, f, w, h, ctx);
     }
     if (f1.gw != p.f0.gw || f1.gh != p.f0.gh) return Status::internal("relight: transfer grids differ in size");
     const double vis1 = angle < 1e-9 ? p.vis0 : disc_visibility(p, sun1, el1);
@@ -700,6 +716,18 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                 });
         }
     }
+    // A monochrome photo stays monochrome: the frame's Rec.709 luminance in every channel.
+    if (p.grayscale)
+        for (ImageF* im : {&frame.image, &frame.hdr})
+            parallel_ranges(h, ctx, [&](int ya, int yb) {
+                for (int y = ya; y < yb; ++y) {
+                    float* o = im->row(y);
+                    for (int x = 0; x < w; ++x, o += 3) {
+                        const float lum = 0.2126f * o[0] + 0.7152f * o[1] + 0.0722f * o[2];
+                        o[0] = o[1] = o[2] = lum;
+                    }
+                }
+            });
     if (s.keep_aovs) {
         frame.aovs["sky_render_original"] = analysis::detail::upsample(p.cr0, w, h, ctx);
         frame.aovs["sky_render"] = pyramid_expand(cr1, w, h, ctx);

@@ -51,6 +51,15 @@ void LabTransfer::apply(const float in[3], float out[3]) const {
     for (int i = 0; i < 3; ++i) out[i] = float(std::max(0.0, res[i]));
 }
 
+LabTransfer LabTransfer::shifted(const double mean[3]) const {
+    LabTransfer g = *this;
+    for (int i = 0; i < 3; ++i) {
+        g.src_mean[i] = mean[i];
+        g.tgt_mean[i] = tgt_mean[i] + (mean[i] - src_mean[i]);
+    }
+    return g;
+}
+
 void lab_statistics(const ImageF& rgb, const ImageF& alpha, const ExecContext& ctx, double mean[3],
                     double stdev[3]) {
     using Sums = std::array<double, 7>;

@@ -89,6 +89,39 @@ double red_over_blue(const ImageF& img, const ImageF& alpha) {
 
 }  // namespace
 
+namespace {
+// A shared photo at 1/4 size per axis, analysed.
+Photo quarter_photo(const char* name) {
+    Photo q;
+    io::LoadedImage full;
+    REQUIRE(io::read_image(test::photo(name).string(), full).is_ok());
+    q.img.rgb = analysis::detail::downsample(full.rgb, 4, ExecContext());
+    q.img.info = full.info;
+    q.img.info.path.clear();
+    REQUIRE(analysis::analyze(q.img.rgb, q.img.info, analysis::AnalysisSettings{}, ExecContext(), q.scene).is_ok());
+    return q;
+}
+}  // namespace
+
+TEST_CASE("a black-and-white photo relights to black and white", "[render]") {
+    const Photo grey = quarter_photo("grayscale_fog_pier_01.jpg");
+    RelightSettings s;
+    s.placement = SunPlacement::angles;
+    s.elevation_deg = 1.0;
+    s.azimuth_deg = 5.0;
+    const Frame f = render_at(grey, s);
+    for (const ImageF* im : {&f.image, &f.hdr})
+        for (int y = 0; y < im->height(); ++y)
+            for (int x = 0; x < im->width(); ++x) {
+                const float* o = im->pixel(x, y);
+                REQUIRE(o[0] == o[1]);
+                REQUIRE(o[1] == o[2]);
+            }
+    // A colour photo keeps its colour (a sunset sky is not grey).
+    const Frame c = render_at(palm_island(), s);
+    CHECK(red_over_blue(c.image, palm_island().scene.sky_alpha) > 1.05);
+}
+
 TEST_CASE("relight at the original sun position reproduces the photo", "[render]") {
     const Photo& p = palm_island();
     const Frame f = render_at(p, RelightSettings{});
@@ -221,6 +254,58 @@ TEST_CASE("colour transfer reproduces the target lab means and deviations", "[re
         CHECK(m[i] == Approx(tm[i]).margin(2e-3));
         CHECK(sd[i] == Approx(ts[i]).epsilon(0.02));
     }
+}
+
+TEST_CASE("shifted transfer: deviations scaled as f, the change of mean passed through", "[render][transfer]") {
+    // Colours spread around a mean mu1; f was fitted on a render with mean mu0 and its own
+    // spread. g = f.shifted(mu1) must give mean mu_tgt + (mu1 - mu0) and std sd1 sd_tgt / sd_src
+    // (closed form), and be f itself when mu1 = mu0.
+    ImageF img(64, 48, 3);
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x) {
+            Rng r(hash_key(6, StageId::test, x, y, 0, 0));
+            img.at(x, y, 0) = float(0.30 + 0.2 * r.uniform_double());
+            img.at(x, y, 1) = float(0.20 + 0.1 * r.uniform_double());
+            img.at(x, y, 2) = float(0.08 + 0.05 * r.uniform_double());
+        }
+    const ImageF ones(64, 48, 1, 1.0f);
+    double mu1[3], sd1[3];
+    lab_statistics(img, ones, ExecContext(), mu1, sd1);
+    LabTransfer f;
+    const double m0[3] = {mu1[0] - 0.5, mu1[1] + 0.04, mu1[2] - 0.03}, s0[3] = {0.2, 0.05, 0.04};
+    const double mt[3] = {-0.9, 0.02, -0.05}, st[3] = {0.05, 0.01, 0.02};
+    for (int i = 0; i < 3; ++i) {
+        f.src_mean[i] = m0[i];
+        f.src_std[i] = s0[i];
+        f.tgt_mean[i] = mt[i];
+        f.tgt_std[i] = st[i];
+    }
+    const LabTransfer g = f.shifted(mu1);
+    ImageF out(64, 48, 3);
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x) g.apply(img.pixel(x, y), out.pixel(x, y));
+    double m[3], sd[3];
+    lab_statistics(out, ones, ExecContext(), m, sd);
+    for (int i = 0; i < 3; ++i) {
+        CHECK(m[i] == Approx(mt[i] + (mu1[i] - m0[i])).margin(2e-3));
+        CHECK(sd[i] == Approx(sd1[i] * st[i] / s0[i]).epsilon(0.03));
+    }
+    // The plain f scales the change of mean too: its output mean differs by (1 - k) times it.
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x) f.apply(img.pixel(x, y), out.pixel(x, y));
+    lab_statistics(out, ones, ExecContext(), m, sd);
+    CHECK(m[0] == Approx(mt[0] + (mu1[0] - m0[0]) * st[0] / s0[0]).margin(2e-3));
+    // At the original mean, g is f.
+    const LabTransfer same = f.shifted(m0);
+    for (int i = 0; i < 3; ++i) {
+        CHECK(same.src_mean[i] == f.src_mean[i]);
+        CHECK(same.tgt_mean[i] == f.tgt_mean[i]);
+    }
+    RelightSettings bad;
+    bad.transfer_shift = "both";
+    CHECK(!validate(bad).is_ok());
+    bad.transfer_shift = "scaled";
+    CHECK(validate(bad).is_ok());
 }
 
 TEST_CASE("Laplacian blend: constants stay constant; a hard mask leaves no seam", "[render][blend]") {

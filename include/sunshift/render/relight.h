@@ -43,6 +43,11 @@ struct RelightSettings {
     /// t = 1 - exp(-(angle / transfer_scale_deg)^2): how far the sky moves from the photo's
     /// (t = 0) to the rendered one (t = 1) as the sun moves by `angle`.
     double transfer_scale_deg = 25.0;
+    /// How f treats the new render's change of mean (lαβ) from the render at the original
+    /// sun: "full" passes it through unscaled (the sky brightens and reddens as the
+    /// atmosphere says), "scaled" applies f's per-channel std ratio to it as well (a
+    /// uniform photo sky then hardly changes). See relight.cpp.
+    std::string transfer_shift = "full";
     bool hunt = true;              ///< Hunt-effect desaturation (eq. 14)
     /// Light whose fall drives it: "total" (visible sun + sky on the foreground) or "sun"
     /// (the paper's visible sun power: a hidden sun gives a grey foreground). relight.cpp.
@@ -105,6 +110,10 @@ struct LabTransfer {
     double src_mean[3] = {0, 0, 0}, src_std[3] = {1, 1, 1};
     double tgt_mean[3] = {0, 0, 0}, tgt_std[3] = {1, 1, 1};
     void apply(const float in[3], float out[3]) const;
+    /// The same scaling of deviations for colours whose lαβ mean is `mean` instead of
+    /// src_mean, with that change of mean passed through unscaled: g(c) = lab^-1((lab(c) -
+    /// mean) sd_tgt / sd_src + mu_tgt + (mean - mu_src)). g = f when mean = src_mean.
+    LabTransfer shifted(const double mean[3]) const;
 };
 
 /// Alpha-weighted mean RGB and the weight sum {r, g, b, sum w} (`alpha` empty: weight 1):
