@@ -348,6 +348,25 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         p.sun0_py = sc.sun.y;
         const double r = std::clamp(sc.sun.radius_px, 0.02 * h, 0.1 * h);
         const double r_fit = kHaloFit * r, r_out = kHaloOut * r, r_taper = kHaloTaper * r;
+        // Is the "cloud" HYTA finds at the sun its halo (white glare reads as cloud), or
+        // cloud? Halo when the sky 4 to 8 sun radii around is not mostly cloud (cover at
+        // most 0.6, alpha-weighted, on the split's 1/4-size grid): then the glare layer takes
+        // all of the halo out and the frame clears that "cloud" once the sun moves. In an
+        // overcast both would leave a blue hole or a dark blob where the sun was.
+        if (!p.cloud_split.empty()) {
+            const ImageF& split = p.cloud_split;
+            double cover = 0.0, weight = 0.0;
+            for (int j = 0; j < split.height(); ++j)
+                for (int i = 0; i < split.width(); ++i) {
+                    const double dx = kSmall * (i + 0.5) - p.sun0_px, dy = kSmall * (j + 0.5) - p.sun0_py;
+                    const double radii = std::sqrt(dx * dx + dy * dy) / r;
+                    if (radii < kHaloFit || radii > kHaloOut) continue;
+                    const double a = p.alpha_small.at(i, j, 0);
+                    cover += a * split.at(i, j, 0);
+                    weight += a;
+                }
+            p.has_cloud_halo = !(weight > 0.0 && cover / weight > 0.6);
+        }
         const ImageF& alpha = sc.sky_alpha;
         const ImageF& cloud = sc.cloud_mask;
         const auto dist = [&](int x, int y) {
@@ -472,10 +491,21 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
                     float bg[3];
                     background(x, y, bg);
                     // Cloud keeps 3/4 of its excess: bright cumulus around the sun is more
-                    // than halo, and taking the ring's mean off it left a dark blob.
-                    const float keep = cloud.empty() ? 1.0f : 1.0f - 0.75f * cloud.at(x, y, 0);
-                    for (int c = 0; c < 3; ++c)
-                        g[c] = a * keep * std::clamp(photo.at(x, y, c) - bg[c], 0.0f, halo[std::size_t(bin) * 3 + std::size_t(c)]);
+                    // than halo, and taking the ring's mean off it left a dark blob. Not
+                    // when that "cloud" is the halo (a sun in clear sky): keeping it left a
+                    // bright ring around a dark disc where the sun was.
+                    const float keep = cloud.empty() || p.has_cloud_halo ? 1.0f : 1.0f - 0.75f * cloud.at(x, y, 0);
+                    // Within 2 r all of the excess is glare (the clipped core and the bright
+                    // zone around it, whose pixels above the ring's mean would otherwise stay
+                    // and ring a disc darker than them); from 2 r to 4 r the bound eases to the
+                    // ring's mean, which leaves rays and clouds farther out.
+                    const double vd = std::clamp((dist(x, y) - 2.0 * r) / (2.0 * r), 0.0, 1.0);
+                    const float v = float(vd * vd * (3.0 - 2.0 * vd));
+                    for (int c = 0; c < 3; ++c) {
+                        const float ex = std::max(0.0f, photo.at(x, y, c) - bg[c]);
+                        const float bounded = std::min(ex, halo[std::size_t(bin) * 3 + std::size_t(c)]);
+                        g[c] = a * keep * (ex + v * (bounded - ex));
+                    }
                     if (!sample_row || ((x - gx0) & 1) || a <= 0.5f || keep < 1.0f - 1e-3f) continue;
                     for (int c = 0; c < 3; ++c)
                         rg.sum[std::size_t(bin) * 3 + std::size_t(c)] += std::min(1.0, g[c] / a / std::max(0.25, 1.0 - bg[c]));
@@ -496,21 +526,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         // radii wide, at least 0.08 h.
         const double big_r = kHaloClear * p.sun_radius_px, inv2 = 1.0 / (big_r * big_r);
         ImageF& split = p.cloud_split;
-        // Only a sun in clear sky: where the sky 4 to 8 sun radii around it is mostly cloud
-        // (cover above 0.6, alpha-weighted), the "cloud" at the sun is cloud too, and clearing
-        // it left a blue hole in an overcast once the sun moved. (The glare layer still takes
-        // the halo's light out.)
-        double cover = 0.0, weight = 0.0;
-        for (int j = 0; j < split.height(); ++j)
-            for (int i = 0; i < split.width(); ++i) {
-                const double dx = kSmall * (i + 0.5) - p.sun0_px, dy = kSmall * (j + 0.5) - p.sun0_py;
-                const double radii = std::sqrt(dx * dx + dy * dy) / p.sun_radius_px;
-                if (radii < kHaloFit || radii > kHaloOut) continue;
-                const double a = p.alpha_small.at(i, j, 0);
-                cover += a * split.at(i, j, 0);
-                weight += a;
-            }
-        p.has_cloud_halo = !(weight > 0.0 && cover / weight > 0.6);
+        // Only a sun in clear sky (has_cloud_halo, decided with the glare layer).
         for (int j = 0; j < split.height() && p.has_cloud_halo; ++j)
             for (int i = 0; i < split.width(); ++i) {
                 const double dx = kSmall * (i + 0.5) - p.sun0_px, dy = kSmall * (j + 0.5) - p.sun0_py;

@@ -107,6 +107,8 @@ struct RelightPlan::Data {
     /// weight: a window's edge showed as a disc or a crescent where clear sky and kept clouds
     /// met. 0 without a sun (has_cloud_halo false).
     ImageF cloud_split;
+    /// The "cloud" at the photo's sun is its halo: the sky 4-8 sun radii around is at most 60 %
+    /// cloud (plan.cpp, glare layer). Then the halo leaves the sky whole once the sun moves.
     bool has_cloud_halo = false;
     /// The photo's sun and its glare as a layer (3 channels, photo units, on its crop): the
     /// photo minus its glare-free sky there (see plan.cpp). Removed from the photo's sky and
