@@ -28,8 +28,8 @@
 // rises in the opposite case. A scale's score is (falls - rises) / tested directions; the
 // falloff is the lower of the scales that have at least 8 tested directions (1 when none
 // has: the glare fills the sky). Below min_falloff there is no sun. On the shared photos the
-// real suns score 0.18-1 (the lowest: a sun hidden behind cloud with rays) and four of the
-// glints -0.55-0.0.
+// 12 real suns score 0.18-1 (the lowest: a sun hidden behind cloud with rays), the five
+// rejected glints -0.56-0.0; bright haze around a candidate cannot be tested (falloff 1).
 #include <sunshift/analysis/analyze.h>
 
 #include <algorithm>
