@@ -230,6 +230,16 @@ TEST_CASE("Hunt effect: s falls with the sun and stays above grey; the paper's s
         }
 }
 
+namespace {
+// lab mean and deviation of `img` after applying `f` to every pixel.
+void transferred_statistics(const LabTransfer& f, const ImageF& img, double mean[3], double stdev[3]) {
+    ImageF out(img.width(), img.height(), 3);
+    for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x) f.apply(img.pixel(x, y), out.pixel(x, y));
+    lab_statistics(out, ImageF(img.width(), img.height(), 1, 1.0f), ExecContext(), mean, stdev);
+}
+}  // namespace
+
 TEST_CASE("colour transfer reproduces the target lab means and deviations", "[render][transfer]") {
     ImageF img(64, 48, 3);
     for (int y = 0; y < 48; ++y)
@@ -245,11 +255,8 @@ TEST_CASE("colour transfer reproduces the target lab means and deviations", "[re
         f.tgt_mean[i] = tm[i];
         f.tgt_std[i] = ts[i];
     }
-    ImageF out(64, 48, 3);
-    for (int y = 0; y < 48; ++y)
-        for (int x = 0; x < 64; ++x) f.apply(img.pixel(x, y), out.pixel(x, y));
     double m[3], sd[3];
-    lab_statistics(out, ones, ExecContext(), m, sd);
+    transferred_statistics(f, img, m, sd);
     for (int i = 0; i < 3; ++i) {
         CHECK(m[i] == Approx(tm[i]).margin(2e-3));
         CHECK(sd[i] == Approx(ts[i]).epsilon(0.02));
@@ -281,19 +288,14 @@ TEST_CASE("shifted transfer: deviations scaled as f, the change of mean passed t
         f.tgt_std[i] = st[i];
     }
     const LabTransfer g = f.shifted(mu1);
-    ImageF out(64, 48, 3);
-    for (int y = 0; y < 48; ++y)
-        for (int x = 0; x < 64; ++x) g.apply(img.pixel(x, y), out.pixel(x, y));
     double m[3], sd[3];
-    lab_statistics(out, ones, ExecContext(), m, sd);
+    transferred_statistics(g, img, m, sd);
     for (int i = 0; i < 3; ++i) {
         CHECK(m[i] == Approx(mt[i] + (mu1[i] - m0[i])).margin(2e-3));
         CHECK(sd[i] == Approx(sd1[i] * st[i] / s0[i]).epsilon(0.03));
     }
     // The plain f scales the change of mean too: its output mean differs by (1 - k) times it.
-    for (int y = 0; y < 48; ++y)
-        for (int x = 0; x < 64; ++x) f.apply(img.pixel(x, y), out.pixel(x, y));
-    lab_statistics(out, ones, ExecContext(), m, sd);
+    transferred_statistics(f, img, m, sd);
     CHECK(m[0] == Approx(mt[0] + (mu1[0] - m0[0]) * st[0] / s0[0]).margin(2e-3));
     // At the original mean, g is f.
     const LabTransfer same = f.shifted(m0);
