@@ -26,10 +26,12 @@
 // luminance of sky samples at 1.5 k R and 3 k R (each a 5 x 5 grid over 0.6 k R) is compared
 // for k = 1 and 2: the direction falls off when the nearer is brighter by more than 0.02,
 // rises in the opposite case. A scale's score is (falls - rises) / tested directions; the
-// falloff is the lower of the scales that have at least 8 tested directions (1 when none
-// has: the glare fills the sky). Below min_falloff there is no sun. On the shared photos the
-// 12 real suns score 0.18-1 (the lowest: a sun hidden behind cloud with rays), the five
-// rejected glints -0.56-0.0; bright haze around a candidate cannot be tested (falloff 1).
+// falloff is the lower of the scales that have at least 8 tested directions. A candidate
+// whose nearer scale has fewer than 8 (its fill covers the sky there, or the frame cuts it
+// off) shows no glow and scores 0. Below min_falloff there is no sun. On the shared photos
+// the 11 real suns found score 0.18-1 (the lowest: a sun hidden behind cloud with rays) with
+// 10-32 directions tested at k = 1; the five rejected glints score -0.56-0.0, and the three
+// untestable candidates (2-6 directions) were all bright haze or a lit cloud, none the sun.
 #include <sunshift/analysis/analyze.h>
 
 #include <algorithm>
@@ -107,8 +109,8 @@ void fill_from_seed(const ImageF& display, int sx, int sy, const SunSettings& s,
     obs.peak_luminance = brightest;
 }
 
-// The glow test of the file comment: the lower of the two scales' scores, or 1 when no
-// scale has enough sky to test.
+// The glow test of the file comment: the lower of the two scales' scores, or 0 when the
+// nearer scale has too little sky to test.
 double glow_falloff(const ImageF& display, const ImageF& sky_mask, bool use_mask, double cx, double cy,
                     double radius) {
     const int w = display.width(), h = display.height();
@@ -130,6 +132,7 @@ double glow_falloff(const ImageF& display, const ImageF& sky_mask, bool use_mask
         mean = sum / n;
         return true;
     };
+    constexpr int kMinTested = 8;
     double falloff = 1.0;
     for (double k : {1.0, 2.0}) {
         int tested = 0, falls = 0, rises = 0;
@@ -144,7 +147,11 @@ double glow_falloff(const ImageF& display, const ImageF& sky_mask, bool use_mask
             falls += near - far > 0.02;
             rises += far - near > 0.02;
         }
-        if (tested >= 8) falloff = std::min(falloff, double(falls - rises) / tested);
+        if (tested < kMinTested) {
+            if (k == 1.0) return 0.0;  // no sky to see a glow in
+            continue;
+        }
+        falloff = std::min(falloff, double(falls - rises) / tested);
     }
     return falloff;
 }

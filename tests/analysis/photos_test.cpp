@@ -91,6 +91,18 @@ TEST_CASE("real photos: the sun of the example photo is found without a click", 
     CHECK(sc.stats.sun_power > 0.0);
 }
 
+TEST_CASE("real photos: clipped haze in a corner of the sky is no sun", "[analysis][photos][sun]") {
+    // Neither photo shows the sun: a clear sky gradient clipping toward its top-left corner,
+    // and pale haze over a ridge. Each fill covers the sky near it, so no glow can be seen.
+    for (const char* name : {"clear_haze_mountains_rock_occluder_01.jpg", "partly_cloudy_mountains_autumn_trees_01.jpg"}) {
+        INFO(name);
+        const Scene sc = analyse(name);
+        CHECK(!sc.sun.present);
+        CHECK(sc.sun.confidence >= 0.5);  // the candidate had a sun's shape
+        CHECK(sc.sun.falloff == 0.0);
+    }
+}
+
 TEST_CASE("real photos: a grey-scale photo is analysed", "[analysis][photos][bad]") {
     const Scene sc = analyse("grayscale_fog_pier_01.jpg");
     CHECK(sc.width > 0);

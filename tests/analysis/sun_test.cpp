@@ -106,6 +106,15 @@ TEST_CASE("automatic detection: a clipped glint with no glow around it is no sun
         CHECK(o.falloff < 0.1);
         for (float v : mask.data()) REQUIRE(v == 0.0f);
     }
+    // The glowing sun again, but with no sky seen around it (the sky mask only covers the
+    // disc and 8 px beyond): nothing to test the glow in, so no sun.
+    ImageF islet(400, 300, 1, 0.0f);
+    for (int y = 0; y < 300; ++y)
+        for (int x = 0; x < 400; ++x)
+            if (std::hypot(x + 0.5 - 200.0, y + 0.5 - 120.0) <= 14.0) islet.at(x, y, 0) = 1.0f;
+    REQUIRE(detect_sun(sun, islet, SunSettings{}, ExecContext(), o, mask).is_ok());
+    CHECK(!o.present);
+    CHECK(o.falloff == 0.0);
     // The test can be switched off; a click is always trusted.
     SunSettings lenient;
     lenient.min_falloff = -1.0;

@@ -33,7 +33,8 @@ struct SunObservation {
     double peak_luminance = 0.0;  ///< display luminance of the brightest pixel, [0, 1]
     /// Automatic detection's glow test (sun.cpp), in [-1, 1]: how consistently the sky's
     /// luminance falls off around the candidate; below SunSettings::min_falloff it was
-    /// rejected as a glint. 1 for a click or an untestable candidate, 0 when none.
+    /// rejected as a glint. 1 for a click; 0 for no candidate or one with too little sky
+    /// around it to test.
     double falloff = 0.0;
 };
 
