@@ -23,7 +23,8 @@ using analysis::detail::parallel_ranges;
 // Glare layer, in sun radii: the background is fitted from kHaloFit out to kHaloOut, the
 // halo profile tapers to 0 from kHaloTaper to kHaloOut.
 constexpr double kHaloFit = 4.0, kHaloOut = 8.0, kHaloTaper = 6.0;
-// The halo "clouds" cleared around a moved sun: a Gaussian of this many sun radii.
+// The halo "clouds" cleared around a moved sun: beyond a core, a Gaussian of this many sun
+// radii.
 constexpr double kHaloClear = 4.0;
 
 double lum3(const std::array<double, 4>& m) { return 0.2126 * m[0] + 0.7152 * m[1] + 0.0722 * m[2]; }
@@ -522,15 +523,20 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     }
     if (!p.cloud_split.empty() && p.sun_radius_px > 0) {
         ScopedTimer tm(timings, "Plan: cloud halo");
-        // On the split's 1/4-size grid (pixel centres at 4 (i + 0.5)): the Gaussian is 4 sun
-        // radii wide, at least 0.08 h.
+        // On the split's 1/4-size grid (pixel centres at 4 (i + 0.5)): all of the cover
+        // within twice the sun fill's radius (the glare's white "cloud" hugs the clipped
+        // fill: midday clear's reaches 1.9 fill radii, and a Gaussian from the centre kept a
+        // quarter of it, a white blob once the sun had set), then a Gaussian 4 sun radii
+        // wide (at least 0.08 h) beyond that core.
+        const double core = 2.0 * std::max(sc.sun.radius_px, p.sun_radius_px);
         const double big_r = kHaloClear * p.sun_radius_px, inv2 = 1.0 / (big_r * big_r);
         ImageF& split = p.cloud_split;
         // Only a sun in clear sky (has_cloud_halo, decided with the glare layer).
         for (int j = 0; j < split.height() && p.has_cloud_halo; ++j)
             for (int i = 0; i < split.width(); ++i) {
                 const double dx = kSmall * (i + 0.5) - p.sun0_px, dy = kSmall * (j + 0.5) - p.sun0_py;
-                const double q = (dx * dx + dy * dy) * inv2;
+                const double beyond = std::max(0.0, std::sqrt(dx * dx + dy * dy) - core);
+                const double q = beyond * beyond * inv2;
                 split.at(i, j, 1) = q < 9.0 ? float(split.at(i, j, 0) * std::exp(-q)) : 0.0f;
             }
     }

@@ -102,8 +102,9 @@ struct RelightPlan::Data {
     /// 2 % of the frame height) and normalised by the sky alpha's blur (cloud_cover): the
     /// mask's own edges are hard wherever HYTA misjudges haze or twilight gradients, and the
     /// split showed them. 1: the part of it that is the photo sun's halo, cover x
-    /// exp(-(d / 4 r)^2), d the distance from the photo's sun, r its radius (HYTA calls a
-    /// bright hazy halo cloud); once the sun moves it counts as clear sky. A wide, smooth
+    /// exp(-(max(0, d - 2 f) / 4 r)^2), d the distance from the photo's sun, f the radius of
+    /// its fill, r its radius (HYTA calls a bright hazy halo cloud); once the sun moves it
+    /// counts as clear sky. A wide, smooth
     /// weight: a window's edge showed as a disc or a crescent where clear sky and kept clouds
     /// met. 0 without a sun (has_cloud_halo false).
     ImageF cloud_split;
