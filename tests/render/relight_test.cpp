@@ -90,12 +90,12 @@ double red_over_blue(const ImageF& img, const ImageF& alpha) {
 }  // namespace
 
 namespace {
-// A shared photo at 1/4 size per axis, analysed.
-Photo quarter_photo(const char* name) {
+// A shared photo at 1/factor size per axis, analysed.
+Photo quarter_photo(const char* name, int factor = 4) {
     Photo q;
     io::LoadedImage full;
     REQUIRE(io::read_image(test::photo(name).string(), full).is_ok());
-    q.img.rgb = analysis::detail::downsample(full.rgb, 4, ExecContext());
+    q.img.rgb = analysis::detail::downsample(full.rgb, factor, ExecContext());
     q.img.info = full.info;
     q.img.info.path.clear();
     REQUIRE(analysis::analyze(q.img.rgb, q.img.info, analysis::AnalysisSettings{}, ExecContext(), q.scene).is_ok());
@@ -578,6 +578,43 @@ TEST_CASE("a moved sun takes its glare along: the old place darkens, the new one
     CHECK(c_after < 1.2);
     CHECK(new_after > 1.3 * new_before);  // the glow is at the new sun
     CHECK(new_after > old_after);
+}
+
+TEST_CASE("a clear sky's sun leaves no white 'cloud' where it was", "[render][glare]") {
+    // HYTA calls the white glare beside midday clear's sun cloud (a crescent hugging the
+    // clipped fill). Once the sun has set to 10 degrees that "cloud" must go with the halo:
+    // the sky there no brighter than the clear sky at the same distance from the old sun.
+    const Photo p = quarter_photo("sun_visible_midday_clear_01.jpg", 2);
+    REQUIRE(p.scene.sun.present);
+    RelightSettings s;
+    s.placement = SunPlacement::angles;
+    s.elevation_deg = 10.0;
+    s.azimuth_deg = 5.0;
+    const Frame f = render_at(p, s);
+    const double x0 = p.scene.sun.x, y0 = p.scene.sun.y, rf = p.scene.sun.radius_px;
+    // Row by row (the sky's gradient runs with the elevation): the mean luminance of the
+    // "cloud" (mask >= 0.5) and of the clear sky (mask <= 0.1) between 1 and 2 fill radii.
+    double ratio_sum = 0.0, rows = 0.0, cloud_px = 0.0;
+    for (int y = 0; y < f.image.height(); ++y) {
+        double lum[2] = {0, 0}, n[2] = {0, 0};
+        for (int x = 0; x < f.image.width(); ++x) {
+            const double d = std::hypot(x + 0.5 - x0, y + 0.5 - y0);
+            if (d < rf || d > 2.0 * rf || p.scene.sky_alpha.at(x, y, 0) < 0.99f) continue;
+            const float c = p.scene.cloud_mask.at(x, y, 0);
+            if (c > 0.1f && c < 0.5f) continue;
+            const int k = c >= 0.5f ? 1 : 0;
+            lum[k] += luminance(f.image.pixel(x, y));
+            n[k] += 1;
+        }
+        if (n[0] < 10 || n[1] < 10) continue;
+        ratio_sum += (lum[1] / n[1]) / (lum[0] / n[0]);
+        rows += 1;
+        cloud_px += n[1];
+    }
+    REQUIRE(rows >= 20);  // rows crossing the crescent and clear sky
+    const double ratio = ratio_sum / rows;
+    INFO("'cloud' / clear sky at 1-2 fill radii: " << ratio << " (" << rows << " rows, " << cloud_px << " cloud px)");
+    CHECK(ratio < 1.05);
 }
 
 TEST_CASE("frames rendered into one Frame from one plan equal fresh ones", "[render][plan]") {
