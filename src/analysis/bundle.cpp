@@ -286,6 +286,17 @@ Status load_scene(const std::string& dir, Scene& sc, bool check_photo, const Exe
             s.clouds.clear_texture = get_or(c, "clear_texture", 0.0);
             s.clouds.to_cloud_px = get_or<std::int64_t>(c, "texture_to_cloud", 0);
         }
+        if (j.contains("statistics")) {
+            const json& st = j["statistics"];
+            const auto triple = [&](const char* key, std::array<double, 3>& v) {
+                if (st.contains(key)) v = st.at(key).get<std::array<double, 3>>();
+            };
+            triple("sky_mean_rgb", s.stats.sky_mean);
+            triple("foreground_mean_rgb", s.stats.foreground_mean);
+            triple("sky_lab_mean", s.stats.sky_lab_mean);
+            triple("sky_lab_std", s.stats.sky_lab_std);
+            s.stats.sun_power = get_or(st, "sun_power", 0.0);
+        }
         if (j.contains("depth")) {
             s.depth_info.source = get_or<std::string>(j["depth"], "source", "");
             s.depth_info.near_m = get_or(j["depth"], "near_m", 0.0);

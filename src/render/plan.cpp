@@ -266,13 +266,14 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
             p.exposure = 0.18 * all[3] / std::max(1e-9, lum3(all));  // all[3] = pixel count
         }
         for (float& v : p.cr0.data()) v *= float(p.exposure);
-        // Colour transfer: the rendered-at-original sky's statistics onto the photo's.
+        // Colour transfer: the rendered-at-original sky's statistics onto the photo's. The
+        // photo's are measured here from the photo and its sky alpha (every other pixel each
+        // way), not taken from the scene: a bundle's masks may have been edited, and a scene
+        // loaded from a bundle once came without them (the transfer mapped every colour to
+        // one grey).
         if (p.has_sky) {
             lab_statistics(p.cr0, p.alpha_small, ctx, p.transfer.src_mean, p.transfer.src_std);
-            for (int i = 0; i < 3; ++i) {
-                p.transfer.tgt_mean[i] = sc.stats.sky_lab_mean[std::size_t(i)];
-                p.transfer.tgt_std[i] = sc.stats.sky_lab_std[std::size_t(i)];
-            }
+            lab_statistics(photo, sc.sky_alpha, ctx, p.transfer.tgt_mean, p.transfer.tgt_std, 2);
         }
     }
     {

@@ -61,14 +61,17 @@ LabTransfer LabTransfer::shifted(const double mean[3]) const {
 }
 
 void lab_statistics(const ImageF& rgb, const ImageF& alpha, const ExecContext& ctx, double mean[3],
-                    double stdev[3]) {
+                    double stdev[3], int step) {
     using Sums = std::array<double, 7>;
+    step = std::max(1, step);
+    // The first multiple of `step` at or after v: samples on a global lattice, whatever the tiles.
+    const auto first = [step](int v) { return (v + step - 1) / step * step; };
     const Sums s = deterministic_reduce(
         rgb.roi(), ctx, Sums{},
         [&](const Roi& r) {
             Sums p{};
-            for (int y = r.y0; y < r.y1; ++y)
-                for (int x = r.x0; x < r.x1; ++x) {
+            for (int y = first(r.y0); y < r.y1; y += step)
+                for (int x = first(r.x0); x < r.x1; x += step) {
                     const double a = alpha.at(x, y, 0);
                     if (a <= 0.0) continue;
                     const float* px = rgb.pixel(x, y);

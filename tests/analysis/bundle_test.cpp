@@ -93,6 +93,12 @@ TEST_CASE("scene bundle round trip; edited horizon and maps are honoured", "[ana
     CHECK(back.horizon.theta_deg == Approx(sc.horizon.theta_deg).margin(1e-9));
     CHECK(back.camera.pitch_deg == Approx(sc.camera.pitch_deg).margin(1e-9));
     for (std::size_t i = 0; i < sc.depth.size(); ++i) REQUIRE(back.depth.data()[i] == sc.depth.data()[i]);
+    for (std::size_t c = 0; c < 3; ++c) {
+        CHECK(back.stats.sky_lab_mean[c] == Approx(sc.stats.sky_lab_mean[c]).margin(1e-12));
+        CHECK(back.stats.sky_lab_std[c] == Approx(sc.stats.sky_lab_std[c]).margin(1e-12));
+        CHECK(back.stats.sky_mean[c] == Approx(sc.stats.sky_mean[c]).margin(1e-12));
+    }
+    CHECK(back.stats.sky_lab_std[0] > 0.0);
     // 16-bit soft maps: within one code.
     for (std::size_t i = 0; i < sc.cloud_mask.size(); ++i)
         REQUIRE(std::fabs(back.cloud_mask.data()[i] - sc.cloud_mask.data()[i]) <= 1.0f / 65535.0f);

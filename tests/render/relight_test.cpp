@@ -617,6 +617,29 @@ TEST_CASE("a clear sky's sun leaves no white 'cloud' where it was", "[render][gl
     CHECK(ratio < 1.05);
 }
 
+TEST_CASE("a scene saved as a bundle and loaded back relights as the analysed one", "[render][bundle]") {
+    // `sunshift render BUNDLE` is the main job's path: whatever the frame needs must survive
+    // the bundle (its soft maps are 16-bit PNGs, so equal within their quantisation). Moves
+    // of 15 and 30 degrees (transfer t 0.30 and 0.76) mix the transferred render in.
+    const Photo& p = palm_island();
+    test::TempDir tmp;
+    REQUIRE(analysis::save_scene((tmp / "scene").string(), p.scene, p.img.rgb).is_ok());
+    Photo loaded;
+    loaded.img = p.img;
+    REQUIRE(analysis::load_scene((tmp / "scene").string(), loaded.scene).is_ok());
+    for (double drop : {15.0, 30.0}) {
+        RelightSettings s;
+        s.placement = SunPlacement::delta;
+        s.elevation_deg = -drop;
+        const Frame a = render_at(p, s), b = render_at(loaded, s);
+        INFO("sun lowered by " << drop << " deg, t " << a.transfer_t);
+        CHECK(a.transfer_t > 0.25);
+        CHECK(a.transfer_t < 0.8);
+        const ImageF all(a.image.width(), a.image.height(), 1, 1.0f);
+        CHECK(psnr(a.image, b.image, all, true) >= 50.0);
+    }
+}
+
 TEST_CASE("frames rendered into one Frame from one plan equal fresh ones", "[render][plan]") {
     const Photo& p = palm_island();
     const atmosphere::Sky sky(test::default_luts());

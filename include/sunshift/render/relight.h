@@ -120,9 +120,10 @@ struct LabTransfer {
 /// per-tile partials in double, combined in tile order (bit-identical for any threads).
 std::array<double, 4> weighted_mean_rgb(const ImageF& rgb, const ImageF& alpha, const ExecContext& ctx);
 
-/// Alpha-weighted lαβ mean and standard deviation of `rgb` (deterministic reduction).
+/// Alpha-weighted lαβ mean and standard deviation of `rgb` (deterministic reduction), over
+/// the pixels whose x and y are multiples of `step` (1: all of them).
 void lab_statistics(const ImageF& rgb, const ImageF& alpha, const ExecContext& ctx, double mean[3],
-                    double stdev[3]);
+                    double stdev[3], int step = 1);
 
 /// Burt & Adelson Laplacian-pyramid blend: out = a * mask + b * (1 - mask) band by band,
 /// the mask's Gaussian pyramid weighting each band. Levels from the size (coarsest >= 8 px).
