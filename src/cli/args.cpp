@@ -9,6 +9,8 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include <sunshift/io/image_io.h>
+
 namespace sunshift::cli {
 
 void add_common_options(CLI::App& cmd, CommonOptions& o) {
@@ -34,7 +36,10 @@ Status make_context(const CommonOptions& o, ExecContext& ctx) {
         else if (level != LogLevel::warning && verbose)
             std::fprintf(stderr, "sunshift: %s\n", msg.c_str());
     });
+    // The libraries' own pools get the same count: a farm job given 2 threads uses 2, also
+    // while OpenCV filters or OpenEXR compresses.
     cv::setNumThreads(ctx.threads());
+    io::set_library_threads(ctx.threads());
     return Status::ok();
 }
 

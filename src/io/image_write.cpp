@@ -239,4 +239,10 @@ Status write_image(const std::string& path, const ImageF& rgb, const ImageF* alp
     return Status::ok();
 }
 
+void set_library_threads(int threads) {
+    threads = std::max(1, threads);
+    OIIO::attribute("threads", threads);
+    OIIO::attribute("exr_threads", threads);
+}
+
 }  // namespace sunshift::io

@@ -370,7 +370,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
             p.has_cloud_halo = !(weight > 0.0 && cover / weight > 0.6);
         }
         const ImageF& alpha = sc.sky_alpha;
-        const ImageF& cloud = sc.cloud_mask;
+        const ImageF* cover_map = p.cloud_split.empty() ? nullptr : &p.cloud_split;
         const auto dist = [&](int x, int y) {
             const double dx = x + 0.5 - p.sun0_px, dy = y + 0.5 - p.sun0_py;
             return std::sqrt(dx * dx + dy * dy);
@@ -495,8 +495,14 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
                     // Cloud keeps 3/4 of its excess: bright cumulus around the sun is more
                     // than halo, and taking the ring's mean off it left a dark blob. Not
                     // when that "cloud" is the halo (a sun in clear sky): keeping it left a
-                    // bright ring around a dark disc where the sun was.
-                    const float keep = cloud.empty() || p.has_cloud_halo ? 1.0f : 1.0f - 0.75f * cloud.at(x, y, 0);
+                    // bright ring around a dark disc where the sun was. The cover is the
+                    // split's (smooth, and filled in over the sun mask, where the analysis
+                    // clears the cloud mask): with the mask a large sun in bright cloud lost
+                    // all of its excess and left a disc of the fitted background.
+                    const float keep = cover_map == nullptr || p.has_cloud_halo
+                                           ? 1.0f
+                                           : 1.0f - 0.75f * cover_map->at(std::min(x / kSmall, cover_map->width() - 1),
+                                                                         std::min(y / kSmall, cover_map->height() - 1), 0);
                     // Within 2 r all of the excess is glare (the clipped core and the bright
                     // zone around it, whose pixels above the ring's mean would otherwise stay
                     // and ring a disc darker than them); from 2 r to 4 r the bound eases to the

@@ -47,4 +47,9 @@ Status check_output_path(const std::string& path);
 Status write_image(const std::string& path, const ImageF& rgb, const ImageF* alpha,
                    const WriteSettings& settings, const ExecContext& ctx = {});
 
+/// Size the image libraries' own thread pools (OpenImageIO's and OpenEXR's compression;
+/// both default to every core). Process-wide: for a program's entry point (the CLI calls it
+/// with --threads), never for a library stage.
+void set_library_threads(int threads);
+
 }  // namespace sunshift::io
