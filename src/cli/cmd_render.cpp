@@ -4,6 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <vector>
+
+#include <tbb/parallel_for.h>
 
 #include <sunshift/analysis/analyze.h>
 #include <sunshift/io/image_io.h>
@@ -153,9 +156,19 @@ int run_render(RenderOptions& o, const std::string& command_line) {
         ScopedTimer t(&timings, "AOVs");
         std::error_code ec;
         fs::create_directories(o.aovs, ec);
+        // One task a layer (the files are independent; PIZ compression of one 3-channel
+        // float image keeps about one core busy); the first failure in name order is reported.
+        std::vector<std::pair<std::string, const ImageF*>> layers;
         for (const auto& [name, img] : frame.aovs)
-            if (!img.empty())
-                if (int rc = report(write_linear((fs::path(o.aovs) / (name + ".exr")).string(), img, command_line))) return rc;
+            if (!img.empty()) layers.emplace_back((fs::path(o.aovs) / (name + ".exr")).string(), &img);
+        std::vector<Status> written(layers.size(), Status::ok());
+        ctx.run([&] {
+            tbb::parallel_for(std::size_t(0), layers.size(), [&](std::size_t i) {
+                written[i] = write_linear(layers[i].first, *layers[i].second, command_line);
+            });
+        });
+        for (const Status& st : written)
+            if (int rc = report(st)) return rc;
     }
     if (!o.strip.empty()) {
         // Side-by-side strip: the photo, then the sun lowered through the sky to below the
