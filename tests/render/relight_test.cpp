@@ -90,8 +90,8 @@ double red_over_blue(const ImageF& img, const ImageF& alpha) {
 }  // namespace
 
 namespace {
-// A shared photo at 1/factor size per axis, analysed.
-Photo quarter_photo(const char* name, int factor = 4) {
+// A shared photo at 1/factor size per axis (1: as it is), analysed.
+Photo downsized_photo(const char* name, int factor = 4) {
     Photo q;
     io::LoadedImage full;
     REQUIRE(io::read_image(test::photo(name).string(), full).is_ok());
@@ -101,10 +101,18 @@ Photo quarter_photo(const char* name, int factor = 4) {
     REQUIRE(analysis::analyze(q.img.rgb, q.img.info, analysis::AnalysisSettings{}, ExecContext(), q.scene).is_ok());
     return q;
 }
+// The photo relit with the sun at camera-relative elevation and azimuth (degrees).
+Frame render_with_sun_at(const Photo& p, double elevation_deg, double azimuth_deg) {
+    RelightSettings s;
+    s.placement = SunPlacement::angles;
+    s.elevation_deg = elevation_deg;
+    s.azimuth_deg = azimuth_deg;
+    return render_at(p, s);
+}
 }  // namespace
 
 TEST_CASE("a black-and-white photo relights to black and white", "[render]") {
-    const Photo grey = quarter_photo("grayscale_fog_pier_01.jpg");
+    const Photo grey = downsized_photo("grayscale_fog_pier_01.jpg");
     RelightSettings s;
     s.placement = SunPlacement::angles;
     s.elevation_deg = 1.0;
@@ -584,13 +592,9 @@ TEST_CASE("a clear sky's sun leaves no white 'cloud' where it was", "[render][gl
     // HYTA calls the white glare beside midday clear's sun cloud (a crescent hugging the
     // clipped fill). Once the sun has set to 10 degrees that "cloud" must go with the halo:
     // the sky there no brighter than the clear sky at the same distance from the old sun.
-    const Photo p = quarter_photo("sun_visible_midday_clear_01.jpg", 2);
+    const Photo p = downsized_photo("sun_visible_midday_clear_01.jpg", 2);
     REQUIRE(p.scene.sun.present);
-    RelightSettings s;
-    s.placement = SunPlacement::angles;
-    s.elevation_deg = 10.0;
-    s.azimuth_deg = 5.0;
-    const Frame f = render_at(p, s);
+    const Frame f = render_with_sun_at(p, 10.0, 5.0);
     const double x0 = p.scene.sun.x, y0 = p.scene.sun.y, rf = p.scene.sun.radius_px;
     // Row by row (the sky's gradient runs with the elevation): the mean luminance of the
     // "cloud" (mask >= 0.5) and of the clear sky (mask <= 0.1) between 1 and 2 fill radii.
@@ -622,13 +626,9 @@ TEST_CASE("a sun in bright cloud leaves cloud, not a disc of clear sky, when it 
     // (0.11 of the height at full size), and the analysis clears the cloud mask over it. Moved to
     // 45 degrees, the sky where the fill was must look like the cloud around it, not like
     // a disc of the fitted background or of clear sky.
-    const Photo p = quarter_photo("sun_glare_bright_clouds_mountain_lake_01.jpg", 1);
+    const Photo p = downsized_photo("sun_glare_bright_clouds_mountain_lake_01.jpg", 1);
     REQUIRE(p.scene.sun.present);
-    RelightSettings s;
-    s.placement = SunPlacement::angles;
-    s.elevation_deg = 45.0;
-    s.azimuth_deg = 5.0;
-    const Frame f = render_at(p, s);
+    const Frame f = render_with_sun_at(p, 45.0, 5.0);
     const double x0 = p.scene.sun.x, y0 = p.scene.sun.y, rf = p.scene.sun.radius_px;
     double in = 0, n_in = 0, ring = 0, n_ring = 0;
     for (int y = 0; y < f.image.height(); ++y)
