@@ -33,15 +33,15 @@ struct RenderOptions {
     render::RelightSettings relight;
 };
 
-Status write_linear(const std::string& path, const ImageF& img, const std::string& cmd) {
+Status write_linear(const std::string& path, const ImageF& img, const std::string& cmd, const ExecContext& ctx) {
     io::WriteSettings ws;
     ws.exr_type = io::ExrType::float32;
     ws.command_line = cmd;
-    if (img.channels() == 3) return io::write_image(path, img, nullptr, ws);
+    if (img.channels() == 3) return io::write_image(path, img, nullptr, ws, ctx);
     ImageF rgb(img.width(), img.height(), 3);
     for (std::size_t i = 0; i < img.size(); ++i)
         for (int c = 0; c < 3; ++c) rgb.data()[3 * i + std::size_t(c)] = img.data()[i];
-    return io::write_image(path, rgb, nullptr, ws);
+    return io::write_image(path, rgb, nullptr, ws, ctx);
 }
 
 int run_render(RenderOptions& o, const std::string& command_line) {
@@ -164,7 +164,7 @@ int run_render(RenderOptions& o, const std::string& command_line) {
         std::vector<Status> written(layers.size(), Status::ok());
         ctx.run([&] {
             tbb::parallel_for(std::size_t(0), layers.size(), [&](std::size_t i) {
-                written[i] = write_linear(layers[i].first, *layers[i].second, command_line);
+                written[i] = write_linear(layers[i].first, *layers[i].second, command_line, ctx);
             });
         });
         for (const Status& st : written)
