@@ -267,13 +267,13 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         }
         for (float& v : p.cr0.data()) v *= float(p.exposure);
         // Colour transfer: the rendered-at-original sky's statistics onto the photo's. The
-        // photo's are measured here from the photo and its sky alpha (every other pixel each
-        // way), not taken from the scene: a bundle's masks may have been edited, and a scene
-        // loaded from a bundle once came without them (the transfer mapped every colour to
-        // one grey).
+        // photo's are measured here from the photo and its sky alpha (every 4th pixel each
+        // way: a mean and a deviation need few, and every other one cost the frame 2-5 ms),
+        // not taken from the scene: a bundle's masks may have been edited, and a scene loaded
+        // from a bundle once came without them (the transfer mapped every colour to one grey).
         if (p.has_sky) {
             lab_statistics(p.cr0, p.alpha_small, ctx, p.transfer.src_mean, p.transfer.src_std);
-            lab_statistics(photo, sc.sky_alpha, ctx, p.transfer.tgt_mean, p.transfer.tgt_std, 2);
+            lab_statistics(photo, sc.sky_alpha, ctx, p.transfer.tgt_mean, p.transfer.tgt_std, 4);
         }
     }
     {
