@@ -29,7 +29,7 @@
 // falloff is the lower of the scales that have at least 8 tested directions. A candidate
 // whose nearer scale has fewer than 8 (its fill covers the sky there, or the frame cuts it
 // off) shows no glow and scores 0. Below min_falloff there is no sun. On the shared photos
-// the 11 real suns found score 0.18-1 (the lowest: a sun hidden behind cloud with rays) with
+// the 10 real suns found score 0.18-1 (the lowest: a sun hidden behind cloud with rays) with
 // 10-32 directions tested at k = 1; the five rejected glints score -0.56-0.0, and the three
 // untestable candidates (2-6 directions) were all bright haze or a lit cloud, none the sun.
 #include <sunshift/analysis/analyze.h>
