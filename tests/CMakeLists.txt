@@ -61,7 +61,17 @@ add_dependencies(sunshift_tests sunshift)
 target_precompile_headers(sunshift_tests PRIVATE <catch2/catch.hpp>)
 set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
+# Tests tagged [collection] are about the project's whole shared photo collection (every
+# photo reads, analyses...): registered only when it is there. Every other test uses the
+# photos shipped in tests/data/photos and runs on a clone of the repository alone.
+set(_sunshift_test_spec)
+if(NOT IS_DIRECTORY "${SUNSHIFT_PHOTOS_DIR}")
+    message(STATUS "sunshift: tests of the shared photo collection left out "
+                   "(no folder ${SUNSHIFT_PHOTOS_DIR}; set SUNSHIFT_PHOTOS_DIR to include them)")
+    set(_sunshift_test_spec TEST_SPEC "~[collection]")
+endif()
 catch_discover_tests(sunshift_tests
+    ${_sunshift_test_spec}
     WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
     PROPERTIES TIMEOUT 600)
 

@@ -1,4 +1,4 @@
-// Analysis of real photographs from ../shared/photos: sensible masks, horizon and sun (bounds
+// Analysis of real photographs (tests/data/photos; [collection]: the shared collection): sensible masks, horizon and sun (bounds
 // stated per photo, from looking at them), determinism, depth inputs, and the CLI's errors.
 #include <catch2/catch.hpp>
 
@@ -27,45 +27,60 @@ Scene analyse(const std::string& name, const AnalysisSettings& s = {}, const Exe
 }
 }  // namespace
 
+namespace {
+// Bounds from looking at each photo (SOURCES.md describes them; these are level photos).
+struct LevelCase {
+    const char* name;
+    double sky_lo, sky_hi;          // sky fraction of the image
+    double horizon_lo, horizon_hi;  // horizon height at the centre column, fraction of height
+    double max_abs_roll;
+};
+
+void check_level_photo(const LevelCase& c, const std::filesystem::path& path) {
+    INFO(c.name);
+    io::LoadedImage img;
+    REQUIRE(io::read_image(path.string(), img).is_ok());
+    Scene sc;
+    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(), sc).is_ok());
+    INFO("sky " << sc.sky.sky_fraction << " horizon " << sc.horizon.method << " y "
+                << 0.5 * (sc.horizon.y_left_px + sc.horizon.y_right_px) / sc.height << " roll "
+                << sc.camera.roll_deg);
+    CHECK(sc.sky.status == "ok");
+    CHECK(sc.sky.sky_fraction >= c.sky_lo);
+    CHECK(sc.sky.sky_fraction <= c.sky_hi);
+    const double hy = 0.5 * (sc.horizon.y_left_px + sc.horizon.y_right_px) / sc.height;
+    CHECK(hy >= c.horizon_lo);
+    CHECK(hy <= c.horizon_hi);
+    CHECK(std::fabs(sc.camera.roll_deg) <= c.max_abs_roll);
+    CHECK(sc.camera.vfov_deg > 10.0);
+}
+}  // namespace
+
 TEST_CASE("real photos: sky fraction, horizon and roll are sensible", "[analysis][photos]") {
-    struct Case {
-        const char* name;
-        double sky_lo, sky_hi;       // sky fraction of the image
-        double horizon_lo, horizon_hi;  // horizon height at the centre column, fraction of height
-        double max_abs_roll;
+    const LevelCase cases[] = {
+        {"cumulus_sea_palm_island_01.png", 0.20, 0.45, 0.35, 0.60, 2.0},
+        // Cloud that stops the sweep (sky_extend.cpp): a dark storm deck over a road.
+        {"overcast_storm_road_01.jpg", 0.40, 0.70, 0.55, 0.70, 2.0},
     };
-    // Bounds from looking at each photo (SOURCES.md describes them; these are level photos).
-    const Case cases[] = {
+    for (const LevelCase& c : cases) check_level_photo(c, test::photo(c.name));
+}
+
+TEST_CASE("the shared collection: sky fraction, horizon and roll are sensible", "[analysis][photos][collection]") {
+    const LevelCase cases[] = {
         {"cumulus_rocky_mountains_01.jpg", 0.15, 0.45, 0.30, 0.60, 3.0},
         {"dusk_bridge_city_lights_bay_01.jpg", 0.30, 0.60, 0.40, 0.65, 3.0},
-        {"cumulus_sea_palm_island_01.png", 0.20, 0.45, 0.35, 0.60, 2.0},
         {"sun_visible_partly_cloudy_sea_rocks_01.jpg", 0.35, 0.60, 0.40, 0.60, 2.0},
         {"dawn_snow_peaks_dark_sky_01.jpg", 0.45, 0.75, 0.55, 0.85, 3.0},
-        // Cloud that stops the sweep (sky_extend.cpp): a dark storm deck over a road, orange
-        // and grey sunset clouds over a lake (the sweep alone: 32 % and 7 % sky), a dusk sky
-        // of dark cumulus only (the sweep alone: no sky).
-        {"overcast_storm_road_01.jpg", 0.40, 0.70, 0.55, 0.70, 2.0},
+        // Cloud that stops the sweep (sky_extend.cpp): orange and grey sunset clouds over a
+        // lake (the sweep alone: 7 % sky), a dusk sky of dark cumulus only (the sweep
+        // alone: no sky).
         {"sunset_clouds_lake_boats_01.jpg", 0.25, 0.45, 0.25, 0.45, 2.0},
         {"sky_only_dusk_cumulus_01.jpg", 0.65, 0.98, 0.60, 1.00, 2.0},
         // A lake mirroring a twilight sky under a thin straight shore: the sweep took part of
         // the reflection (horizon at 0.91); the shore line cuts it back.
         {"twilight_clear_lake_reflection_01.jpg", 0.58, 0.72, 0.58, 0.72, 2.0},
     };
-    for (const Case& c : cases) {
-        INFO(c.name);
-        const Scene sc = analyse(c.name);
-        INFO("sky " << sc.sky.sky_fraction << " horizon " << sc.horizon.method << " y "
-                    << 0.5 * (sc.horizon.y_left_px + sc.horizon.y_right_px) / sc.height << " roll "
-                    << sc.camera.roll_deg);
-        CHECK(sc.sky.status == "ok");
-        CHECK(sc.sky.sky_fraction >= c.sky_lo);
-        CHECK(sc.sky.sky_fraction <= c.sky_hi);
-        const double hy = 0.5 * (sc.horizon.y_left_px + sc.horizon.y_right_px) / sc.height;
-        CHECK(hy >= c.horizon_lo);
-        CHECK(hy <= c.horizon_hi);
-        CHECK(std::fabs(sc.camera.roll_deg) <= c.max_abs_roll);
-        CHECK(sc.camera.vfov_deg > 10.0);
-    }
+    for (const LevelCase& c : cases) check_level_photo(c, test::collection_photo(c.name));
 }
 
 TEST_CASE("real photos: a tilted UAV horizon is found as a tilted line", "[analysis][photos]") {
@@ -92,15 +107,22 @@ TEST_CASE("real photos: the sun of the example photo is found without a click", 
 }
 
 TEST_CASE("real photos: clipped haze in a corner of the sky is no sun", "[analysis][photos][sun]") {
-    // Neither photo shows the sun: a clear sky gradient clipping toward its top-left corner,
-    // and pale haze over a ridge. Each fill covers the sky near it, so no glow can be seen.
-    for (const char* name : {"clear_haze_mountains_rock_occluder_01.jpg", "partly_cloudy_mountains_autumn_trees_01.jpg"}) {
-        INFO(name);
-        const Scene sc = analyse(name);
-        CHECK(!sc.sun.present);
-        CHECK(sc.sun.confidence >= 0.5);  // the candidate had a sun's shape
-        CHECK(sc.sun.falloff == 0.0);
-    }
+    // No sun in view: a clear sky gradient clipping toward its top-left corner. The fill
+    // covers the sky near it, so no glow can be seen.
+    const Scene sc = analyse("clear_haze_mountains_rock_occluder_01.jpg");
+    CHECK(!sc.sun.present);
+    CHECK(sc.sun.confidence >= 0.5);  // the candidate had a sun's shape
+    CHECK(sc.sun.falloff == 0.0);
+}
+
+TEST_CASE("the shared collection: pale haze over a ridge is no sun", "[analysis][photos][sun][collection]") {
+    io::LoadedImage img;
+    REQUIRE(io::read_image(test::collection_photo("partly_cloudy_mountains_autumn_trees_01.jpg").string(), img).is_ok());
+    Scene sc;
+    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(), sc).is_ok());
+    CHECK(!sc.sun.present);
+    CHECK(sc.sun.confidence >= 0.5);
+    CHECK(sc.sun.falloff == 0.0);
 }
 
 TEST_CASE("real photos: a grey-scale photo is analysed", "[analysis][photos][bad]") {

@@ -74,9 +74,9 @@ TEST_CASE("sunshift info reports the example photo, as text and JSON", "[cli]") 
 }
 
 TEST_CASE("sunshift info on every shared photo succeeds and agrees with the header",
-          "[cli][photos]") {
+          "[cli][photos][collection]") {
     int n = 0;
-    for (const auto& e : fs::recursive_directory_iterator(photos_dir())) {
+    for (const auto& e : fs::recursive_directory_iterator(collection_dir())) {
         const std::string ext = e.path().extension().string();
         if (ext != ".jpg" && ext != ".png" && ext != ".exr" && ext != ".hdr") continue;
         INFO(e.path().string());
@@ -100,11 +100,12 @@ TEST_CASE("bad input: exit 2, one line naming the file, no output file", "[cli][
     expect_bad_input(convert(dir / "missing.jpg"), "missing.jpg");
     std::ofstream(dir / "text.png") << "hello";
     expect_bad_input(convert(dir / "text.png"), "text.png");
-    write_truncated(photo("sunset_sun_low_mountains_01.jpg"), dir / "cut.jpg", 0.6);
+    write_truncated(example_photo(), dir / "cut.jpg", 0.6);
     expect_bad_input(convert(dir / "cut.jpg"), "cut.jpg");
     write_truncated(photo("cumulus_sea_palm_island_01.png"), dir / "cut.png", 0.6);
     expect_bad_input(convert(dir / "cut.png"), "cut.png");
-    write_truncated(photo("hdr/clear_haze_mountains_rock_occluder_01.exr"), dir / "cut.exr", 0.6);
+    write_test_exr(dir / "whole.exr");
+    write_truncated(dir / "whole.exr", dir / "cut.exr", 0.6);
     expect_bad_input(convert(dir / "cut.exr"), "cut.exr");
     write_ppm(dir / "zero.ppm", 0, 0);
     expect_bad_input(convert(dir / "zero.ppm"), "zero.ppm");

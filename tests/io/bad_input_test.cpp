@@ -37,10 +37,11 @@ TEST_CASE("missing file, folder, empty file and non-image are bad input", "[io][
 
 TEST_CASE("truncated JPEG, PNG and EXR files are refused", "[io][bad]") {
     test::TempDir dir;
+    test::write_test_exr(dir / "whole.exr");
     const auto cases = {
-        std::pair{test::photo("sunset_sun_low_mountains_01.jpg"), std::string("t.jpg")},
+        std::pair{test::example_photo(), std::string("t.jpg")},
         std::pair{test::photo("cumulus_sea_palm_island_01.png"), std::string("t.png")},
-        std::pair{test::photo("hdr/clear_haze_mountains_rock_occluder_01.exr"), std::string("t.exr")},
+        std::pair{dir / "whole.exr", std::string("t.exr")},
     };
     for (const auto& [src, name] : cases) {
         for (double fraction : {0.5, 0.95, 0.999}) {

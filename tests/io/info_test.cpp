@@ -24,7 +24,7 @@ TEST_CASE("vfov_from_35mm: a full frame at 24 mm height has vfov 2 atan(12/f)", 
                  std::numbers::pi));
 }
 
-TEST_CASE("EXIF of the shared photos: camera, date and focal length", "[io][info][photos]") {
+TEST_CASE("EXIF of real photos: camera, date and focal length", "[io][info][photos]") {
     io::ImageInfo info;
     // Pentax K-7, FocalLengthIn35mmFilm = 30 recorded by the camera.
     REQUIRE(io::read_info(test::photo("sunset_sun_behind_ridge_clouds_01.jpg").string(), info).is_ok());

@@ -141,10 +141,10 @@ TEST_CASE("results of reading do not depend on threads or tile size", "[io][dete
     REQUIRE(a.rgb == b.rgb);
 }
 
-TEST_CASE("every shared photo reads, upright, with sane linear values", "[io][photos]") {
+TEST_CASE("every shared photo reads, upright, with sane linear values", "[io][photos][collection]") {
     namespace fs = std::filesystem;
     int count = 0;
-    for (const auto& entry : fs::recursive_directory_iterator(test::photos_dir())) {
+    for (const auto& entry : fs::recursive_directory_iterator(test::collection_dir())) {
         const std::string ext = entry.path().extension().string();
         if (ext != ".jpg" && ext != ".png" && ext != ".exr" && ext != ".hdr") continue;
         INFO(entry.path().string());

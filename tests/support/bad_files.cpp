@@ -2,10 +2,14 @@
 // ISO/IEC 15948 annex D specifies, over chunk type and data.
 #include "bad_files.h"
 
+#include <cmath>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <OpenImageIO/imageio.h>
 
 namespace sunshift::test {
 namespace {
@@ -59,6 +63,26 @@ void write_ppm(const std::filesystem::path& dst, int width, int height) {
     std::ofstream out(dst, std::ios::binary);
     out << "P6\n" << width << " " << height << "\n255\n";
     out << std::string(std::size_t(width) * std::size_t(height) * 3, char(128));
+}
+
+void write_test_exr(const std::filesystem::path& dst) {
+    const int w = 320, h = 240;
+    // A smooth HDR gradient with a fine, deterministic ripple (nothing compresses away).
+    std::vector<float> px(std::size_t(w) * h * 4);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float* p = &px[(std::size_t(y) * w + x) * 4];
+            const float ripple = 0.05f * std::sin(0.9f * float(x) + 1.7f * float(y)) * std::cos(0.31f * float(x * y));
+            p[0] = 4.0f * float(x) / w + ripple;
+            p[1] = 2.0f * float(y) / h + ripple;
+            p[2] = 0.5f + ripple;
+            p[3] = 1.0f;
+        }
+    auto out = OIIO::ImageOutput::create("openexr");
+    OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::HALF);
+    spec.attribute("compression", "piz");
+    if (!out || !out->open(dst.string(), spec) || !out->write_image(OIIO::TypeDesc::FLOAT, px.data()) || !out->close())
+        throw std::runtime_error("write_test_exr: cannot write " + dst.string());
 }
 
 }  // namespace sunshift::test

@@ -15,6 +15,10 @@ void write_truncated(const std::filesystem::path& src, const std::filesystem::pa
 void write_png_header_only(const std::filesystem::path& dst, std::uint32_t width,
                            std::uint32_t height);
 
+/// A real scanline OpenEXR file (RGBA half, PIZ, 320 x 240, a textured image so that every
+/// chunk holds data), the kind a truncation test cuts short.
+void write_test_exr(const std::filesystem::path& dst);
+
 /// A binary PPM (P6) of the given size filled with grey.
 void write_ppm(const std::filesystem::path& dst, int width, int height);
 

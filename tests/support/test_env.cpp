@@ -25,15 +25,22 @@ std::string slurp(const fs::path& p) {
 
 fs::path golden_dir() { return SUNSHIFT_TEST_GOLDEN_DIR; }
 
-fs::path photos_dir() {
+fs::path photo(const std::string& name) {
+    const fs::path p = fs::path(SUNSHIFT_TEST_SOURCE_DIR) / "data" / "photos" / name;
+    if (!fs::is_regular_file(p))
+        throw std::runtime_error("test photo " + p.string() + " is not shipped (tests/data/photos/SOURCES.md)");
+    return p;
+}
+
+fs::path collection_dir() {
     const fs::path p = SUNSHIFT_TEST_PHOTOS_DIR;
     if (!fs::is_directory(p))
-        throw std::runtime_error("shared photos not found at " + p.string() +
+        throw std::runtime_error("the shared photo collection is not at " + p.string() +
                                  " (configure with -DSUNSHIFT_PHOTOS_DIR=...)");
     return p;
 }
 
-fs::path photo(const std::string& name) { return photos_dir() / name; }
+fs::path collection_photo(const std::string& name) { return collection_dir() / name; }
 fs::path example_photo() { return fs::path(SUNSHIFT_TEST_EXAMPLES_DIR) / "photos" / "sunset_sun_low_mountains.jpg"; }
 fs::path cli_path() { return SUNSHIFT_TEST_CLI; }
 

@@ -1,4 +1,4 @@
-// Paths and helpers shared by the tests: where the goldens, the shared photos, the CLI
+// Paths and helpers shared by the tests: where the goldens, the photos, the CLI
 // binary and the per-test output folder are (set by tests/CMakeLists.txt).
 #pragma once
 
@@ -9,9 +9,14 @@ namespace sunshift::test {
 
 /// tests/golden in the source tree.
 std::filesystem::path golden_dir();
-/// The shared real photographs (SOURCES.md beside them). Fails the test when missing.
-std::filesystem::path photos_dir();
+/// A real photograph shipped with the tests (tests/data/photos, SOURCES.md beside them).
+/// Throws when it is not there: every test that uses one runs on a clone alone.
 std::filesystem::path photo(const std::string& name);
+/// The project's whole shared collection of photographs (../shared/photos beside the
+/// checkout, or -DSUNSHIFT_PHOTOS_DIR). Only tests tagged [collection] use it; CMake registers
+/// them only when the folder exists. Throws when it is missing.
+std::filesystem::path collection_dir();
+std::filesystem::path collection_photo(const std::string& name);
 /// The example photograph shipped in examples/photos.
 std::filesystem::path example_photo();
 /// The sunshift executable.
