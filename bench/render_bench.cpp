@@ -49,12 +49,12 @@ const Setup& setup() {
 template <class RenderFn>
 void run_frames(benchmark::State& state, RenderFn&& frame) {
     render::RelightSettings rs;
-    rs.placement = render::SunPlacement::angles;
-    rs.azimuth_deg = -15.0;
+    rs.sun.placement = render::SunPlacement::angles;
+    rs.sun.azimuth_deg = -15.0;
     std::map<std::string, double> stage_ms;
     int k = 0;
     for (auto _ : state) {
-        rs.elevation_deg = 12.0 - 0.1 * (k++ % 50);
+        rs.sun.elevation_deg = 12.0 - 0.1 * (k++ % 50);
         StageTimings t;
         if (!frame(rs, t)) {
             state.SkipWithError("relight failed");
@@ -88,7 +88,7 @@ void BM_RelightSequenceFrame1210x907(benchmark::State& state) {
     const ExecContext ctx(ExecSettings{int(state.range(0)), 64, 0});
     const atmosphere::Sky sky(s.luts);
     render::RelightSettings plan_settings;
-    plan_settings.placement = render::SunPlacement::angles;
+    plan_settings.sun.placement = render::SunPlacement::angles;
     render::RelightPlan plan;
     if (!render::make_plan(s.photo, s.scene, sky, plan_settings, ctx, plan).is_ok()) {
         state.SkipWithError("plan failed");

@@ -17,7 +17,6 @@ add_library(sunshift_lib STATIC
     analysis/cloud_texture.cpp
     analysis/depth.cpp
     analysis/display.cpp
-    analysis/filters.cpp
     analysis/horizon.cpp
     analysis/sky_border.cpp
     analysis/sky_extend.cpp
@@ -41,20 +40,34 @@ add_library(sunshift_lib STATIC
     core/stats.cpp
     core/status.cpp
     core/timer.cpp
+    imaging/filters.cpp
+    imaging/pyramid.cpp
     io/atomic_file.cpp
     io/image_info.cpp
     io/image_read.cpp
     io/image_write.cpp
     io/stream_check.cpp
     io/settings.cpp
-    pipeline/convert.cpp
+    post/convert.cpp
     post/exposure.cpp
-    render/plan.cpp
-    render/sun_guess.cpp
-    render/pyramid.cpp
+    post/tonemap.cpp
+    # The relit frame: the per-photo plan, then the passes in the order relight() runs them.
+    render/plan/plan.cpp
+    render/plan/sun_guess.cpp
+    render/plan/transfer.cpp
     render/relight.cpp
-    render/tonemap.cpp
-    render/transfer.cpp
+    render/passes/sun_placement.cpp
+    render/passes/sky_render.cpp
+    render/passes/transfer.cpp
+    render/passes/sun_disc.cpp
+    render/passes/sky_layer.cpp
+    render/passes/aerial.cpp
+    render/passes/foreground.cpp
+    render/passes/blend.cpp
+    render/passes/composite.cpp
+    render/passes/tone_map.cpp
+    render/passes/glare.cpp
+    render/passes/monochrome.cpp
 )
 add_library(sunshift::sunshift ALIAS sunshift_lib)
 set_target_properties(sunshift_lib PROPERTIES OUTPUT_NAME sunshift EXPORT_NAME sunshift

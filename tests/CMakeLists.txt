@@ -39,8 +39,10 @@ add_executable(sunshift_tests
     io/info_test.cpp
     io/read_test.cpp
     io/write_test.cpp
-    pipeline/convert_test.cpp
+    post/convert_test.cpp
+    render/passes_test.cpp
     render/relight_test.cpp
+    render/render_fixture.cpp
 )
 # src/ too: white-box tests of private mappings (atmosphere/lut_coords.h).
 target_include_directories(sunshift_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
@@ -66,7 +68,7 @@ set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 # photos shipped in tests/data/photos and runs on a clone of the repository alone.
 set(_sunshift_test_spec)
 if(NOT IS_DIRECTORY "${SUNSHIFT_PHOTOS_DIR}")
-    message(STATUS "sunshift: tests of the shared photo collection left out "
+    message(NOTICE "sunshift: tests of the shared photo collection left out "
                    "(no folder ${SUNSHIFT_PHOTOS_DIR}; set SUNSHIFT_PHOTOS_DIR to include them)")
     set(_sunshift_test_spec TEST_SPEC "~[collection]")
 endif()

@@ -15,7 +15,7 @@
 #include <sunshift/analysis/analyze.h>
 #include <sunshift/core/color.h>
 
-#include "analysis/filters.h"
+#include "imaging/filters.h"
 #include "io/atomic_file.h"
 
 namespace sunshift::analysis {
@@ -182,7 +182,7 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
     ImageF overlay;
     if (!linear_photo.empty()) {
         const int f = (std::max(sc.width, sc.height) + 1599) / 1600;
-        overlay = display_encode(detail::downsample(debug_overlay(linear_photo, sc), f, ctx), ctx);
+        overlay = display_encode(imaging::downsample(debug_overlay(linear_photo, sc), f, ctx), ctx);
     }
     const Job jobs[] = {{kSkyMask, &sc.sky_mask, OIIO::TypeDesc::UINT8},
                         {kSkyAlpha, &sc.sky_alpha, OIIO::TypeDesc::UINT16},
@@ -194,7 +194,7 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
                         {kOverlay, &overlay, OIIO::TypeDesc::UINT8}};
     constexpr int kJobs = int(std::size(jobs));
     Status results[kJobs];
-    detail::parallel_ranges(kJobs, ctx, [&](int a, int b) {
+    imaging::parallel_ranges(kJobs, ctx, [&](int a, int b) {
         for (int i = a; i < b; ++i) {
             if (linear_photo.empty() && jobs[i].image == &overlay) continue;
             results[i] = write_map(d / jobs[i].name, *jobs[i].image, jobs[i].type);

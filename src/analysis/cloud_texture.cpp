@@ -23,7 +23,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "analysis/filters.h"
+#include "imaging/filters.h"
 
 namespace sunshift::analysis {
 
@@ -37,7 +37,7 @@ void correct_clouds_by_texture(const ImageF& display, const ImageF& sky_mask, co
         const float* p = display.pixel(x, y);
         return 255.0f * (0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2]);
     };
-    detail::parallel_ranges(h - 1, ctx, [&](int y0, int y1) {
+    imaging::parallel_ranges(h - 1, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)
             for (int x = 0; x + 1 < w; ++x) {
                 if (sky_mask.at(x, y, 0) < 0.5f || sky_mask.at(x + 1, y, 0) < 0.5f ||
@@ -49,8 +49,8 @@ void correct_clouds_by_texture(const ImageF& display, const ImageF& sky_mask, co
             }
     });
     const int r = std::max(2, int(std::lround(h / 150.0)));
-    const ImageF gsum = detail::box_filter(grad, r, ctx);
-    const ImageF vsum = detail::box_filter(valid, r, ctx);
+    const ImageF gsum = imaging::box_filter(grad, r, ctx);
+    const ImageF vsum = imaging::box_filter(valid, r, ctx);
     // T where at least a third of the window is valid, else -1 (unknown).
     ImageF tex(w, h, 1, -1.0f);
     for (std::size_t i = 0; i < tex.size(); ++i)

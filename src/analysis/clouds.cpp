@@ -19,7 +19,7 @@
 #include <sunshift/core/parallel.h>
 #include <sunshift/core/rng.h>
 
-#include "analysis/filters.h"
+#include "imaging/filters.h"
 
 namespace sunshift::analysis {
 namespace {
@@ -166,7 +166,7 @@ ImageF soft_cloud_mask(const ImageF& m, const ImageF& sky_alpha, const CloudSett
                        const ExecContext& ctx) {
     const int w = m.width(), h = m.height();
     const double diag = std::hypot(double(w), double(h));
-    const ImageF g = detail::gaussian_blur(m, s.blur_sigma * diag, ctx);
+    const ImageF g = imaging::gaussian_blur(m, s.blur_sigma * diag, ctx);
     std::vector<GradientLattice> octaves;
     const double cell0 = std::max(2.0, s.noise_scale * diag);
     for (int o = 0; o < s.noise_octaves; ++o)
@@ -174,7 +174,7 @@ ImageF soft_cloud_mask(const ImageF& m, const ImageF& sky_alpha, const CloudSett
     double norm = 0.0;
     for (int o = 0; o < s.noise_octaves; ++o) norm += 1.0 / double(1 << o);
     ImageF out(w, h, 1);
-    detail::parallel_ranges(h, ctx, [&](int y0, int y1) {
+    imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)
             for (int x = 0; x < w; ++x) {
                 const float mv = m.row(y)[x];

@@ -31,7 +31,7 @@
 
 #include <sunshift/core/camera.h>
 
-#include "analysis/filters.h"
+#include "imaging/filters.h"
 
 namespace sunshift::analysis {
 namespace {
@@ -155,11 +155,11 @@ void classical_depth(const ImageF& display, const Scene& scene, const DepthSetti
             dark.at(x, y, 0) = float(std::min({p[0] / A[0], p[1] / A[1], p[2] / A[2]}));
         }
     const int patch = std::max(1, int(std::lround(s.haze_patch * h / 1000.0)));
-    dark = detail::min_filter(dark, patch, ctx);
+    dark = imaging::min_filter(dark, patch, ctx);
 
     ImageF logd(w, h, 1);
     const double far = s.max_distance_m;
-    detail::parallel_ranges(h, ctx, [&](int y0, int y1) {
+    imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)
             for (int x = 0; x < w; ++x) {
                 const glm::dvec3 d = cam.direction(x + 0.5, y + 0.5);
@@ -173,9 +173,9 @@ void classical_depth(const ImageF& display, const Scene& scene, const DepthSetti
                 logd.at(x, y, 0) = float(std::log(dist));
             }
     });
-    const ImageF grey = detail::grey_of(small, ctx);
+    const ImageF grey = imaging::grey_of(small, ctx);
     const int r = std::max(1, int(std::lround(s.smooth_radius * h / 1000.0)));
-    ImageF smooth = detail::guided_filter(grey, logd, r, 1e-3, ctx);
+    ImageF smooth = imaging::guided_filter(grey, logd, r, 1e-3, ctx);
     for (float& v : smooth.data()) v = std::exp(v);
     out = resize_to(smooth, W, H);
 }
@@ -215,7 +215,7 @@ Status estimate_depth(const ImageF& /*linear*/, const ImageF& display, const Sce
     const double llo = std::log(std::max(lo, 0.1)), lhi = std::log(std::max(hi, lo * 1.0001));
     depth = ImageF(w, h, 1);
     refined = ImageF(w, h, 1);
-    detail::parallel_ranges(h, ctx, [&](int y0, int y1) {
+    imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)
             for (int x = 0; x < w; ++x) {
                 const double f = fg.at(x, y, 0);

@@ -10,7 +10,7 @@
 #include <sunshift/core/color.h>
 #include <sunshift/core/parallel.h>
 
-#include "analysis/filters.h"
+#include "imaging/filters.h"
 
 namespace sunshift::analysis {
 
@@ -25,7 +25,7 @@ ImageF display_encode(const ImageF& linear, const ExecContext& ctx) {
     }();
     const int w = linear.width(), h = linear.height(), c = linear.channels();
     ImageF out(w, h, c);
-    detail::parallel_ranges(h, ctx, [&](int y0, int y1) {
+    imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
             const float* in = linear.row(y);
             float* o = out.row(y);

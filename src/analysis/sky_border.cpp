@@ -22,7 +22,7 @@
 
 #include <sunshift/core/mat3.h>
 
-#include "analysis/filters.h"
+#include "imaging/filters.h"
 
 namespace sunshift::analysis {
 namespace {
@@ -97,7 +97,7 @@ SkyBorder find_sky_border(const ImageF& display, const SkySegmentSettings& s,
     for (int k = 0; k < nt; ++k) thresholds[std::size_t(k)] = s.t_min + k * s.t_step;
 
     // Grey in 8-bit units, the image the gradient is taken of.
-    ImageF grey = detail::grey_of(display, ctx);
+    ImageF grey = imaging::grey_of(display, ctx);
     for (float& v : grey.data()) v *= 255.0f;
     const float blue_reset = float(s.blue_reset / 255.0);
 
@@ -107,7 +107,7 @@ SkyBorder find_sky_border(const ImageF& display, const SkySegmentSettings& s,
     const int blocks = (w + kBlock - 1) / kBlock;
     // Per block: sky moments per threshold, then the block's totals.
     std::vector<Moments> partial(std::size_t(blocks) * std::size_t(nt + 1), Moments{});
-    detail::parallel_ranges(blocks, ctx, [&](int b0, int b1) {
+    imaging::parallel_ranges(blocks, ctx, [&](int b0, int b1) {
         std::vector<Moments> col(kBlock);
         std::vector<int> next(kBlock);
         for (int b = b0; b < b1; ++b) {
@@ -188,7 +188,7 @@ SkyBorder find_sky_border(const ImageF& display, const SkySegmentSettings& s,
     {
         struct G { double sky = 0, ground = 0, ns = 0, ng = 0; };
         std::vector<G> part(static_cast<std::size_t>(blocks));
-        detail::parallel_ranges(blocks, ctx, [&](int b0, int b1) {
+        imaging::parallel_ranges(blocks, ctx, [&](int b0, int b1) {
             for (int blk = b0; blk < b1; ++blk) {
                 G g;
                 for (int x = blk * kBlock; x < std::min(w, (blk + 1) * kBlock); ++x)

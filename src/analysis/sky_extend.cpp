@@ -39,7 +39,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "analysis/filters.h"
+#include "analysis/vegetation.h"
+#include "imaging/filters.h"
 
 namespace sunshift::analysis {
 namespace {
@@ -73,9 +74,9 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     const int cw = (w + f - 1) / f, ch = (h + f - 1) / f;
 
     // Per cell: mean absolute forward differences of the grey image, and the mean colour.
-    const ImageF grey = detail::grey_of(display, ctx);
+    const ImageF grey = imaging::grey_of(display, ctx);
     ImageF texture(cw, ch, 1, 0.0f), colour(cw, ch, 3, 0.0f);
-    detail::parallel_ranges(ch, ctx, [&](int r0, int r1) {
+    imaging::parallel_ranges(ch, ctx, [&](int r0, int r1) {
         for (int r = r0; r < r1; ++r) {
             const int y0 = r * f, y1 = std::min(h, y0 + f);
             for (int c = 0; c < cw; ++c) {
@@ -97,7 +98,7 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
             }
         }
     });
-    texture = detail::box_filter(texture, 1, ctx);
+    texture = imaging::box_filter(texture, 1, ctx);
 
     // The border in cell rows (the highest of the cell's columns).
     std::vector<int> cell_border(static_cast<std::size_t>(cw));

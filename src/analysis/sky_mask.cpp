@@ -27,7 +27,8 @@
 
 #include <sunshift/core/mat3.h>
 
-#include "analysis/filters.h"
+#include "analysis/vegetation.h"
+#include "imaging/filters.h"
 
 namespace sunshift::analysis {
 namespace {
@@ -127,7 +128,7 @@ std::int64_t fill_floating_ground(const ImageF& display, const ExecContext& ctx,
     }
     if (!any) return 0;
     // Per region, in a fixed order: texture and mean colour (sums in double).
-    const ImageF grey = detail::grey_of(display, ctx);
+    const ImageF grey = imaging::grey_of(display, ctx);
     // Texture over the interior only (the step into the sky at the region's edge is no
     // texture of its own): pixels whose right and lower neighbours are in the region.
     std::vector<double> texture(std::size_t(n), 0.0), inner(std::size_t(n), 0.0), rgb(3 * std::size_t(n), 0.0);
@@ -212,7 +213,7 @@ void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizo
         // Candidates: 1 = becomes ground (above the border), 2 = may become sky (below).
         cv::Mat to_sky(h, w, CV_8U, cv::Scalar(0));
         std::vector<std::int64_t> ground_counts(std::size_t(h), 0);
-        detail::parallel_ranges(h, ctx, [&](int y0, int y1) {
+        imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y) {
                 const float* p = display.row(y);
                 float* m = mask.row(y);
@@ -275,10 +276,10 @@ void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizo
     stats.status = stats.sky_fraction < 0.005 ? "no_sky" : stats.sky_fraction > 0.98 ? "all_sky" : "ok";
 
     const int r = std::max(1, int(std::lround(s.alpha_radius * h / 1000.0)));
-    const ImageF grey = detail::grey_of(display, ctx);
+    const ImageF grey = imaging::grey_of(display, ctx);
     // Fast guided filter: coefficients at 1/4 resolution when the radius allows it.
     const int factor = std::clamp(r / 2, 1, 4);
-    alpha = detail::fast_guided_filter(grey, mask, r, s.alpha_epsilon, factor, ctx);
+    alpha = imaging::fast_guided_filter(grey, mask, r, s.alpha_epsilon, factor, ctx);
     for (float& v : alpha.data()) v = std::clamp(v, 0.0f, 1.0f);
 }
 

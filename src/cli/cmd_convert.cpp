@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <memory>
 
-#include <sunshift/pipeline/pipeline.h>
+#include <sunshift/post/convert.h>
 
 #include "args.h"
 #include "commands.h"
@@ -19,7 +19,7 @@ struct ConvertOptions {
     bool exr_float = false;
     bool no_dither = false;
     bool timings = false;
-    pipeline::ConvertSettings settings;
+    post::ConvertSettings settings;
 };
 
 int run_convert(ConvertOptions& o, const std::string& command_line) {
@@ -28,8 +28,8 @@ int run_convert(ConvertOptions& o, const std::string& command_line) {
     o.settings.write.exr_type = o.exr_float ? io::ExrType::float32 : io::ExrType::half;
     o.settings.write.dither = !o.no_dither;
     o.settings.write.command_line = command_line;
-    pipeline::ConvertReport rep;
-    if (int rc = report(pipeline::convert(o.input, o.output, o.settings, ctx, &rep))) return rc;
+    post::ConvertReport rep;
+    if (int rc = report(post::convert(o.input, o.output, o.settings, ctx, &rep))) return rc;
     if (!o.common.quiet)
         std::printf("wrote %s (%dx%d, exposure %+.2f EV)\n", o.output.c_str(), rep.width,
                     rep.height, rep.applied_ev);

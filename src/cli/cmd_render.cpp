@@ -29,7 +29,7 @@ struct RenderOptions {
     std::string sun_to, sun_delta, original_sun;
     double sun_elevation = 0.0, sun_azimuth = 0.0;
     bool elevation_given = false, azimuth_given = false;
-    bool no_transfer = false, no_hunt = false, hdr = false, timings = false;
+    bool no_transfer = false, no_hunt = false, no_sun_disc = false, no_glare = false, hdr = false, timings = false;
     render::RelightSettings relight;
 };
 
@@ -55,33 +55,35 @@ int run_render(RenderOptions& o, const std::string& command_line) {
     if (!o.sun_to.empty()) {
         double xy[2];
         if (!parse_numbers(o.sun_to, 2, xy)) return report(Status::invalid_argument("--sun-to takes X,Y in pixels"));
-        rs.placement = render::SunPlacement::pixel;
-        rs.sun_x = xy[0];
-        rs.sun_y = xy[1];
+        rs.sun.placement = render::SunPlacement::pixel;
+        rs.sun.x_px = xy[0];
+        rs.sun.y_px = xy[1];
     } else if (!o.sun_delta.empty()) {
         double d[2];
         if (!parse_numbers(o.sun_delta, 2, d)) return report(Status::invalid_argument("--sun-delta takes dEl,dAz in degrees"));
-        rs.placement = render::SunPlacement::delta;
-        rs.elevation_deg = d[0];
-        rs.azimuth_deg = d[1];
+        rs.sun.placement = render::SunPlacement::delta;
+        rs.sun.elevation_deg = d[0];
+        rs.sun.azimuth_deg = d[1];
     } else if (o.elevation_given || o.azimuth_given) {
         if (!(o.elevation_given && o.azimuth_given))
             return report(Status::invalid_argument("--sun-elevation and --sun-azimuth go together"));
-        rs.placement = render::SunPlacement::angles;
-        rs.elevation_deg = o.sun_elevation;
-        rs.azimuth_deg = o.sun_azimuth;
+        rs.sun.placement = render::SunPlacement::angles;
+        rs.sun.elevation_deg = o.sun_elevation;
+        rs.sun.azimuth_deg = o.sun_azimuth;
     }
     if (!o.original_sun.empty()) {
         double ea[2];
         if (!parse_numbers(o.original_sun, 2, ea) || ea[0] < -90.0 || ea[0] > 90.0)
             return report(Status::invalid_argument("--original-sun takes EL,AZ in degrees (elevation in [-90, 90])"));
-        rs.default_elevation_deg = ea[0];
-        rs.default_azimuth_deg = ea[1];
-        rs.guess_original_sun = false;
+        rs.sun.default_elevation_deg = ea[0];
+        rs.sun.default_azimuth_deg = ea[1];
+        rs.sun.guess_original = false;
     }
-    rs.transfer = !o.no_transfer;
+    rs.transfer.enabled = !o.no_transfer;
     rs.keep_aovs = !o.aovs.empty();
-    rs.hunt = !o.no_hunt;
+    rs.foreground.hunt = !o.no_hunt;
+    rs.sun.disc = !o.no_sun_disc;
+    rs.glare.enabled = !o.no_glare;
     if (int rc = report(render::validate(rs))) return rc;
 
     StageTimings timings;
@@ -129,20 +131,23 @@ int run_render(RenderOptions& o, const std::string& command_line) {
                    {"sun_azimuth_deg", std::to_string(frame.sun_azimuth_deg)},
                    {"original_sun", frame.original_sun + " elevation " + std::to_string(frame.original_elevation_deg) +
                                         " azimuth " + std::to_string(frame.original_azimuth_deg)},
-                   {"sun_size", std::to_string(rs.sun_size)},
-                   {"transfer", rs.transfer ? "1" : "0"},
+                   {"sun_size", std::to_string(rs.sun.size)},
+                   {"transfer", rs.transfer.enabled ? "1" : "0"},
                    {"transfer_t", std::to_string(frame.transfer_t)},
-                   {"transfer_scale_deg", std::to_string(rs.transfer_scale_deg)},
-                   {"transfer_shift", rs.transfer_shift},
-                   {"hunt", rs.hunt ? "1" : "0"},
+                   {"transfer_scale_deg", std::to_string(rs.transfer.scale_deg)},
+                   {"transfer_shift", rs.transfer.shift},
+                   {"hunt", rs.foreground.hunt ? "1" : "0"},
                    {"hunt_s", std::to_string(frame.hunt_s)},
-                   {"hunt_light", rs.hunt_light},
-                   {"foreground_gain", rs.foreground_gain},
-                   {"foreground_normals", rs.foreground_normals},
-                   {"tonemap", rs.tonemap},
-                   {"exposure_ev", std::to_string(rs.exposure_ev)},
-                   {"adaptation", std::to_string(rs.adaptation)},
-                   {"aerial_perspective", rs.aerial_perspective ? "1" : "0"},
+                   {"hunt_light", rs.foreground.hunt_light},
+                   {"foreground_gain", rs.foreground.gain},
+                   {"foreground_normals", rs.foreground.normals},
+                   {"tonemap", rs.tone_map.op},
+                   {"exposure_ev", std::to_string(rs.tone_map.exposure_ev)},
+                   {"adaptation", std::to_string(rs.tone_map.adaptation)},
+                   {"aerial_perspective", rs.aerial.enabled ? "1" : "0"},
+                   {"sun_disc", rs.sun.disc ? "1" : "0"},
+                   {"glare", rs.glare.enabled ? "1" : "0"},
+                   {"scale", std::to_string(rs.quality.scale)},
                    {"key_scale", std::to_string(frame.key_scale)},
                    {"camera", "roll " + std::to_string(scene.camera.roll_deg) + " pitch " +
                                   std::to_string(scene.camera.pitch_deg) + " vfov " + std::to_string(scene.camera.vfov_deg)},
@@ -175,21 +180,22 @@ int run_render(RenderOptions& o, const std::string& command_line) {
         // horizon at the new azimuth, each frame 320 px high.
         ScopedTimer t(&timings, "Strip");
         const double elevations[] = {frame.sun_elevation_deg, 20.0, 8.0, 2.0, -3.0};
-        const int th = std::min(320, photo.rgb.height());
-        const int tw = std::max(1, photo.rgb.width() * th / photo.rgb.height());
+        const int fw = frame.image.width(), fh = frame.image.height();  // the frame's size (--scale)
+        const int th = std::min(320, fh);
+        const int tw = std::max(1, fw * th / fh);
         ImageF strip(tw * 5, th, 3);
         render::Frame f;  // one Frame: its buffers are reused from frame to frame
         for (int k = 0; k < 5; ++k) {
             render::RelightSettings ks = rs;
-            ks.placement = render::SunPlacement::angles;
+            ks.sun.placement = render::SunPlacement::angles;
             ks.keep_aovs = false;
-            ks.elevation_deg = elevations[k];
-            ks.azimuth_deg = frame.sun_azimuth_deg;
+            ks.sun.elevation_deg = elevations[k];
+            ks.sun.azimuth_deg = frame.sun_azimuth_deg;
             if (int rc = report(render::relight(plan, ks, ctx, f))) return rc;
             if (!o.common.quiet) std::fprintf(stderr, "strip: frame %d/5 (sun at %.1f deg)\n", k + 1, elevations[k]);
             for (int y = 0; y < th; ++y)
                 for (int x = 0; x < tw; ++x) {
-                    const int sx = x * photo.rgb.width() / tw, sy = y * photo.rgb.height() / th;
+                    const int sx = x * fw / tw, sy = y * fh / th;
                     for (int c = 0; c < 3; ++c) strip.at(k * tw + x, y, c) = f.image.at(sx, sy, c);
                 }
         }
@@ -198,7 +204,7 @@ int run_render(RenderOptions& o, const std::string& command_line) {
     if (!o.common.quiet)
         std::printf("wrote %s (%dx%d; sun at %.1f deg elevation, %.1f deg azimuth, from %.1f / %.1f deg (%s); "
                     "transfer t %.2f, Hunt s %.2f)\n",
-                    o.output.c_str(), photo.rgb.width(), photo.rgb.height(), frame.sun_elevation_deg,
+                    o.output.c_str(), frame.image.width(), frame.image.height(), frame.sun_elevation_deg,
                     frame.sun_azimuth_deg, frame.original_elevation_deg, frame.original_azimuth_deg,
                     frame.original_sun.c_str(), frame.transfer_t, frame.hunt_s);
     if (!o.common.quiet && !o.original_sun.empty() && frame.original_sun == "photo")
@@ -224,40 +230,47 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line) {
                     "The photo's sun when it has none in view: EL,AZ degrees (azimuth 0 = view "
                     "direction); default: behind the camera, at the height the sky suggests");
     add_analysis_options(*cmd, o->analysis);  // photo input only
-    cmd->add_option("--sun-size", o->relight.sun_size, "Sun disc size scale")->capture_default_str();
+    cmd->add_option("--sun-size", o->relight.sun.size, "Sun disc size scale")->capture_default_str();
+    cmd->add_flag("--no-sun-disc", o->no_sun_disc, "Leave out the new sun's disc");
+    cmd->add_flag("--no-glare", o->no_glare,
+                  "Leave out the photo's glare around the moved sun (it is still taken from where it was)");
+    cmd->add_option("--scale", o->relight.quality.scale,
+                    "Frame resolution: 1 full, 2 half, 4 quarter (a fast preview; the output is that size)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({1, 2, 4}));
     cmd->add_flag("--no-transfer", o->no_transfer, "No colour transfer: the rendered sky as is");
-    cmd->add_option("--transfer-scale", o->relight.transfer_scale_deg,
+    cmd->add_option("--transfer-scale", o->relight.transfer.scale_deg,
                     "Sun move (degrees) over which the sky goes from the photo's to the rendered one")
         ->capture_default_str();
-    cmd->add_option("--transfer-shift", o->relight.transfer_shift,
+    cmd->add_option("--transfer-shift", o->relight.transfer.shift,
                     "The new render's change of mean colour and brightness: full (passed through) or "
                     "scaled (by the transfer's std ratio, as Reinhard's f alone does)")
         ->capture_default_str()
         ->check(CLI::IsMember({"full", "scaled"}));
     cmd->add_flag("--no-hunt", o->no_hunt, "No Hunt-effect desaturation of the foreground");
-    cmd->add_option("--hunt-light", o->relight.hunt_light,
+    cmd->add_option("--hunt-light", o->relight.foreground.hunt_light,
                     "Light whose fall desaturates the foreground: total (sun + sky) or sun (the paper's "
                     "visible sun power: grey when the sun is hidden)")
         ->capture_default_str()
         ->check(CLI::IsMember({"total", "sun"}));
-    cmd->add_option("--foreground-gain", o->relight.foreground_gain,
+    cmd->add_option("--foreground-gain", o->relight.foreground.gain,
                     "irradiance (light on the ground) or sky (the paper's eq. 13 colour)")
         ->capture_default_str()
         ->check(CLI::IsMember({"irradiance", "sky"}));
-    cmd->add_option("--foreground-normals", o->relight.foreground_normals,
+    cmd->add_option("--foreground-normals", o->relight.foreground.normals,
                     "Surfaces the foreground's light falls on: hemisphere (spread over the upper "
                     "hemisphere) or up (a horizontal ground)")
         ->capture_default_str()
         ->check(CLI::IsMember({"hemisphere", "up"}));
-    cmd->add_option("--tonemap", o->relight.tonemap,
+    cmd->add_option("--tonemap", o->relight.tone_map.op,
                     "reinhard (2002 global), reinhard-local (dodging and burning) or none")
         ->capture_default_str()
         ->check(CLI::IsMember({"reinhard", "reinhard-local", "none"}));
-    cmd->add_option("--exposure", o->relight.exposure_ev, "Exposure change, stops")->capture_default_str();
-    cmd->add_option("--adaptation", o->relight.adaptation,
+    cmd->add_option("--exposure", o->relight.tone_map.exposure_ev, "Exposure change, stops")->capture_default_str();
+    cmd->add_option("--adaptation", o->relight.tone_map.adaptation,
                     "Tone map re-exposure for the brightness change, 0 (none) to 1 (full)")
         ->capture_default_str();
-    cmd->add_flag("--aerial-perspective", o->relight.aerial_perspective,
+    cmd->add_flag("--aerial-perspective", o->relight.aerial.enabled,
                   "Relight the haze between the camera and the foreground (from the depth map)");
     cmd->add_flag("--hdr", o->hdr, "Write the linear frame before tone mapping (use an .exr output)");
     cmd->add_option("--aovs", o->aovs, "Folder for every layer as linear EXR");

@@ -13,57 +13,26 @@
 #include <sunshift/core/color.h>
 #include <sunshift/core/rng.h>
 #include <sunshift/io/image_io.h>
+#include <sunshift/post/tonemap.h>
 #include <sunshift/render/relight.h>
 
-#include "analysis/filters.h"
-#include "render/plan.h"
+#include "imaging/filters.h"
+#include "imaging/pyramid.h"
+#include "render/plan/plan.h"
 #include "atmosphere/atmosphere_fixture.h"
 #include "support/image_compare.h"
+#include "render/render_fixture.h"
 #include "support/test_env.h"
 
 using namespace sunshift;
 using namespace sunshift::render;
+using sunshift::test::downsized_photo;
+using sunshift::test::palm_island;
+using sunshift::test::Photo;
+using sunshift::test::psnr;
+using sunshift::test::render_at;
 
 namespace {
-
-struct Photo {
-    io::LoadedImage img;
-    analysis::Scene scene;
-};
-
-const Photo& palm_island() {
-    static const Photo p = [] {
-        Photo q;
-        REQUIRE(io::read_image(test::photo("cumulus_sea_palm_island_01.png").string(), q.img).is_ok());
-        REQUIRE(analysis::analyze(q.img.rgb, q.img.info, analysis::AnalysisSettings{}, ExecContext(), q.scene).is_ok());
-        return q;
-    }();
-    return p;
-}
-
-Frame render_at(const Photo& p, RelightSettings s, const ExecContext& ctx = {}) {
-    const atmosphere::Sky sky(test::default_luts());
-    s.keep_aovs = true;
-    Frame f;
-    REQUIRE(relight(p.img.rgb, p.scene, sky, s, ctx, f).is_ok());
-    return f;
-}
-
-// PSNR in display (sRGB) values over pixels where `sky` (alpha > 0.5) is as asked.
-double psnr(const ImageF& a, const ImageF& b, const ImageF& alpha, bool sky) {
-    double se = 0, n = 0;
-    for (int y = 0; y < a.height(); ++y)
-        for (int x = 0; x < a.width(); ++x) {
-            if ((alpha.at(x, y, 0) > 0.5f) != sky) continue;
-            for (int c = 0; c < 3; ++c) {
-                const double d = linear_to_srgb(std::clamp(double(a.at(x, y, c)), 0.0, 1.0)) -
-                                 linear_to_srgb(std::clamp(double(b.at(x, y, c)), 0.0, 1.0));
-                se += d * d;
-                n += 1;
-            }
-        }
-    return 10.0 * std::log10(1.0 / std::max(se / n, 1e-12));
-}
 
 double mean_luminance(const ImageF& img, const ImageF& alpha, bool sky) {
     double s = 0, n = 0;
@@ -90,23 +59,12 @@ double red_over_blue(const ImageF& img, const ImageF& alpha) {
 }  // namespace
 
 namespace {
-// A shared photo at 1/factor size per axis (1: as it is), analysed.
-Photo downsized_photo(const char* name, int factor = 4) {
-    Photo q;
-    io::LoadedImage full;
-    REQUIRE(io::read_image(test::photo(name).string(), full).is_ok());
-    q.img.rgb = analysis::detail::downsample(full.rgb, factor, ExecContext());
-    q.img.info = full.info;
-    q.img.info.path.clear();
-    REQUIRE(analysis::analyze(q.img.rgb, q.img.info, analysis::AnalysisSettings{}, ExecContext(), q.scene).is_ok());
-    return q;
-}
 // The photo relit with the sun at camera-relative elevation and azimuth (degrees).
 Frame render_with_sun_at(const Photo& p, double elevation_deg, double azimuth_deg) {
     RelightSettings s;
-    s.placement = SunPlacement::angles;
-    s.elevation_deg = elevation_deg;
-    s.azimuth_deg = azimuth_deg;
+    s.sun.placement = SunPlacement::angles;
+    s.sun.elevation_deg = elevation_deg;
+    s.sun.azimuth_deg = azimuth_deg;
     return render_at(p, s);
 }
 }  // namespace
@@ -114,9 +72,9 @@ Frame render_with_sun_at(const Photo& p, double elevation_deg, double azimuth_de
 TEST_CASE("a black-and-white photo relights to black and white", "[render]") {
     const Photo grey = downsized_photo("grayscale_fog_pier_01.jpg");
     RelightSettings s;
-    s.placement = SunPlacement::angles;
-    s.elevation_deg = 1.0;
-    s.azimuth_deg = 5.0;
+    s.sun.placement = SunPlacement::angles;
+    s.sun.elevation_deg = 1.0;
+    s.sun.azimuth_deg = 5.0;
     const Frame f = render_at(grey, s);
     for (const ImageF* im : {&f.image, &f.hdr})
         for (int y = 0; y < im->height(); ++y)
@@ -148,9 +106,9 @@ TEST_CASE("a setting sun darkens the foreground and reddens the sky, monotonical
     double last_fg = 1e9, last_rb = 0.0, noon_rb = 0.0;
     for (const double el : {50.0, 30.0, 15.0, 6.0, 2.0, 0.0, -2.0}) {
         RelightSettings s;
-        s.placement = SunPlacement::angles;
-        s.elevation_deg = el;
-        s.azimuth_deg = 10.0;
+        s.sun.placement = SunPlacement::angles;
+        s.sun.elevation_deg = el;
+        s.sun.azimuth_deg = 10.0;
         const Frame f = render_at(p, s);
         const double fg = mean_luminance(f.hdr, p.scene.sky_alpha, false);
         const double rb = red_over_blue(f.aovs.at("sky"), p.scene.sky_alpha);
@@ -167,11 +125,11 @@ TEST_CASE("a setting sun darkens the foreground and reddens the sky, monotonical
 TEST_CASE("moving the sun sideways at constant elevation changes the foreground little", "[render]") {
     const Photo& p = palm_island();
     RelightSettings s;
-    s.placement = SunPlacement::angles;
-    s.elevation_deg = 30.0;
+    s.sun.placement = SunPlacement::angles;
+    s.sun.elevation_deg = 30.0;
     std::vector<std::array<double, 3>> chroma;
     for (const double az : {-40.0, 0.0, 40.0, 120.0}) {
-        s.azimuth_deg = az;
+        s.sun.azimuth_deg = az;
         const Frame f = render_at(p, s);
         double m[3] = {0, 0, 0};
         for (int y = 0; y < f.hdr.height(); ++y)
@@ -191,16 +149,16 @@ TEST_CASE("moving the sun sideways at constant elevation changes the foreground 
 TEST_CASE("a sun moved behind the foreground shows no disc", "[render]") {
     const Photo& p = palm_island();
     RelightSettings s;
-    s.placement = SunPlacement::pixel;
-    s.sun_x = 200;  // on the sea, below the horizon
-    s.sun_y = 450;
+    s.sun.placement = SunPlacement::pixel;
+    s.sun.x_px = 200;  // on the sea, below the horizon
+    s.sun.y_px = 450;
     const Frame f = render_at(p, s);
     CHECK(f.sun_visible == 0.0);
     CHECK(f.sun_elevation_deg < 0.0);
     for (float v : f.hdr.data()) REQUIRE(v < 50.0f);  // no sun-disc radiance anywhere
     // In the open sky the disc is there and very bright.
-    s.sun_x = 150;
-    s.sun_y = 60;
+    s.sun.x_px = 150;
+    s.sun.y_px = 60;
     const Frame g = render_at(p, s);
     CHECK(g.sun_visible > 0.5);
     CHECK(luminance(g.hdr.pixel(150, 60)) > 10.0f);
@@ -209,10 +167,10 @@ TEST_CASE("a sun moved behind the foreground shows no disc", "[render]") {
 TEST_CASE("Hunt effect: s falls with the sun and stays above grey; the paper's s greys a set sun", "[render]") {
     const Photo& p = palm_island();
     RelightSettings s;
-    s.placement = SunPlacement::angles;
+    s.sun.placement = SunPlacement::angles;
     double last = 1.0;
     for (double e : {40.0, 10.0, 2.0, -5.0}) {
-        s.elevation_deg = e;
+        s.sun.elevation_deg = e;
         const Frame g = render_at(p, s);
         INFO("sun at " << e << " deg: s = " << g.hunt_s);
         CHECK(g.hunt_s <= last);
@@ -220,13 +178,13 @@ TEST_CASE("Hunt effect: s falls with the sun and stays above grey; the paper's s
         last = g.hunt_s;
     }
     CHECK(last < 0.5);  // twilight greys most of it
-    s.placement = SunPlacement::original;
+    s.sun.placement = SunPlacement::original;
     CHECK(render_at(p, s).hunt_s == Approx(1.0));
 
     // The paper's s: visible sun power only; below the horizon the foreground is grey.
-    s.placement = SunPlacement::angles;
-    s.hunt_light = "sun";
-    s.elevation_deg = -5.0;
+    s.sun.placement = SunPlacement::angles;
+    s.foreground.hunt_light = "sun";
+    s.sun.elevation_deg = -5.0;
     const Frame f = render_at(p, s);
     CHECK(f.hunt_s == 0.0);
     const ImageF& fg = f.aovs.at("foreground");
@@ -312,9 +270,9 @@ TEST_CASE("shifted transfer: deviations scaled as f, the change of mean passed t
         CHECK(same.tgt_mean[i] == f.tgt_mean[i]);
     }
     RelightSettings bad;
-    bad.transfer_shift = "both";
+    bad.transfer.shift = "both";
     CHECK(!validate(bad).is_ok());
-    bad.transfer_shift = "scaled";
+    bad.transfer.shift = "scaled";
     CHECK(validate(bad).is_ok());
 }
 
@@ -323,12 +281,12 @@ TEST_CASE("Laplacian blend: constants stay constant; a hard mask leaves no seam"
     ImageF mask(200, 150, 1, 0.0f);
     for (int y = 0; y < 150; ++y)
         for (int x = 0; x < 100; ++x) mask.at(x, y, 0) = 1.0f;
-    const ImageF same = laplacian_blend(a, b, mask, ExecContext());
+    const ImageF same = imaging::laplacian_blend(a, b, mask, ExecContext());
     for (float v : same.data()) REQUIRE(v == Approx(0.7f).margin(1e-5));
     // Two different constants: the result stays between them and changes smoothly across
     // the seam (largest step between neighbours under a quarter of the jump).
     const ImageF c(200, 150, 3, 0.2f);
-    const ImageF mixed = laplacian_blend(a, c, mask, ExecContext());
+    const ImageF mixed = imaging::laplacian_blend(a, c, mask, ExecContext());
     float max_step = 0.0f;
     for (int y = 0; y < 150; ++y)
         for (int x = 1; x < 200; ++x) {
@@ -344,9 +302,9 @@ TEST_CASE("Laplacian blend: constants stay constant; a hard mask leaves no seam"
 TEST_CASE("relight is bit-identical for 1 and 2 threads", "[render][determinism]") {
     const Photo& p = palm_island();
     RelightSettings s;
-    s.placement = SunPlacement::angles;
-    s.elevation_deg = 8.0;
-    s.azimuth_deg = -20.0;
+    s.sun.placement = SunPlacement::angles;
+    s.sun.elevation_deg = 8.0;
+    s.sun.azimuth_deg = -20.0;
     const Frame a = render_at(p, s, ExecContext(ExecSettings{1, 64, 0}));
     const Frame b = render_at(p, s, ExecContext(ExecSettings{2, 16, 0}));
     CHECK(a.image == b.image);
@@ -357,7 +315,7 @@ TEST_CASE("golden: a small relit photo at noon, golden hour and sunset", "[rende
     // The palm-island photo at 1/3 size (256 x 171), analysed, relit at 45, 10 and 1 degrees.
     io::LoadedImage img;
     REQUIRE(io::read_image(test::photo("cumulus_sea_palm_island_01.png").string(), img).is_ok());
-    const ImageF small = analysis::detail::downsample(img.rgb, 3, ExecContext());
+    const ImageF small = imaging::downsample(img.rgb, 3, ExecContext());
     io::ImageInfo info = img.info;
     info.path.clear();
     analysis::Scene sc;
@@ -367,9 +325,9 @@ TEST_CASE("golden: a small relit photo at noon, golden hour and sunset", "[rende
     for (const auto& [el, name] : {std::pair{45.0, "noon.png"}, {10.0, "golden.png"}, {1.0, "sunset.png"}}) {
         INFO(name);
         RelightSettings s;
-        s.placement = SunPlacement::angles;
-        s.elevation_deg = el;
-        s.azimuth_deg = 5.0;
+        s.sun.placement = SunPlacement::angles;
+        s.sun.elevation_deg = el;
+        s.sun.azimuth_deg = 5.0;
         Frame f;
         REQUIRE(relight(small, sc, sky, s, ExecContext(ExecSettings{2, 64, 0}), f).is_ok());
         io::WriteSettings ws;
@@ -509,7 +467,7 @@ TEST_CASE("push-pull fill: known pixels kept, a hole in a constant filled with t
             hole.at(x, y, 0) = 1.0f;
             for (int c = 0; c < 3; ++c) img.at(x, y, c) = 9.0f;  // garbage under the hole
         }
-    const ImageF f = push_pull_fill(img, hole, ExecContext());
+    const ImageF f = imaging::push_pull_fill(img, hole, ExecContext());
     for (int y = 0; y < 48; ++y)
         for (int x = 0; x < 64; ++x)
             for (int c = 0; c < 3; ++c) REQUIRE(f.at(x, y, c) == Approx(0.4f).margin(1e-5));
@@ -517,7 +475,7 @@ TEST_CASE("push-pull fill: known pixels kept, a hole in a constant filled with t
     for (int y = 0; y < 48; ++y)
         for (int x = 0; x < 64; ++x)
             for (int c = 0; c < 3; ++c) img.at(x, y, c) = hole.at(x, y, 0) > 0 ? 9.0f : float(x) / 63.0f;
-    const ImageF g = push_pull_fill(img, hole, ExecContext());
+    const ImageF g = imaging::push_pull_fill(img, hole, ExecContext());
     for (int y = 10; y < 30; ++y)
         for (int x = 20; x < 44; ++x) {
             REQUIRE(g.at(x, y, 0) >= 0.0f);
@@ -535,7 +493,7 @@ const Photo& example_sun() {
         io::LoadedImage full;
         REQUIRE(io::read_image(test::example_photo().string(), full).is_ok());
         q.img = full;
-        q.img.rgb = analysis::detail::downsample(full.rgb, 4, ExecContext());
+        q.img.rgb = imaging::downsample(full.rgb, 4, ExecContext());
         q.img.info.path.clear();
         REQUIRE(analysis::analyze(q.img.rgb, q.img.info, analysis::AnalysisSettings{}, ExecContext(), q.scene).is_ok());
         REQUIRE(q.scene.sun.present);
@@ -563,15 +521,15 @@ TEST_CASE("a moved sun takes its glare along: the old place darkens, the new one
     const double r = std::max(4.0, p.scene.sun.radius_px);
     RelightSettings s;
     const Frame same = render_at(p, s);
-    s.placement = SunPlacement::pixel;
-    s.sun_x = p.scene.sun.x;
-    s.sun_y = std::max(5.0, p.scene.sun.y - 0.5 * p.img.rgb.height());  // half a frame higher
+    s.sun.placement = SunPlacement::pixel;
+    s.sun.x_px = p.scene.sun.x;
+    s.sun.y_px = std::max(5.0, p.scene.sun.y - 0.5 * p.img.rgb.height());  // half a frame higher
     const Frame moved = render_at(p, s);
     const double x0 = p.scene.sun.x, y0 = p.scene.sun.y;
     const double old_before = disc_mean(same.image, x0, y0, 0.5 * r);
     const double old_after = disc_mean(moved.image, x0, y0, 0.5 * r);
-    const double new_before = disc_mean(same.image, s.sun_x, s.sun_y, 0.5 * r);
-    const double new_after = disc_mean(moved.image, s.sun_x, s.sun_y, 0.5 * r);
+    const double new_before = disc_mean(same.image, s.sun.x_px, s.sun.y_px, 0.5 * r);
+    const double new_after = disc_mean(moved.image, s.sun.x_px, s.sun.y_px, 0.5 * r);
     // The old place against the sky 4 radii to either side (the frame's exposure follows
     // the foreground, so absolute values move with it): a sun stands out, its absence not.
     const auto contrast = [&](const Frame& f) {
@@ -666,8 +624,8 @@ TEST_CASE("a scene saved as a bundle and loaded back relights as the analysed on
     REQUIRE(analysis::load_scene((tmp / "scene").string(), loaded.scene).is_ok());
     for (double drop : {15.0, 30.0}) {
         RelightSettings s;
-        s.placement = SunPlacement::delta;
-        s.elevation_deg = -drop;
+        s.sun.placement = SunPlacement::delta;
+        s.sun.elevation_deg = -drop;
         const Frame a = render_at(p, s), b = render_at(loaded, s);
         INFO("sun lowered by " << drop << " deg, t " << a.transfer_t);
         CHECK(a.transfer_t > 0.25);
@@ -681,13 +639,13 @@ TEST_CASE("frames rendered into one Frame from one plan equal fresh ones", "[ren
     const Photo& p = palm_island();
     const atmosphere::Sky sky(test::default_luts());
     RelightSettings s;
-    s.placement = SunPlacement::angles;
+    s.sun.placement = SunPlacement::angles;
     RelightPlan plan;
     REQUIRE(make_plan(p.img.rgb, p.scene, sky, s, ExecContext(), plan).is_ok());
     Frame reused;
     for (double el : {30.0, 5.0, -2.0}) {
-        s.elevation_deg = el;
-        s.azimuth_deg = 10.0;
+        s.sun.elevation_deg = el;
+        s.sun.azimuth_deg = 10.0;
         REQUIRE(relight(plan, s, ExecContext(), reused).is_ok());
         Frame fresh;
         REQUIRE(relight(p.img.rgb, p.scene, sky, s, ExecContext(), fresh).is_ok());
@@ -695,7 +653,7 @@ TEST_CASE("frames rendered into one Frame from one plan equal fresh ones", "[ren
         CHECK(reused.hdr == fresh.hdr);
     }
     // Settings the plan was made for are checked.
-    s.altitude_m = 500.0;
+    s.sky.altitude_m = 500.0;
     Frame f;
     CHECK(relight(plan, s, ExecContext(), f).code() == StatusCode::invalid_argument);
 }
@@ -708,8 +666,8 @@ TEST_CASE("Reinhard local tone map: the global operator on flat images, local co
         for (int x = 0; x < 64; ++x)
             for (int c = 0; c < 3; ++c) flat.at(x, y, c) = 2.0f + 0.5f * c;
     ImageF a = flat, b = flat;
-    tonemap_reinhard(a, 1.0, 4.0, ExecContext());
-    tonemap_reinhard_local(b, 1.0, 4.0, ExecContext());
+    post::tonemap_reinhard(a, 1.0, 4.0, ExecContext());
+    post::tonemap_reinhard_local(b, 1.0, 4.0, ExecContext());
     for (std::size_t i = 0; i < a.size(); ++i) CHECK(b.data()[i] == Approx(a.data()[i]).epsilon(1e-5));
     // A dark square in a bright field.
     ImageF edge(128, 128, 3, 8.0f);
@@ -717,8 +675,8 @@ TEST_CASE("Reinhard local tone map: the global operator on flat images, local co
         for (int x = 48; x < 80; ++x)
             for (int c = 0; c < 3; ++c) edge.at(x, y, c) = 0.05f;
     ImageF g = edge, l = edge;
-    tonemap_reinhard(g, 1.0, 8.0, ExecContext());
-    tonemap_reinhard_local(l, 1.0, 8.0, ExecContext());
+    post::tonemap_reinhard(g, 1.0, 8.0, ExecContext());
+    post::tonemap_reinhard_local(l, 1.0, 8.0, ExecContext());
     for (const ImageF* img : {&g, &l})
         for (float v : img->data()) REQUIRE((v >= 0.0f && v <= 1.0f));
     // Far from edges (centre of the square, corner of the field) local = global.
@@ -734,15 +692,15 @@ TEST_CASE("Reinhard local tone map: the global operator on flat images, local co
 TEST_CASE("aerial perspective: identity at the original sun, changes grow with depth", "[render][aerial]") {
     const Photo& p = example_sun();
     RelightSettings s;
-    s.aerial_perspective = true;
+    s.aerial.enabled = true;
     const Frame same = render_at(p, s);
     // At the original sun the haze taken out is put back unchanged.
     CHECK(psnr(same.image, p.img.rgb, p.scene.sky_alpha, false) >= 35.0);
-    s.placement = SunPlacement::angles;
-    s.elevation_deg = 30.0;
-    s.azimuth_deg = 40.0;
+    s.sun.placement = SunPlacement::angles;
+    s.sun.elevation_deg = 30.0;
+    s.sun.azimuth_deg = 40.0;
     const Frame with = render_at(p, s);
-    s.aerial_perspective = false;
+    s.aerial.enabled = false;
     const Frame without = render_at(p, s);
     // Mean |with - without| over foreground pixels, near (< 3 % of the scene's far depth)
     // and far (> 10 %).

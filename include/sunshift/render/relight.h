@@ -2,8 +2,10 @@
 // colour transfer, foreground recolouring with the Hunt effect, Laplacian blending and
 // photographic tone mapping.
 //
-// Frame assembly works in linear light in the photo's own (relative) units. Layers are kept
-// as AOVs so later effects (clouds, shadows, shafts, flare) slot in between: see Frame.
+// Frame assembly works in linear light in the photo's own (relative) units. A frame is an
+// ordered list of passes (src/render/relight.cpp; frame_passes() describes them), each with
+// its settings struct (settings.h), timed under its name and publishing its layers as AOVs;
+// later effects (clouds, shadows, shafts, flare) are passes slotted into that list.
 #pragma once
 
 #include <array>
@@ -17,68 +19,13 @@
 #include <sunshift/core/exec.h>
 #include <sunshift/core/image.h>
 #include <sunshift/core/timer.h>
+#include <sunshift/render/settings.h>
 
 namespace sunshift::render {
-
-/// Where the new sun goes.
-enum class SunPlacement {
-    original,   ///< where the photo's sun is (or the default sun of a sunless photo)
-    pixel,      ///< --sun-to X,Y: through that image point (may lie outside the frame)
-    angles,     ///< --sun-elevation / --sun-azimuth relative to the camera (azimuth 0 = view)
-    delta,      ///< --sun-delta dEl,dAz from the original sun
-};
-
-struct RelightSettings {
-    SunPlacement placement = SunPlacement::original;
-    double sun_x = 0.0, sun_y = 0.0;            ///< pixel
-    double elevation_deg = 0.0, azimuth_deg = 0.0;  ///< angles, or deltas
-    /// Sun of a photo without one (its "original" position): behind the camera, high, so
-    /// the visible sky is lit as on a clear afternoon...
-    double default_elevation_deg = 45.0, default_azimuth_deg = 180.0;
-    /// ... at the elevation guess_sun_elevation reads from the photo's sky, when it has one.
-    bool guess_original_sun = true;
-    double sun_size = 1.0;         ///< disc size scale
-    double altitude_m = 10.0;      ///< camera above the ground
-    bool transfer = true;          ///< colour transfer (6.1); off = rendered sky only
-    /// t = 1 - exp(-(angle / transfer_scale_deg)^2): how far the sky moves from the photo's
-    /// (t = 0) to the rendered one (t = 1) as the sun moves by `angle`.
-    double transfer_scale_deg = 25.0;
-    /// How f treats the new render's change of mean (lαβ) from the render at the original
-    /// sun: "full" passes it through unscaled (the sky brightens and reddens as the
-    /// atmosphere says), "scaled" applies f's per-channel std ratio to it as well (a
-    /// uniform photo sky then hardly changes). See relight.cpp.
-    std::string transfer_shift = "full";
-    bool hunt = true;              ///< Hunt-effect desaturation (eq. 14)
-    /// Light whose fall drives it: "total" (visible sun + sky on the foreground) or "sun"
-    /// (the paper's visible sun power: a hidden sun gives a grey foreground). relight.cpp.
-    std::string hunt_light = "total";
-    /// Foreground gain: "irradiance" (sun + sky light on the ground, new / original, per
-    /// channel) or "sky" (eq. 13's colour, irradiance luminance). See relight.cpp.
-    std::string foreground_gain = "irradiance";
-    /// Surfaces the foreground's light falls on: "hemisphere" (normals spread uniformly over
-    /// the upper hemisphere: direct light x (1 + sin e) / 4, sky light x 3/4) or "up" (a
-    /// horizontal ground: direct light x sin e). See plan.cpp.
-    std::string foreground_normals = "hemisphere";
-    bool sun_disk = true;
-    /// reinhard (2002 global) | reinhard-local (2002 dodging and burning) | none
-    std::string tonemap = "reinhard";
-    /// How much the tone map re-exposes for the frame's brightness change, [0, 1] (0 keeps
-    /// absolute changes, 1 normalises the log-average as Reinhard 2002 does).
-    double adaptation = 0.5;
-    double exposure_ev = 0.0;
-    /// Aerial perspective on the foreground from the scene's depth: the haze between the
-    /// camera and each point (the atmosphere's in-scattering, camera to point) is taken out
-    /// for the original sun and put back for the new one. Off by default (see relight.cpp).
-    bool aerial_perspective = false;
-    bool keep_aovs = false;  ///< fill Frame::aovs (copies of every layer)
-};
 
 /// The sun elevation (degrees) a sunless photo's sky suggests, from the sky's mean linear
 /// Rec.709 colour: brightness and redness (sun_guess.cpp). In [-2, 35].
 double guess_sun_elevation(const std::array<double, 3>& sky_mean);
-
-/// Range checks; invalid_argument names the field.
-Status validate(const RelightSettings& settings);
 
 /// Work buffers of relight(), kept in the Frame so that the next frame rendered into the
 /// same Frame (a sequence, a strip, an editing session) reuses their memory instead of
@@ -125,24 +72,6 @@ std::array<double, 4> weighted_mean_rgb(const ImageF& rgb, const ImageF& alpha, 
 void lab_statistics(const ImageF& rgb, const ImageF& alpha, const ExecContext& ctx, double mean[3],
                     double stdev[3], int step = 1);
 
-/// Burt & Adelson Laplacian-pyramid blend: out = a * mask + b * (1 - mask) band by band,
-/// the mask's Gaussian pyramid weighting each band. Levels from the size (coarsest >= 8 px).
-ImageF laplacian_blend(const ImageF& a, const ImageF& b, const ImageF& mask, const ExecContext& ctx);
-
-/// Fill the pixels marked by `hole` (1 = unknown, fractional = partly) smoothly from their
-/// surroundings by push-pull (Gortler et al. 1996); known pixels keep their values.
-ImageF push_pull_fill(const ImageF& rgb, const ImageF& hole, const ExecContext& ctx);
-
-/// Reinhard et al. 2002 global photographic operator with key scale `k` (scene luminance is
-/// multiplied by k) and white point `white`: Ld = L (1 + L / white^2) / (1 + L), colour
-/// ratios kept. white = 1 is the identity on [0, 1].
-void tonemap_reinhard(ImageF& rgb, double k, double white, const ExecContext& ctx);
-
-/// Reinhard et al. 2002 local operator (dodging and burning): per pixel the largest of 8
-/// centre-surround scales over which the luminance is still uniform, Ld = L (1 + V1 / white^2)
-/// / (1 + V1) with V1 the local average there (V1 = L gives the global operator).
-void tonemap_reinhard_local(ImageF& rgb, double k, double white, const ExecContext& ctx);
-
 /// The scene-dependent part of relight(), made once per photo by make_plan() and shared by
 /// every frame of a sequence, a strip or an editing session: the camera, the original sun and
 /// its visibility, the sky rendered at the original sun and the exposure that matches it to
@@ -162,7 +91,9 @@ private:
 };
 
 /// Make the plan of `photo` (linear, as read) and its scene. Of the settings it uses the
-/// altitude, the default sun (of a sunless photo), the sun size and aerial_perspective.
+/// sky altitude, the default sun (of a sunless photo) and its guess, the sun size, the
+/// foreground normals, aerial perspective and the quality scale (at 2 or 4 the plan holds the
+/// photo and the scene's maps box-downsampled by it, and every frame is that size).
 Status make_plan(const ImageF& photo, const analysis::Scene& scene, const atmosphere::Sky& sky,
                  const RelightSettings& settings, const ExecContext& ctx, RelightPlan& plan,
                  StageTimings* timings = nullptr);
@@ -171,6 +102,18 @@ Status make_plan(const ImageF& photo, const analysis::Scene& scene, const atmosp
 /// plan's in what the plan depends on.
 Status relight(const RelightPlan& plan, const RelightSettings& settings, const ExecContext& ctx,
                Frame& frame, StageTimings* timings = nullptr);
+
+/// One pass of the frame as relight() runs it: its --timings name, the paper section it
+/// implements, its inputs by how they vary (photo: made once by the plan; sun: remade when
+/// the sun moves; settings: other frame settings), the buffers it writes and the layers it
+/// publishes as AOVs.
+struct PassDescription {
+    std::string name, paper;
+    std::vector<std::string> photo_inputs, sun_inputs, settings_inputs, outputs, layers;
+};
+
+/// The passes of a frame, in order.
+std::vector<PassDescription> frame_passes();
 
 /// make_plan() then relight(): one frame.
 Status relight(const ImageF& photo, const analysis::Scene& scene, const atmosphere::Sky& sky,

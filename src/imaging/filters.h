@@ -1,13 +1,14 @@
-// Image filters of the analysis stage, on 1-channel float images: box (running sums in
-// double), Gaussian (three boxes), He et al.'s guided filter and a separable min filter.
-// Every output pixel is a pure function of the input, so results do not depend on threads.
+// Image operations shared by the stages (analysis, the frame's plan and passes): row-parallel
+// loops, box (running sums in double), Gaussian (three boxes), He et al.'s guided filter, a
+// separable min filter, box downsampling and bilinear upsampling, on float images. Every
+// output pixel is a pure function of the input, so results do not depend on threads.
 #pragma once
 
 #include <sunshift/core/exec.h>
 #include <sunshift/core/function_ref.h>
 #include <sunshift/core/image.h>
 
-namespace sunshift::analysis::detail {
+namespace sunshift::imaging {
 
 /// Run fn(begin, end) over [0, n) in parallel chunks (rows or columns).
 void parallel_ranges(int n, const ExecContext& ctx, FunctionRef<void(int, int)> fn);
@@ -40,13 +41,7 @@ ImageF upsample(const ImageF& src, int width, int height, const ExecContext& ctx
 /// Minimum over the (2r+1)^2 window (erosion), separable.
 ImageF min_filter(const ImageF& src, int radius, const ExecContext& ctx);
 
-/// Vegetation: green above both red and blue by 5 % (display or linear values alike; the
-/// sky and grey cloud never are, foliage nearly always is). T is float or double.
-template <class T> inline bool is_green(T r, T g, T b) {
-    return g > T(1.05) * r && g > T(1.05) * b;
-}
-
 /// Luminance-like grey (0.299 R + 0.587 G + 0.114 B, as Shen & Wang on display values).
 ImageF grey_of(const ImageF& rgb, const ExecContext& ctx);
 
-}  // namespace sunshift::analysis::detail
+}  // namespace sunshift::imaging

@@ -1,5 +1,5 @@
-// Filters of the analysis stage (see filters.h).
-#include "analysis/filters.h"
+// Shared image operations (see filters.h).
+#include "imaging/filters.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include <sunshift/core/parallel.h>
 
-namespace sunshift::analysis::detail {
+namespace sunshift::imaging {
 
 void parallel_ranges(int n, const ExecContext& ctx, FunctionRef<void(int, int)> fn) {
     if (n <= 0) return;
@@ -253,4 +253,4 @@ ImageF grey_of(const ImageF& rgb, const ExecContext& ctx) {
     return out;
 }
 
-}  // namespace sunshift::analysis::detail
+}  // namespace sunshift::imaging

@@ -6,7 +6,7 @@
 #include <sunshift/core/parallel.h>
 #include <sunshift/render/relight.h>
 
-#include "render/plan.h"
+#include "render/plan/plan.h"
 
 namespace sunshift::render {
 

@@ -62,9 +62,12 @@ struct MapCrop {
 struct RelightPlan::Data {
     static constexpr int kSmallFactor = 4;  ///< the coarse renders are 1/4 size per axis
 
-    const ImageF* photo = nullptr;
-    const analysis::Scene* scene = nullptr;
+    const ImageF* photo = nullptr;            ///< the photo at the plan's scale
+    const analysis::Scene* scene = nullptr;   ///< its scene at the plan's scale
     const atmosphere::Sky* sky = nullptr;
+    int scale = 1;                            ///< settings.quality.scale
+    ImageF scaled_photo;                      ///< held when scale > 1 (photo points here)
+    analysis::Scene scaled_scene;             ///< held when scale > 1 (scene points here)
     // The settings the plan depends on (relight() refuses others).
     double altitude_m = 0, default_elevation_deg = 0, default_azimuth_deg = 0, sun_size = 1;
 
@@ -160,6 +163,13 @@ float foreground_hole(float alpha);
 /// take the cover around them (push-pull).
 ImageF cloud_cover(const ImageF& cloud_mask, const ImageF& sky_alpha, const ImageF& sun_mask, double sigma_px,
                    const ExecContext& ctx);
+
+/// The scene of a photo box-downsampled by k: maps averaged over k x k blocks (the binary ones
+/// thresholded at one half), pixel positions and sizes divided by k, angles kept.
+analysis::Scene scene_at_scale(const analysis::Scene& scene, int k, const ExecContext& ctx);
+
+/// invalid_argument unless `settings` agree with the plan's in what the plan depends on.
+Status check_plan_settings(const RelightPlan::Data& plan, const RelightSettings& settings);
 
 /// Camera-relative azimuth and elevation (degrees) of a world direction.
 void az_el(const glm::dvec3& d, double& az_deg, double& el_deg);

@@ -1,13 +1,12 @@
-// The convert pipeline: decode -> expose -> encode. It is the first path through the
-// library's stages; `render` (issue 5) grows the full relighting pipeline beside it.
-#include <sunshift/pipeline/pipeline.h>
+// The convert pipeline: decode -> expose -> encode (include/sunshift/post/convert.h).
+#include <sunshift/post/convert.h>
 
 #include <filesystem>
 
 #include <sunshift/io/image_io.h>
 #include <sunshift/post/exposure.h>
 
-namespace sunshift::pipeline {
+namespace sunshift::post {
 
 Status validate(const ConvertSettings& s) {
     SUNSHIFT_RETURN_IF_ERROR(io::validate(s.read));
@@ -53,4 +52,4 @@ Status convert(const std::string& input, const std::string& output,
     return Status::ok();
 }
 
-}  // namespace sunshift::pipeline
+}  // namespace sunshift::post

@@ -1,4 +1,5 @@
-// Internal: Burt & Adelson pyramids shared by the Laplacian blend, push-pull and the frame.
+// Burt & Adelson pyramids (REDUCE, EXPAND, Gaussian pyramids, the collapsed Laplacian blend),
+// shared by the frame's blend pass, the plan's push-pull fill and the tests.
 #pragma once
 
 #include <vector>
@@ -6,7 +7,7 @@
 #include <sunshift/core/exec.h>
 #include <sunshift/core/image.h>
 
-namespace sunshift::render {
+namespace sunshift::imaging {
 
 /// Pyramid depth for a w x h image: halve while the short side stays >= 8 px, at most 8.
 int pyramid_levels(int w, int h);
@@ -54,4 +55,12 @@ ImageF collapse_blend(const std::vector<ImageF>& gd, const std::vector<ImageF>& 
 void collapse_blend(const std::vector<ImageF>& gd, const std::vector<ImageF>& gm, const ImageF& b,
                     std::vector<ImageF>& work, const ExecContext& ctx);
 
-}  // namespace sunshift::render
+/// Burt & Adelson Laplacian-pyramid blend: out = a * mask + b * (1 - mask) band by band,
+/// the mask's Gaussian pyramid weighting each band. Levels from the size (coarsest >= 8 px).
+ImageF laplacian_blend(const ImageF& a, const ImageF& b, const ImageF& mask, const ExecContext& ctx);
+
+/// Fill the pixels marked by `hole` (1 = unknown, fractional = partly) smoothly from their
+/// surroundings by push-pull (Gortler et al. 1996); known pixels keep their values.
+ImageF push_pull_fill(const ImageF& rgb, const ImageF& hole, const ExecContext& ctx);
+
+}  // namespace sunshift::imaging

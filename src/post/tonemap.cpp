@@ -1,20 +1,21 @@
 // Reinhard et al. 2002 photographic tone reproduction: the global operator and the local
-// dodging-and-burning one.
+// dodging-and-burning one (include/sunshift/post/tonemap.h).
+#include <sunshift/post/tonemap.h>
+
 #include <algorithm>
 #include <cmath>
 
 #include <sunshift/core/color.h>
 #include <sunshift/core/parallel.h>
-#include <sunshift/render/relight.h>
 
-#include "analysis/filters.h"
+#include "imaging/filters.h"
 
-namespace sunshift::render {
+namespace sunshift::post {
 
 void tonemap_reinhard(ImageF& rgb, double k, double white, const ExecContext& ctx) {
     // Ld = L (1 + L / Lwhite^2) / (1 + L) on the scaled luminance L = k Lw; colour ratios kept.
     const float w2 = float(white * white), kf = float(k);
-    analysis::detail::parallel_ranges(rgb.height(), ctx, [&](int y0, int y1) {
+    imaging::parallel_ranges(rgb.height(), ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
             float* p = rgb.row(y);
             for (int x = 0; x < rgb.width(); ++x, p += 3) {
@@ -47,12 +48,12 @@ void tonemap_reinhard_local(ImageF& rgb, double k, double white, const ExecConte
     constexpr double kPhi = 8.0, kEps = 0.05, kKey = 0.18;
     const double size_scale = std::max(1.0, std::max(w, h) / 1024.0);
     ImageF lum(w, h, 1);
-    analysis::detail::parallel_ranges(h, ctx, [&](int y0, int y1) {
+    imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)
             for (int x = 0; x < w; ++x) lum.row(y)[x] = float(k) * std::max(0.0f, luminance(rgb.pixel(x, y)));
     });
     ImageF adapt(w, h, 1), done(w, h, 1, 0.0f);
-    ImageF v1 = analysis::detail::gaussian_blur(lum, 1.6 * size_scale, ctx);
+    ImageF v1 = imaging::gaussian_blur(lum, 1.6 * size_scale, ctx);
     // Where even the smallest scale is not uniform (next to an edge) the adaptation is the
     // pixel itself (Reinhard's smallest kernel is below a pixel wide): the global operator,
     // so no dark or bright halo along edges.
@@ -61,8 +62,8 @@ void tonemap_reinhard_local(ImageF& rgb, double k, double white, const ExecConte
         const double sigma = size_scale * std::pow(1.6, i + 1);
         const double s = 4.0 * sigma;
         const float floor_term = float(std::exp2(kPhi) * kKey / (s * s));
-        ImageF v2 = analysis::detail::gaussian_blur(lum, 1.6 * sigma, ctx);
-        analysis::detail::parallel_ranges(h, ctx, [&](int y0, int y1) {
+        ImageF v2 = imaging::gaussian_blur(lum, 1.6 * sigma, ctx);
+        imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y)
                 for (int x = 0; x < w; ++x) {
                     float& d = done.row(y)[x];
@@ -75,7 +76,7 @@ void tonemap_reinhard_local(ImageF& rgb, double k, double white, const ExecConte
         v1 = std::move(v2);
     }
     const float w2 = float(white * white);
-    analysis::detail::parallel_ranges(h, ctx, [&](int y0, int y1) {
+    imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)
             for (int x = 0; x < w; ++x) {
                 float* p = rgb.pixel(x, y);
@@ -89,4 +90,4 @@ void tonemap_reinhard_local(ImageF& rgb, double k, double white, const ExecConte
     });
 }
 
-}  // namespace sunshift::render
+}  // namespace sunshift::post

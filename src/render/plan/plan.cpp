@@ -1,4 +1,6 @@
 // make_plan(): the scene-dependent part of relight() (see relight.cpp for the method).
+#include "render/plan/plan.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -11,15 +13,17 @@
 #include <sunshift/core/parallel.h>
 #include <sunshift/core/quadratic_fit.h>
 
-#include "analysis/filters.h"
-#include "render/plan.h"
-#include "render/pyramid.h"
+#include "imaging/filters.h"
+#include "imaging/pyramid.h"
 
 namespace sunshift::render {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-using analysis::detail::parallel_ranges;
+using imaging::blend_levels;
+using imaging::gaussian_pyramid;
+using imaging::parallel_ranges;
+using imaging::push_pull_fill;
 // Glare layer, in sun radii: the background is fitted from kHaloFit out to kHaloOut, the
 // halo profile tapers to 0 from kHaloTaper to kHaloOut.
 constexpr double kHaloFit = 4.0, kHaloOut = 8.0, kHaloTaper = 6.0;
@@ -54,8 +58,8 @@ ImageF cloud_cover(const ImageF& cloud_mask, const ImageF& sky_alpha, const Imag
                 small_alpha.at(i, j, 0) = float(a / n);
             }
     });
-    ImageF cover = analysis::detail::gaussian_blur(small, sigma_px / 4.0, ctx);
-    const ImageF support = analysis::detail::gaussian_blur(small_alpha, sigma_px / 4.0, ctx);
+    ImageF cover = imaging::gaussian_blur(small, sigma_px / 4.0, ctx);
+    const ImageF support = imaging::gaussian_blur(small_alpha, sigma_px / 4.0, ctx);
     // Where the blur has little support (deep in a large sun mask, or far below the sky) the
     // cover is pushed in from around (push-pull), not taken as clear.
     ImageF hole(cover.width(), cover.height(), 1, 0.0f);
@@ -173,27 +177,93 @@ AerialGrid aerial_grid(const RelightPlan::Data& p, const glm::dvec3& sun, const 
     return g;
 }
 
-Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmosphere::Sky& sky,
+analysis::Scene scene_at_scale(const analysis::Scene& sc, int k, const ExecContext& ctx) {
+    analysis::Scene o;
+    o.photo_path = sc.photo_path;
+    o.photo_hash = sc.photo_hash;
+    o.sun = sc.sun;
+    o.horizon = sc.horizon;
+    o.camera = sc.camera;  // angles: unchanged by scale
+    o.sky = sc.sky;
+    o.clouds = sc.clouds;
+    o.stats = sc.stats;
+    o.depth_info = sc.depth_info;
+    o.settings = sc.settings;
+    // Pixel quantities scale by 1 / k (continuous coordinates, so x / k is the same point).
+    const double f = 1.0 / k;
+    o.sun.x = sc.sun.x * f;
+    o.sun.y = sc.sun.y * f;
+    o.sun.radius_px = sc.sun.radius_px * f;
+    o.sun.area_px = std::int64_t(std::llround(double(sc.sun.area_px) * f * f));
+    o.horizon.rho_px = sc.horizon.rho_px * f;
+    o.horizon.y_left_px = sc.horizon.y_left_px * f;
+    o.horizon.y_right_px = sc.horizon.y_right_px * f;
+    // Maps: box means of k x k blocks; the binary ones stay binary (a block is in when at
+    // least half of it was).
+    const auto mean = [&](const ImageF& m) { return m.empty() ? ImageF() : imaging::downsample(m, k, ctx); };
+    const auto binary = [&](const ImageF& m) {
+        ImageF b = mean(m);
+        for (float& v : b.data()) v = v >= 0.5f ? 1.0f : 0.0f;
+        return b;
+    };
+    o.sky_mask = binary(sc.sky_mask);
+    o.sky_alpha = mean(sc.sky_alpha);
+    o.sun_mask = binary(sc.sun_mask);
+    o.cloud_binary = binary(sc.cloud_binary);
+    o.cloud_mask = mean(sc.cloud_mask);
+    o.depth = mean(sc.depth);
+    o.depth_refined = mean(sc.depth_refined);
+    o.width = (sc.width + k - 1) / k;
+    o.height = (sc.height + k - 1) / k;
+    return o;
+}
+
+Status check_plan_settings(const RelightPlan::Data& p, const RelightSettings& s) {
+    if (s.sky.altitude_m != p.altitude_m || s.sun.size != p.sun_size ||
+        s.sun.default_elevation_deg != p.default_elevation_deg || s.sun.default_azimuth_deg != p.default_azimuth_deg ||
+        s.sun.guess_original != p.guess_original_sun || s.aerial.enabled != p.aerial_requested ||
+        (s.foreground.normals == "hemisphere") != p.hemisphere_normals || s.quality.scale != p.scale)
+        return Status::invalid_argument(
+            "relight: altitude, sun size, default sun, aerial perspective, foreground normals or quality scale differ "
+            "from the plan's; make a new plan");
+    return Status::ok();
+}
+
+Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, const atmosphere::Sky& sky,
                  const RelightSettings& s, const ExecContext& ctx, RelightPlan& plan, StageTimings* timings) {
     SUNSHIFT_RETURN_IF_ERROR(validate(s));
-    const int w = photo.width(), h = photo.height();
-    if (w != sc.width || h != sc.height)
-        return Status::bad_input("the photo is " + std::to_string(w) + "x" + std::to_string(h) +
-                                 ", the scene " + std::to_string(sc.width) + "x" + std::to_string(sc.height));
-    if (photo.channels() != 3) return Status::bad_input("the photo must have 3 channels");
+    if (full_photo.width() != full_scene.width || full_photo.height() != full_scene.height)
+        return Status::bad_input("the photo is " + std::to_string(full_photo.width()) + "x" +
+                                 std::to_string(full_photo.height()) + ", the scene " + std::to_string(full_scene.width) +
+                                 "x" + std::to_string(full_scene.height));
+    if (full_photo.channels() != 3) return Status::bad_input("the photo must have 3 channels");
     auto d = std::make_shared<RelightPlan::Data>();
     RelightPlan::Data& p = *d;
-    p.photo = &photo;
-    p.scene = &sc;
+    p.scale = s.quality.scale;
+    if (p.scale > 1) {
+        // A reduced-resolution plan (the preview): the photo and the maps box-downsampled,
+        // held by the plan; every frame made from it is this size.
+        ScopedTimer tm(timings, "Plan: downsample for the quality scale");
+        p.scaled_photo = imaging::downsample(full_photo, p.scale, ctx);
+        p.scaled_scene = scene_at_scale(full_scene, p.scale, ctx);
+        p.photo = &p.scaled_photo;
+        p.scene = &p.scaled_scene;
+    } else {
+        p.photo = &full_photo;
+        p.scene = &full_scene;
+    }
+    const ImageF& photo = *p.photo;
+    const analysis::Scene& sc = *p.scene;
+    const int w = photo.width(), h = photo.height();
     p.sky = &sky;
-    p.altitude_m = s.altitude_m;
-    p.default_elevation_deg = s.default_elevation_deg;
-    p.default_azimuth_deg = s.default_azimuth_deg;
-    p.guess_original_sun = s.guess_original_sun;
-    p.sun_size = s.sun_size;
-    p.aerial_requested = s.aerial_perspective;
-    p.hemisphere_normals = s.foreground_normals == "hemisphere";
-    p.aerial_perspective = s.aerial_perspective && !sc.depth.empty();
+    p.altitude_m = s.sky.altitude_m;
+    p.default_elevation_deg = s.sun.default_elevation_deg;
+    p.default_azimuth_deg = s.sun.default_azimuth_deg;
+    p.guess_original_sun = s.sun.guess_original;
+    p.sun_size = s.sun.size;
+    p.aerial_requested = s.aerial.enabled;
+    p.hemisphere_normals = s.foreground.normals == "hemisphere";
+    p.aerial_perspective = s.aerial.enabled && !sc.depth.empty();
     p.w = w;
     p.h = h;
     p.camera_settings.vfov_deg = sc.camera.vfov_deg;
@@ -201,9 +271,9 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     p.camera_settings.roll_deg = sc.camera.roll_deg;
     p.camera = PinholeCamera(p.camera_settings, w, h);
     const auto& model = sky.luts().model;
-    p.camera_pos = glm::dvec3(0.0, 0.0, model.bottom_radius + std::max(s.altitude_m, 0.5));
-    p.cos_disc = std::cos(model.sun_angular_radius * s.sun_size);
-    p.disc_radius_px = 0.5 * h * model.sun_angular_radius * s.sun_size / std::tan(0.5 * p.camera_settings.vfov_deg * kDeg);
+    p.camera_pos = glm::dvec3(0.0, 0.0, model.bottom_radius + std::max(s.sky.altitude_m, 0.5));
+    p.cos_disc = std::cos(model.sun_angular_radius * s.sun.size);
+    p.disc_radius_px = 0.5 * h * model.sun_angular_radius * s.sun.size / std::tan(0.5 * p.camera_settings.vfov_deg * kDeg);
 
     {
         // The photo's mean sky colour (also the sunless photo's sun guess below).
@@ -227,13 +297,13 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     // The original sun (camera frame: azimuth 0 = view direction, since yaw = 0).
     // A sunless photo: the default sun, at the height its sky suggests (sun_guess.cpp)
     // unless the settings fix it.
-    p.el0 = s.default_elevation_deg;
-    p.az0 = s.default_azimuth_deg;
+    p.el0 = s.sun.default_elevation_deg;
+    p.az0 = s.sun.default_azimuth_deg;
     p.original_sun = "default";
     if (sc.sun.present) {
         az_el(p.camera.direction(sc.sun.x, sc.sun.y), p.az0, p.el0);
         p.original_sun = "photo";
-    } else if (s.guess_original_sun && sc.sky.sky_fraction >= 0.005) {
+    } else if (s.sun.guess_original && sc.sky.sky_fraction >= 0.005) {
         const auto& m = p.photo_sky;
         if (m[3] > 0) p.el0 = guess_sun_elevation({m[0] / m[3], m[1] / m[3], m[2] / m[3]});
         p.original_sun = "guessed";
@@ -248,7 +318,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
         rs.height = (h + kSmall - 1) / kSmall;
         rs.projection = atmosphere::Projection::pinhole;
         rs.camera = p.camera_settings;
-        rs.altitude_m = s.altitude_m;
+        rs.altitude_m = s.sky.altitude_m;
         rs.sun_disk = false;
         rs.sun_elevation_deg = p.el0;
         rs.sun_azimuth_deg = p.az0;
@@ -256,7 +326,7 @@ Status make_plan(const ImageF& photo, const analysis::Scene& sc, const atmospher
     }
     {
         ScopedTimer tm(timings, "Plan: sky statistics");
-        p.alpha_small = analysis::detail::downsample(sc.sky_alpha, kSmall, ctx);
+        p.alpha_small = imaging::downsample(sc.sky_alpha, kSmall, ctx);
         const auto r0_sky = weighted_mean_rgb(p.cr0, p.alpha_small, ctx);
         // Exposure of the renders in photo units (a sky-less photo: middle grey 0.18 for the sky).
         if (p.has_sky && lum3(r0_sky) > 0) {

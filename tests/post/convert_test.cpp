@@ -8,7 +8,7 @@
 #include <iterator>
 
 #include <sunshift/io/image_io.h>
-#include <sunshift/pipeline/pipeline.h>
+#include <sunshift/post/convert.h>
 #include <sunshift/post/exposure.h>
 
 #include "support/image_compare.h"
@@ -25,8 +25,8 @@ std::string bytes_of(const fs::path& p) {
     return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
 }
 
-pipeline::ConvertSettings auto_exposure_settings() {
-    pipeline::ConvertSettings s;
+post::ConvertSettings auto_exposure_settings() {
+    post::ConvertSettings s;
     s.exposure.auto_exposure = true;
     s.exposure.exposure_ev = 0.5;
     return s;  // 8-bit PNG output, dithered
@@ -44,8 +44,8 @@ TEST_CASE("convert is bit-identical for threads 1/2/3 and tile sizes 16/64/37",
             INFO("threads " << threads << ", tile " << tile);
             const ExecContext ctx(ExecSettings{threads, tile, 42});
             const fs::path out = dir / ("o_" + std::to_string(threads) + "_" + std::to_string(tile) + ".png");
-            pipeline::ConvertReport rep;
-            REQUIRE(pipeline::convert(kInput.string(), out.string(), settings, ctx, &rep).is_ok());
+            post::ConvertReport rep;
+            REQUIRE(post::convert(kInput.string(), out.string(), settings, ctx, &rep).is_ok());
             const std::string bytes = bytes_of(out);
             if (reference.empty()) {
                 reference = bytes;
@@ -57,7 +57,7 @@ TEST_CASE("convert is bit-identical for threads 1/2/3 and tile sizes 16/64/37",
     }
     // The seed matters: another seed gives another dither pattern.
     const fs::path other = dir / "seed7.png";
-    REQUIRE(pipeline::convert(kInput.string(), other.string(), settings,
+    REQUIRE(post::convert(kInput.string(), other.string(), settings,
                               ExecContext(ExecSettings{2, 64, 7}))
                 .is_ok());
     CHECK(bytes_of(other) != reference);
@@ -86,15 +86,15 @@ TEST_CASE("golden: convert with auto exposure, 8-bit dithered and EXR half", "[p
     const fs::path dir = test::output_dir("convert_auto_exposure");
     const ExecContext ctx(ExecSettings{2, 64, 0});
     const fs::path png = dir / "auto_exposure.png";
-    REQUIRE(pipeline::convert(kInput.string(), png.string(), auto_exposure_settings(), ctx).is_ok());
+    REQUIRE(post::convert(kInput.string(), png.string(), auto_exposure_settings(), ctx).is_ok());
     auto outcome = test::compare_with_golden("convert_auto_exposure", "auto_exposure.png", png);
     INFO(outcome.report);
     CHECK(outcome.passed);
 
-    pipeline::ConvertSettings hdr;
+    post::ConvertSettings hdr;
     hdr.exposure.exposure_ev = -2.0;
     const fs::path exr = dir / "minus2ev.exr";
-    REQUIRE(pipeline::convert(kInput.string(), exr.string(), hdr, ctx).is_ok());
+    REQUIRE(post::convert(kInput.string(), exr.string(), hdr, ctx).is_ok());
     outcome = test::compare_with_golden("convert_auto_exposure", "minus2ev.exr", exr);
     INFO(outcome.report);
     CHECK(outcome.passed);

@@ -1,16 +1,5 @@
-// The sunshift pipeline: entry points that read top to bottom, stage by stage.
-//
-/// Principles shared by every stage of the library:
-///  - Pixels are linear float Rec.709 in memory (ImageF); files are decoded and encoded only
-///    at the edges (io/).
-///  - Each stage takes its own settings struct by const reference and an ExecContext; there
-///    are no globals and no environment variables below the CLI.
-///  - Every per-pixel loop runs through parallel_tiles(); the result is bit-identical for any
-///    thread count and tile size. Randomness is counter-based (core/rng.h); reductions use
-///    deterministic_reduce().
-///  - Errors are returned as Status with a one-line message naming the file or setting; the
-///    library never prints and never exits.
-///  - Outputs are written atomically and carry the version, command line and parameters.
+// The convert pipeline (`sunshift convert`): decode, expose, encode; the post-processing stage
+// applied to a photo as it is.
 #pragma once
 
 #include <string>
@@ -21,7 +10,7 @@
 #include <sunshift/io/settings.h>
 #include <sunshift/post/settings.h>
 
-namespace sunshift::pipeline {
+namespace sunshift::post {
 
 /// Settings of `convert`: decode, expose, encode.
 struct ConvertSettings {
@@ -45,4 +34,4 @@ Status convert(const std::string& input, const std::string& output,
                const ConvertSettings& settings, const ExecContext& ctx,
                ConvertReport* report = nullptr);
 
-}  // namespace sunshift::pipeline
+}  // namespace sunshift::post

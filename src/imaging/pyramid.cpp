@@ -1,18 +1,17 @@
 // Burt & Adelson 1983 pyramids: the Laplacian blend of the relit sky and foreground, and
 // push-pull hole filling (Gortler et al. 1996).
-#include "render/pyramid.h"
+#include "imaging/pyramid.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include <sunshift/render/relight.h>
 
-#include "analysis/filters.h"
+#include "imaging/filters.h"
 
-namespace sunshift::render {
+namespace sunshift::imaging {
 namespace {
 
-using analysis::detail::parallel_ranges;
 
 }  // namespace
 
@@ -258,4 +257,4 @@ ImageF push_pull_fill(const ImageF& rgb, const ImageF& hole, const ExecContext& 
     return filled;
 }
 
-}  // namespace sunshift::render
+}  // namespace sunshift::imaging

@@ -1,0 +1,108 @@
+// Internal: the named buffers of one frame, shared by its passes (pass.h). Each field says
+// which pass writes it; a pass reads only fields of passes before it in kPasses (relight.cpp)
+// and the plan (plan/plan.h, per photo, immutable).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <glm/vec3.hpp>
+
+#include <sunshift/core/exec.h>
+#include <sunshift/core/image.h>
+#include <sunshift/core/timer.h>
+#include <sunshift/render/relight.h>
+
+#include "imaging/pyramid.h"
+#include "render/plan/plan.h"
+
+namespace sunshift::render {
+
+/// A layer of the frame made a row at a time by the pass that owns it and pulled by the pass
+/// that consumes it (the blend), instead of being stored whole: the sky and foreground
+/// layers are cheap per pixel and touched once, so a stored 1210 x 907 x 3 float layer would
+/// cost its write and read back (about 2 x 13 MB of memory traffic a frame) for nothing.
+/// With keep_aovs the consumer also copies each row into the layer's AOV.
+class RowLayer {
+public:
+    virtual ~RowLayer() = default;
+    /// The layer's AOV name.
+    virtual const char* name() const = 0;
+    /// Floats of scratch one row needs (a thread's own, reused row after row).
+    virtual std::size_t scratch_floats() const = 0;
+    /// Row y, pixels [x0, x1), into `out` indexed by x (3 floats a pixel, 3 w in all).
+    virtual void row(int y, int x0, int x1, float* scratch, float* out) const = 0;
+};
+
+/// Tone-map statistics of one reduction tile (composite pass): a 1024-bin histogram of log10
+/// luminance over [1e-4, 1e4] (1.8 % a bin) off the sun disc, and the log-average's sum.
+struct ToneStats {
+    static constexpr int kBins = 1024;
+    std::array<std::uint32_t, kBins> hist{};
+    double n = 0, log_sum = 0, samples = 0;
+};
+
+struct FrameState {
+    FrameState(const RelightPlan::Data& plan_, const RelightSettings& settings_, const ExecContext& ctx_,
+               Frame& frame_, FrameBuffers& buffers_, StageTimings* timings_)
+        : plan(plan_), settings(settings_), ctx(ctx_), frame(frame_), buf(buffers_), timings(timings_),
+          w(plan_.w), h(plan_.h) {}
+
+    // Inputs of every pass.
+    const RelightPlan::Data& plan;
+    const RelightSettings& settings;
+    const ExecContext& ctx;
+    Frame& frame;             ///< outputs: image, hdr, metadata, aovs
+    FrameBuffers& buf;        ///< reused memory (sky renders, pyramid, layers)
+    StageTimings* timings;    ///< a pass may split its time into parts here (may be null)
+    int w, h;                 ///< frame size (the plan's, at the plan's quality scale)
+    int scale() const { return settings.quality.scale; }
+    /// Publish a layer (only with keep_aovs; the name is the AOV file's).
+    bool keep_aovs() const { return settings.keep_aovs; }
+    void publish(const std::string& name, ImageF layer) const { frame.aovs[name] = std::move(layer); }
+
+    // sun_placement: the new sun, camera-relative; how far it moved.
+    double el1 = 0, az1 = 0;
+    glm::dvec3 sun1{0.0};
+    double angle_deg = 0;  ///< between the original and the new sun
+    double t = 0;          ///< colour-transfer t (6.1)
+    double moved = 0;      ///< 0 unmoved .. 1 from 1 degree on
+    double vis1 = 0;       ///< visible fraction of the new disc
+    double vis_ratio = 0;  ///< vis1 / vis0 in [0, 1] (1 for a sunless photo's visible sun)
+
+    // sky_render: the sky for the new sun, photo units (buf.sky_half, buf.sky_small) and the
+    // half-size render's bilinear taps onto the frame.
+    std::optional<imaging::ExpandTaps> half_x, half_y;
+
+    // transfer: f applied to the new render (f1) and, per coarse node, the ratio f1 / f0 and
+    // (1 - t) f1 (rp, 6 channels).
+    CoarseGrid f1, rp;
+
+    // sun_disc: the new disc (limb-darkened, behind clouds), photo units, on its box.
+    MapCrop sun_disc;
+
+    // sky_layer: C's row by row; the quarter-size maps' taps (shared with the foreground).
+    std::unique_ptr<RowLayer> sky;
+    std::optional<imaging::ExpandTaps> quarter_x, quarter_y;
+
+    // aerial: in-scatter at the new sun (empty without aerial perspective).
+    AerialGrid aerial1;
+
+    // foreground: eq. 13's gain (replaced), Hunt's s, the edge fill's beta; C''f row by row.
+    std::array<double, 3> gain{1.0, 1.0, 1.0};
+    double hunt_s = 1.0;
+    float beta = 0.0f;
+    std::unique_ptr<RowLayer> foreground;
+
+    // blend: frame.hdr (the blended, still compressed frame) and buf.layer_b.
+
+    // composite: frame.hdr decompressed with the disc and the exposure; frame.image its
+    // copy clamped at 0 for the tone map; the tone map's statistics.
+    ToneStats tone_stats;
+};
+
+}  // namespace sunshift::render

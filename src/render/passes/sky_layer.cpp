@@ -1,0 +1,158 @@
+// Pass sky_layer (paper 6.1, eq. 12, with one change): the relit sky C's, made a row at a time
+// for the blend (a RowLayer). The paper's sky is P = t Cr + (1 - t) f(Cr), Cr rendered for the
+// new sun. To keep the photo's own sky (its clouds, texture, camera colour) where the sun has
+// not moved far, we blend with the photo's sky relit by the ratio of the transferred renders,
+// Cs f(Cr1) / f(Cr0):
+//     C's = (1 - t) Cs R + t P,   R = f1 / f0,
+// so t = 0 (sun unmoved) returns the photo's sky exactly and t -> 1 the paper's. Cloud
+// pixels keep the relit photo clouds whatever t (the cloud renderer replaces them later);
+// with c the cloud cover around the pixel (the soft cloud mask blurred by 2 % of the frame
+// height and normalised by the sky alpha's blur, at 1/4 size, plan.cpp cloud_cover):
+//     C's = c Cs R + (1 - c) ((1 - t) Cs R + t (t Cr1 + (1 - t) f1))
+//         = Cs R (1 - (1 - c) t) + (1 - c) t (t Cr1 + P),      P = (1 - t) f1.
+// Near the photo's sun the "clouds" are mostly its halo: once the sun has moved their weight
+// drops by the plan's halo part of the cover. The photo's sun and glare (the plan's glare
+// layer G) are taken out of Cs once the sun has moved: Cs - m G; the glare pass draws them
+// again around the new sun.
+//   reads  rp (transfer), buf.sky_half and half_x/half_y (sky_render), t, moved; plan:
+//          cloud_split, has_cloud_halo, glare; the photo
+//   writes sky (a RowLayer), quarter_x/quarter_y (taps of the 1/4-size maps)
+//   layers sky (through the blend), cloud_mask (the scene's)
+#include <algorithm>
+#include <memory>
+
+#include "render/frame_state.h"
+#include "render/passes/passes.h"
+
+namespace sunshift::render::passes {
+namespace {
+
+class SkyRows final : public RowLayer {
+public:
+    explicit SkyRows(const FrameState& f)
+        : m_photo(*f.plan.photo), m_rp(f.rp), m_cr1(f.buf.sky_half), m_half_x(*f.half_x), m_half_y(*f.half_y),
+          m_quarter_x(*f.quarter_x), m_quarter_y(*f.quarter_y), m_glare(f.plan.glare) {
+        m_cloud_map = f.plan.cloud_split.empty() ? nullptr : &f.plan.cloud_split;
+        m_tf = float(f.t);
+        m_mf = float(f.moved);
+        m_halo_clear = m_cloud_map && f.plan.has_cloud_halo && f.moved > 0.0;
+        m_remove_glare = !m_glare.values.empty() && f.moved > 0.0;
+        m_hw = m_cr1.width();
+        m_qw = (f.w + RelightPlan::Data::kSmallFactor - 1) / RelightPlan::Data::kSmallFactor;
+    }
+
+    const char* name() const override { return "sky"; }
+    // gv: 6 gw floats (the grid interpolated vertically); hv: 3 x half width (the half-size
+    // sky, likewise), then the cover's 2 x quarter width.
+    std::size_t scratch_floats() const override { return std::size_t(6 * m_rp.gw + 3 * m_hw + 2 * m_qw); }
+
+    void row(int y, int x0, int x1, float* scratch, float* out) const override {
+        float* gv = scratch;
+        float* hv = scratch + 6 * m_rp.gw;
+        prepare_row(y, gv, hv);
+        for (int x = x0; x < x1; ++x) {
+            if (m_remove_glare && m_glare.contains(x, y)) {
+                const float* ph = m_photo.pixel(x, y);
+                const float* g = m_glare.values.pixel(x - m_glare.x0, y - m_glare.y0);
+                const float cs[3] = {ph[0] - m_mf * g[0], ph[1] - m_mf * g[1], ph[2] - m_mf * g[2]};
+                pixel(x, gv, hv, cs, out + 3 * x);
+            } else {
+                pixel(x, gv, hv, m_photo.pixel(x, y), out + 3 * x);
+            }
+        }
+    }
+
+private:
+    // Per row: the grid and the half-size sky interpolated vertically once, then each pixel
+    // interpolates horizontally.
+    void prepare_row(int y, float* gv, float* hv) const {
+        const int j = y >> m_rp.shift;
+        const float ty = float(y & (m_rp.step - 1)) / float(m_rp.step);
+        const float* ga = m_rp.values.row(j);
+        const float* gb = m_rp.values.row(j + 1);
+        for (int i = 0; i < 6 * m_rp.gw; ++i) gv[i] = ga[i] + ty * (gb[i] - ga[i]);
+        const float* c0 = m_cr1.row(m_half_y.i0[std::size_t(y)]);
+        const float* c1 = m_cr1.row(m_half_y.i1[std::size_t(y)]);
+        const float hy = m_half_y.t[std::size_t(y)];
+        for (int i = 0; i < 3 * m_hw; ++i) hv[i] = c0[i] + hy * (c1[i] - c0[i]);
+        if (m_cloud_map) {
+            const float* q0 = m_cloud_map->row(m_quarter_y.i0[std::size_t(y)]);
+            const float* q1 = m_cloud_map->row(m_quarter_y.i1[std::size_t(y)]);
+            const float qy = m_quarter_y.t[std::size_t(y)];
+            float* cv = hv + 3 * m_hw;
+            for (int i = 0; i < 2 * m_qw; ++i) cv[i] = q0[i] + qy * (q1[i] - q0[i]);
+        }
+    }
+
+    void pixel(int x, const float* gv, const float* hv, const float* cs_px, float o[3]) const {
+        const int i = x >> m_rp.shift;
+        const float tx = float(x & (m_rp.step - 1)) / float(m_rp.step);
+        const float* g0 = gv + 6 * i;
+        const float* g1 = g0 + 6;
+        const float* h0 = hv + 3 * m_half_x.i0[std::size_t(x)];
+        const float* h1 = hv + 3 * m_half_x.i1[std::size_t(x)];
+        const float hx = m_half_x.t[std::size_t(x)];
+        float cloud = 0.0f;
+        if (m_cloud_map) {
+            const float* q0 = hv + 3 * m_hw + 2 * m_quarter_x.i0[std::size_t(x)];
+            const float* q1 = hv + 3 * m_hw + 2 * m_quarter_x.i1[std::size_t(x)];
+            const float qx = m_quarter_x.t[std::size_t(x)];
+            cloud = q0[0] + qx * (q1[0] - q0[0]);
+            if (m_halo_clear) cloud -= m_mf * (q0[1] + qx * (q1[1] - q0[1]));
+        }
+        const float mix = (1.0f - cloud) * m_tf, keep = 1.0f - mix;  // c + (1 - c)(1 - t) = 1 - (1 - c) t
+        for (int c = 0; c < 3; ++c) {
+            const float ratio = g0[c] + tx * (g1[c] - g0[c]);
+            const float paper = g0[3 + c] + tx * (g1[3 + c] - g0[3 + c]);
+            const float r1 = h0[c] + hx * (h1[c] - h0[c]);
+            o[c] = cs_px[c] * ratio * keep + mix * (m_tf * r1 + paper);
+        }
+    }
+
+    const ImageF& m_photo;
+    const CoarseGrid& m_rp;
+    const ImageF& m_cr1;
+    const imaging::ExpandTaps &m_half_x, &m_half_y, &m_quarter_x, &m_quarter_y;
+    const MapCrop& m_glare;
+    const ImageF* m_cloud_map = nullptr;
+    float m_tf = 0, m_mf = 0;
+    bool m_halo_clear = false, m_remove_glare = false;
+    int m_hw = 0, m_qw = 0;
+};
+
+class SkyLayerPass final : public Pass {
+public:
+    const PassInfo& info() const override {
+        static const PassInfo k{"Sky layer",
+                                "6.1 (eq. 12, the photo's sky relit by f1 / f0)",
+                                {{"photo", Varies::photo},
+                                 {"plan.cloud_split", Varies::photo},
+                                 {"plan.glare", Varies::photo},
+                                 {"rp", Varies::sun},
+                                 {"buf.sky_half", Varies::sun},
+                                 {"t", Varies::sun},
+                                 {"moved", Varies::sun}},
+                                {"sky", "quarter_x", "quarter_y"},
+                                {"sky", "cloud_mask"}};
+        return k;
+    }
+
+    Status run(FrameState& f) const override {
+        constexpr int kSmall = RelightPlan::Data::kSmallFactor;
+        const int qw = (f.w + kSmall - 1) / kSmall, qh = (f.h + kSmall - 1) / kSmall;
+        f.quarter_x.emplace(f.w, qw, kSmall);
+        f.quarter_y.emplace(f.h, qh, kSmall);
+        f.sky = std::make_unique<SkyRows>(f);
+        if (f.keep_aovs()) f.publish("cloud_mask", f.plan.scene->cloud_mask);
+        return Status::ok();
+    }
+};
+
+}  // namespace
+
+const Pass& sky_layer() {
+    static const SkyLayerPass k;
+    return k;
+}
+
+}  // namespace sunshift::render::passes

@@ -1,0 +1,81 @@
+// Pass sun_disc (paper 5.1): the new sun's disc, the atmosphere's transmitted solar radiance
+// with limb darkening (Sky::sun_radiance) over the disc of the (scaled) solar radius, dimmed
+// by the soft cloud mask in front of it, in photo units, on its bounding box. Not drawn when
+// its centre is off the frame by more than its radius, nor with settings.sun.disc off. The
+// composite pass adds it after the blend (its radiance is 10^5-10^6 times the sky's).
+//   reads  plan: camera, cos_disc, disc_radius_px, exposure; scene cloud_mask; sun1
+//   writes sun_disc
+//   layers sun
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include <sunshift/atmosphere/sky.h>
+
+#include "render/frame_state.h"
+#include "render/passes/passes.h"
+
+namespace sunshift::render::passes {
+namespace {
+
+class SunDiscPass final : public Pass {
+public:
+    const PassInfo& info() const override {
+        static const PassInfo k{"Sun disc",
+                                "5.1 (direct sunlight, tau L_d of eq. 6)",
+                                {{"plan.camera", Varies::photo},
+                                 {"scene.cloud_mask", Varies::photo},
+                                 {"sun1", Varies::sun},
+                                 {"settings.sun.size", Varies::settings}},
+                                {"sun_disc"},
+                                {"sun"}};
+        return k;
+    }
+
+    Status run(FrameState& f) const override {
+        const RelightPlan::Data& p = f.plan;
+        const analysis::Scene& sc = *p.scene;
+        MapCrop& disc = f.sun_disc;
+        double px = 0, py = 0;
+        if (f.settings.sun.disc && p.camera.project(f.sun1, px, py)) {
+            const double rad = p.disc_radius_px + 2.0;
+            const int bx0 = std::max(0, int(px - rad)), bx1 = std::min(f.w, int(px + rad) + 1);
+            const int by0 = std::max(0, int(py - rad)), by1 = std::min(f.h, int(py + rad) + 1);
+            if (bx1 > bx0 && by1 > by0) {
+                disc.x0 = bx0;
+                disc.y0 = by0;
+                disc.values = ImageF(bx1 - bx0, by1 - by0, 3, 0.0f);
+                for (int y = by0; y < by1; ++y)
+                    for (int x = bx0; x < bx1; ++x) {
+                        const glm::dvec3 v = p.camera.direction(x + 0.5, y + 0.5);
+                        if (glm::dot(v, f.sun1) < p.cos_disc) continue;
+                        const atmosphere::Rgb l = p.sky->sun_radiance(p.camera_pos, v, f.sun1, f.settings.sun.size);
+                        const double k = p.exposure * (1.0 - (sc.cloud_mask.empty() ? 0.0 : sc.cloud_mask.at(x, y, 0)));
+                        float* o = disc.values.pixel(x - bx0, y - by0);
+                        o[0] = float(k * l.x);
+                        o[1] = float(k * l.y);
+                        o[2] = float(k * l.z);
+                    }
+            }
+        }
+        if (f.keep_aovs()) {
+            ImageF layer(f.w, f.h, 3, 0.0f);
+            if (!disc.values.empty())
+                for (int y = 0; y < disc.values.height(); ++y)
+                    for (int x = 0; x < disc.values.width(); ++x)
+                        for (int c = 0; c < 3; ++c) layer.at(disc.x0 + x, disc.y0 + y, c) = disc.values.at(x, y, c);
+            f.publish("sun", std::move(layer));
+        }
+        return Status::ok();
+    }
+};
+
+}  // namespace
+
+const Pass& sun_disc() {
+    static const SunDiscPass k;
+    return k;
+}
+
+}  // namespace sunshift::render::passes

@@ -1,0 +1,63 @@
+// Render test fixture (render_fixture.h).
+#include "render/render_fixture.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include <sunshift/analysis/analyze.h>
+#include <sunshift/atmosphere/sky.h>
+#include <sunshift/core/color.h>
+
+#include "atmosphere/atmosphere_fixture.h"
+#include "imaging/filters.h"
+#include "support/test_env.h"
+
+namespace sunshift::test {
+
+const Photo& palm_island() {
+    static const Photo p = [] {
+        Photo q;
+        REQUIRE(io::read_image(photo("cumulus_sea_palm_island_01.png").string(), q.img).is_ok());
+        REQUIRE(analysis::analyze(q.img.rgb, q.img.info, analysis::AnalysisSettings{}, ExecContext(), q.scene).is_ok());
+        return q;
+    }();
+    return p;
+}
+
+Photo downsized_photo(const char* name, int factor) {
+    Photo q;
+    io::LoadedImage full;
+    REQUIRE(io::read_image(photo(name).string(), full).is_ok());
+    q.img.rgb = imaging::downsample(full.rgb, factor, ExecContext());
+    q.img.info = full.info;
+    q.img.info.path.clear();
+    REQUIRE(analysis::analyze(q.img.rgb, q.img.info, analysis::AnalysisSettings{}, ExecContext(), q.scene).is_ok());
+    return q;
+}
+
+render::Frame render_at(const Photo& p, render::RelightSettings s, const ExecContext& ctx) {
+    const atmosphere::Sky sky(default_luts());
+    s.keep_aovs = true;
+    render::Frame f;
+    REQUIRE(render::relight(p.img.rgb, p.scene, sky, s, ctx, f).is_ok());
+    return f;
+}
+
+double psnr(const ImageF& a, const ImageF& b, const ImageF& alpha, bool sky) {
+    double se = 0, n = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x) {
+            if ((alpha.at(x, y, 0) > 0.5f) != sky) continue;
+            for (int c = 0; c < 3; ++c) {
+                const double d = linear_to_srgb(std::clamp(double(a.at(x, y, c)), 0.0, 1.0)) -
+                                 linear_to_srgb(std::clamp(double(b.at(x, y, c)), 0.0, 1.0));
+                se += d * d;
+                n += 1;
+            }
+        }
+    return 10.0 * std::log10(1.0 / std::max(se / n, 1e-12));
+}
+
+}  // namespace sunshift::test

@@ -1,0 +1,27 @@
+// Photos analysed once and relit, shared by the render tests.
+#pragma once
+
+#include <sunshift/analysis/scene.h>
+#include <sunshift/io/image_io.h>
+#include <sunshift/render/relight.h>
+
+namespace sunshift::test {
+
+struct Photo {
+    io::LoadedImage img;
+    analysis::Scene scene;
+};
+
+/// cumulus_sea_palm_island_01.png (768 x 512), analysed with the default settings, once.
+const Photo& palm_island();
+
+/// A shipped photo at 1/factor size per axis (1: as it is), analysed.
+Photo downsized_photo(const char* name, int factor = 4);
+
+/// One frame of `p` with the test atmosphere (default LUT sizes), keep_aovs on.
+render::Frame render_at(const Photo& p, render::RelightSettings s, const ExecContext& ctx = {});
+
+/// PSNR in display (sRGB) values over the pixels where (alpha > 0.5) == sky.
+double psnr(const ImageF& a, const ImageF& b, const ImageF& alpha, bool sky);
+
+}  // namespace sunshift::test
