@@ -74,7 +74,7 @@ TEST_CASE("the pass list: unique names, each layer published by the pass that na
 TEST_CASE("half and quarter scale: the frame at that size, close to the full frame downsampled", "[render][passes][quality]") {
     const test::Photo& p = test::palm_island();  // 768 x 512
     const Frame full = test::render_at(p, sun_at(10.0, 5.0));
-    for (int scale : {2}) {
+    for (int scale : {2, 4}) {
         INFO("scale " << scale);
         RelightSettings s = sun_at(10.0, 5.0);
         s.quality.scale = scale;

@@ -1,7 +1,8 @@
 // Pass sun_disc (paper 5.1): the new sun's disc, the atmosphere's transmitted solar radiance
 // with limb darkening (Sky::sun_radiance) over the disc of the (scaled) solar radius, dimmed
 // by the soft cloud mask in front of it, in photo units, on its bounding box. Not drawn when
-// its centre is off the frame by more than its radius, nor with settings.sun.disc off. The
+// its centre is off the frame by more than its radius, nor with settings.sun.disc off; a disc
+// narrower than a pixel goes into the pixel it lies in with its flux. The
 // composite pass adds it after the blend (its radiance is 10^5-10^6 times the sky's).
 //   reads  plan: camera, cos_disc, disc_radius_px, exposure; scene cloud_mask; sun1
 //   writes sun_disc
@@ -18,6 +19,29 @@
 
 namespace sunshift::render::passes {
 namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A disc narrower than a pixel (a half- or quarter-scale frame, a small --sun-size) covers no
+// pixel centre. Its light goes into the pixel it lies in, keeping its flux: radiance x the
+// disc's solid angle pi (a r)^2 over the pixel's solid angle (1 / f^2 at the centre of a
+// pinhole of focal length f pixels), a the angular radius x the size scale. Otherwise a
+// preview would lose its sun.
+void splat_subpixel_disc(const FrameState& f, double px, double py, MapCrop& disc) {
+    const RelightPlan::Data& p = f.plan;
+    const int x = int(px), y = int(py);
+    if (!disc.contains(x, y) || x < 0 || y < 0 || x >= f.w || y >= f.h) return;
+    const double radius_rad = std::acos(std::clamp(p.cos_disc, -1.0, 1.0));
+    const double focal_px = 0.5 * f.h / std::tan(0.5 * p.camera_settings.vfov_deg * kPi / 180.0);
+    const double cover = std::min(1.0, kPi * radius_rad * radius_rad * focal_px * focal_px);
+    const atmosphere::Rgb l = p.sky->sun_radiance(p.camera_pos, f.sun1, f.sun1, f.settings.sun.size);
+    const analysis::Scene& sc = *p.scene;
+    const double k = cover * p.exposure * (1.0 - (sc.cloud_mask.empty() ? 0.0 : sc.cloud_mask.at(x, y, 0)));
+    float* o = disc.values.pixel(x - disc.x0, y - disc.y0);
+    o[0] = float(k * l.x);
+    o[1] = float(k * l.y);
+    o[2] = float(k * l.z);
+}
 
 class SunDiscPass final : public Pass {
 public:
@@ -46,6 +70,7 @@ public:
                 disc.x0 = bx0;
                 disc.y0 = by0;
                 disc.values = ImageF(bx1 - bx0, by1 - by0, 3, 0.0f);
+                bool covered = false;
                 for (int y = by0; y < by1; ++y)
                     for (int x = bx0; x < bx1; ++x) {
                         const glm::dvec3 v = p.camera.direction(x + 0.5, y + 0.5);
@@ -56,7 +81,9 @@ public:
                         o[0] = float(k * l.x);
                         o[1] = float(k * l.y);
                         o[2] = float(k * l.z);
+                        covered = true;
                     }
+                if (!covered) splat_subpixel_disc(f, px, py, disc);
             }
         }
         if (f.keep_aovs()) {

@@ -92,7 +92,11 @@ double disc_visibility(const RelightPlan::Data& p, const glm::dvec3& sun, double
             vis += alpha.at(x, y, 0) * (1.0 - (cloud.empty() ? 0.0 : cloud.at(x, y, 0)));
             n += 1.0;
         }
-    return n > 0 ? vis / n : (el > 0 ? 1.0 : 0.0);
+    if (n > 0) return vis / n;
+    // A disc narrower than a pixel (a reduced-scale frame, a small --sun-size) covers no pixel
+    // centre: the pixel it lies in decides, as at full size the disc's own pixels do.
+    const int x = std::clamp(int(px), 0, w - 1), y = std::clamp(int(py), 0, h - 1);
+    return alpha.at(x, y, 0) * (1.0 - (cloud.empty() ? 0.0 : cloud.at(x, y, 0)));
 }
 
 // Light on the foreground's surfaces from the sun (scaled by its visible fraction `vis`)
