@@ -93,6 +93,7 @@ add_executable(sunshift
     cli/cmd_sky.cpp
     cli/cmd_convert.cpp
     cli/cmd_info.cpp
+    cli/cmd_passes.cpp
     cli/main.cpp
 )
 target_link_libraries(sunshift PRIVATE sunshift::sunshift CLI11::CLI11 opencv_core

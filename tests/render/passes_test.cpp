@@ -7,6 +7,8 @@
 #include <set>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include <sunshift/atmosphere/sky.h>
 #include <sunshift/render/relight.h>
 
@@ -14,6 +16,7 @@
 #include "imaging/filters.h"
 #include "render/plan/plan.h"
 #include "render/render_fixture.h"
+#include "support/test_env.h"
 
 using namespace sunshift;
 using namespace sunshift::render;
@@ -187,4 +190,20 @@ TEST_CASE("the sun disc and the moved glare can be left out", "[render][passes]"
     CHECK(with.hdr.at(600, 400, 0) == without.hdr.at(600, 400, 0));
     CHECK(with.hdr.at(20, 20, 2) == without.hdr.at(20, 20, 2));
     CHECK(with.hdr.at(150, 60, 0) > without.hdr.at(150, 60, 0));
+}
+
+TEST_CASE("sunshift passes lists the frame's passes in order, as text and JSON", "[render][passes][cli]") {
+    const std::vector<PassDescription> list = frame_passes();
+    const test::RunResult j = test::run_cli("passes --json");
+    REQUIRE(j.exit_code == 0);
+    const auto parsed = nlohmann::json::parse(j.out);
+    REQUIRE(parsed.size() == list.size());
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        CHECK(parsed[i]["name"] == list[i].name);
+        CHECK(parsed[i]["inputs"]["sun"].size() == list[i].sun_inputs.size());
+    }
+    const test::RunResult t = test::run_cli("passes");
+    REQUIRE(t.exit_code == 0);
+    CHECK(t.out.find(" 1. Sun placement") != std::string::npos);
+    CHECK(t.out.find("Laplacian blend  [6.3") != std::string::npos);
 }

@@ -17,7 +17,7 @@ namespace {
 class TransferPass final : public Pass {
 public:
     const PassInfo& info() const override {
-        static const PassInfo k{"Colour transfer grid",
+        static const PassInfo k{"Colour transfer",
                                 "6.1 (colour transfer, eq. 12)",
                                 {{"plan.transfer", Varies::photo},
                                  {"plan.f0", Varies::photo},
