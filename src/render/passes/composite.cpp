@@ -2,8 +2,9 @@
 // the new sun's disc added behind the foreground by the sky alpha (after the blend: its
 // radiance is 10^5-10^6 times the sky's and the pyramid's band-limited weights would ring
 // around it) and only once the sun has moved (an unmoved sun is the photo's own), then the
-// exposure 2^EV. Fused for speed with the tone map's statistics, gathered on every other pixel
-// each way in the same pass (a second pass over the frame cost more than the statistics).
+// exposure 2^EV. Fused with the tone map's statistics, gathered on every other pixel each way
+// in the same pass: they need the exposed values, and a separate pass would read the whole
+// frame again (13 MB at 1210 x 907) for a quarter of its pixels.
 //   reads  frame.hdr (blend), sun_disc, moved; scene sky_alpha; settings.tone_map
 //   writes frame.hdr (linear HDR, final), frame.image (its copy, >= 0, for the tone map),
 //          tone_stats
