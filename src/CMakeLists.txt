@@ -16,6 +16,7 @@ add_library(sunshift_lib STATIC
     analysis/clouds.cpp
     analysis/cloud_texture.cpp
     analysis/depth.cpp
+    analysis/evaluate.cpp
     analysis/display.cpp
     analysis/horizon.cpp
     analysis/sky_border.cpp
@@ -92,6 +93,7 @@ add_executable(sunshift
     cli/cmd_render.cpp
     cli/cmd_sky.cpp
     cli/cmd_convert.cpp
+    cli/cmd_evaluate.cpp
     cli/cmd_info.cpp
     cli/cmd_passes.cpp
     cli/main.cpp

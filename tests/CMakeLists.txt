@@ -12,6 +12,7 @@ add_executable(sunshift_tests
     analysis/bundle_test.cpp
     analysis/clouds_test.cpp
     analysis/depth_model_test.cpp
+    analysis/evaluate_test.cpp
     analysis/horizon_test.cpp
     analysis/photos_test.cpp
     analysis/sky_border_test.cpp

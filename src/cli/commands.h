@@ -26,6 +26,8 @@ Status sun_flags(const std::string& click, bool no_sun, analysis::SunSettings& s
 RunFn add_analyze_command(CLI::App& app);
 /// `sunshift render INPUT -o OUT`: relight a photo or bundle for a new sun.
 RunFn add_render_command(CLI::App& app, const std::string& command_line);
+/// `sunshift evaluate GT_DIR`: score the analysis against ground truth.
+RunFn add_evaluate_command(CLI::App& app);
 /// `sunshift passes`: the passes of a relit frame, in order.
 RunFn add_passes_command(CLI::App& app);
 /// `sunshift precompute`: fill the atmosphere LUT cache.

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
     commands["info"] = add_info_command(app);
     commands["convert"] = add_convert_command(app, cmdline);
     commands["analyze"] = add_analyze_command(app);
+    commands["evaluate"] = add_evaluate_command(app);
     commands["render"] = add_render_command(app, cmdline);
     commands["passes"] = add_passes_command(app);
     commands["sky"] = add_sky_command(app, cmdline);

@@ -1,0 +1,100 @@
+// Scores of the analysis against ground truth: the metrics in closed form, and `sunshift
+// evaluate` on the ground truth shipped in tests/data/groundtruth.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include <sunshift/analysis/evaluate.h>
+
+#include "support/test_env.h"
+
+using namespace sunshift;
+using namespace sunshift::analysis;
+
+TEST_CASE("mask IoU and agreement of known shapes", "[analysis][evaluate]") {
+    // a: columns 0-5 of a 10 x 4 image; b: columns 3-9. Intersection 3 x 4, union 10 x 4.
+    ImageF a(10, 4, 1, 0.0f), b(10, 4, 1, 0.0f), within(10, 4, 1, 0.0f);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 10; ++x) {
+            a.at(x, y, 0) = x < 6 ? 1.0f : 0.0f;
+            b.at(x, y, 0) = x >= 3 ? 1.0f : 0.0f;
+            within.at(x, y, 0) = y < 2 ? 1.0f : 0.0f;
+        }
+    CHECK(mask_iou(a, b) == Approx(12.0 / 40.0));
+    CHECK(mask_iou(a, a) == 1.0);
+    CHECK(mask_iou(ImageF(3, 3, 1, 0.0f), ImageF(3, 3, 1, 0.0f)) == 1.0);  // nothing in either
+    // Agreement: columns 3-5 both in, none both out: 3 of 10 per row, the same within rows 0-1.
+    CHECK(mask_agreement(a, b) == Approx(0.3));
+    CHECK(mask_agreement(a, b, within) == Approx(0.3));
+    CHECK(mask_agreement(a, a, within) == 1.0);
+}
+
+TEST_CASE("horizon errors: roll as lines (modulo 180 degrees), height at the centre column", "[analysis][evaluate]") {
+    Line level, tilted;
+    level.intercept_px = 100.0;
+    tilted.slope = std::tan(30.0 * 3.14159265358979 / 180.0);
+    tilted.intercept_px = 100.0 - tilted.slope * 200.0;  // crosses y = 100 at x = 200
+    HorizonError e = horizon_error(tilted, level, 400, 300);
+    CHECK(e.roll_deg == Approx(30.0));
+    CHECK(e.mid_height == Approx(0.0).margin(1e-12));
+    Line lower = level;
+    lower.intercept_px = 130.0;
+    e = horizon_error(lower, level, 400, 300);
+    CHECK(e.roll_deg == 0.0);
+    CHECK(e.mid_height == Approx(0.1));
+    // -80 and +80 degrees are 20 degrees apart as lines.
+    Line a, b;
+    a.slope = std::tan(-80.0 * 3.14159265358979 / 180.0);
+    b.slope = std::tan(80.0 * 3.14159265358979 / 180.0);
+    CHECK(horizon_error(a, b, 100, 100).roll_deg == Approx(20.0));
+    // The scene's horizon: its crossings of x = 0 and x = width.
+    Scene sc;
+    sc.width = 200;
+    sc.horizon.y_left_px = 50.0;
+    sc.horizon.y_right_px = 250.0;
+    CHECK(horizon_line(sc).roll_deg() == Approx(45.0));
+    CHECK(horizon_line(sc).y_at(100.0) == Approx(150.0));
+}
+
+TEST_CASE("summaries: mean, median of odd and even counts, nearest-rank p90", "[analysis][evaluate]") {
+    const Summary s = summarise({5, 1, 4, 2, 3});
+    CHECK(s.n == 5);
+    CHECK(s.mean == Approx(3.0));
+    CHECK(s.median == 3.0);
+    CHECK(s.p90 == 5.0);
+    CHECK(s.min == 1.0);
+    CHECK(s.max == 5.0);
+    CHECK(summarise({1, 2, 3, 4}).median == Approx(2.5));
+    std::vector<double> ten;
+    for (int i = 1; i <= 10; ++i) ten.push_back(i);
+    CHECK(summarise(ten).p90 == 9.0);
+    CHECK(summarise({}).n == 0);
+}
+
+TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][evaluate][cli]") {
+    const std::string dir = (std::filesystem::path(SUNSHIFT_TEST_SOURCE_DIR) / "data" / "groundtruth" / "uav").string();
+    const test::RunResult r = test::run_cli("evaluate --json -q " + test::quote(dir));
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    REQUIRE(j["images"].size() == 3);
+    for (const auto& im : j["images"]) {
+        INFO(im["name"]);
+        // Every frame's sky is found well (0.88-0.97 today).
+        CHECK(im["sky_iou"].get<double>() >= 0.85);
+        CHECK(im["cloud_accuracy"].is_null());  // no cloud truth in this set
+        CHECK(!im["sky_only_split"].get<bool>());
+    }
+    // The 24 and 5 degree rolls are found (3.2 and 2.0 degrees off today); the 55 degree one
+    // is not yet (the horizon-at-any-roll work).
+    CHECK(j["images"][0]["roll_error_deg"].get<double>() <= 5.0);
+    CHECK(j["images"][2]["roll_error_deg"].get<double>() <= 5.0);
+    CHECK(j["summary"]["sky_iou"]["n"] == 3);
+    CHECK(j["summary"]["roll_error_deg"]["median"].get<double>() <= 5.0);
+    // Bad folders: a clear error naming them.
+    const test::RunResult bad = test::run_cli("evaluate " + test::quote(dir + "/images"));
+    CHECK(bad.exit_code == 2);
+    CHECK(bad.err.find("no images/ folder") != std::string::npos);
+}
