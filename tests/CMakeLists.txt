@@ -73,10 +73,12 @@ if(NOT IS_DIRECTORY "${SUNSHIFT_PHOTOS_DIR}")
                    "(no folder ${SUNSHIFT_PHOTOS_DIR}; set SUNSHIFT_PHOTOS_DIR to include them)")
     set(_sunshift_test_spec TEST_SPEC "~[collection]")
 endif()
+# The timeout only guards against hangs: under the sanitizers on a busy 2-core machine the
+# default-size LUT comparison took over 600 s (438 s in Release with the machine shared).
 catch_discover_tests(sunshift_tests
     ${_sunshift_test_spec}
     WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
-    PROPERTIES TIMEOUT 600)
+    PROPERTIES TIMEOUT 1500)
 
 # Regenerate the golden references (review the images, then commit them).
 add_custom_target(update-golden
