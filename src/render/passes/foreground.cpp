@@ -78,6 +78,10 @@ public:
     std::size_t scratch_floats() const override { return std::size_t(10 * m_photo.width()); }
 
     void row(int y, int x0, int x1, float* scratch, float* out) const override {
+        // Locals, not members, in the loops: a store through a float* may alias a float
+        // member, which would then be reloaded every iteration and the loop not vectorised.
+        const float g[3] = {m_g[0], m_g[1], m_g[2]};
+        const float beta = m_beta, hs = m_hs;
         const int n = x1 - x0;
         float* pr = scratch;
         float* pg = pr + n;
@@ -86,14 +90,14 @@ public:
         float* haze = pl + n;
         float* mixed = haze + 3 * n;
         const float* ph = m_photo.row(y) + 3 * x0;  // indexed by x - x0
-        if (m_beta > 0.0f) {
+        if (beta > 0.0f) {
             const float* fill0 = m_fill.row(m_quarter_y.i0[std::size_t(y)]);
             const float* fill1 = m_fill.row(m_quarter_y.i1[std::size_t(y)]);
             const float ty = m_quarter_y.t[std::size_t(y)];
             const float* a = m_alpha.row(y);
             for (int x = x0; x < x1; ++x) {
                 const int i = x - x0;
-                const float k = m_beta * foreground_hole(a[x]);
+                const float k = beta * foreground_hole(a[x]);
                 float* o = mixed + 3 * i;
                 if (k <= 0.0f) {
                     for (int c = 0; c < 3; ++c) o[c] = ph[3 * i + c];
@@ -124,20 +128,20 @@ public:
                 float* plane[3] = {pr, pg, pbl};
                 for (int c = 0; c < 3; ++c) {
                     const float hz = std::min(h0[c], 0.8f * std::max(q[c], 0.0f));
-                    plane[c][i] = (q[c] - hz) * m_g[c];
+                    plane[c][i] = (q[c] - hz) * g[c];
                     haze[std::size_t(3 * i + c)] = h0[c] > 1e-12f ? hz * (h1[c] / h0[c]) : 0.0f;
                 }
             }
         } else {
             for (int i = 0; i < n; ++i) {
-                pr[i] = ph[3 * i] * m_g[0];
-                pg[i] = ph[3 * i + 1] * m_g[1];
-                pbl[i] = ph[3 * i + 2] * m_g[2];
+                pr[i] = ph[3 * i] * g[0];
+                pg[i] = ph[3 * i + 1] * g[1];
+                pbl[i] = ph[3 * i + 2] * g[2];
             }
         }
         if (m_hunt) {
             for (int i = 0; i < n; ++i) pl[i] = float(kLumR) * pr[i] + float(kLumG) * pg[i] + float(kLumB) * pbl[i];
-            for (float* plane : {pr, pg, pbl}) hunt_plane(plane, pl, n, m_hs);
+            for (float* plane : {pr, pg, pbl}) hunt_plane(plane, pl, n, hs);
         }
         float* fg = out + 3 * x0;
         for (int i = 0; i < n; ++i) {

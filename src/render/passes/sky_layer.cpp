@@ -50,14 +50,17 @@ public:
         float* gv = scratch;
         float* hv = scratch + 6 * m_rp.gw;
         prepare_row(y, gv, hv);
+        // The per-pixel constants as locals (a float store may alias a float member).
+        const Consts k{m_tf, m_mf, m_halo_clear, m_cloud_map != nullptr};
+        const float* photo_row = m_photo.row(y);
         for (int x = x0; x < x1; ++x) {
             if (m_remove_glare && m_glare.contains(x, y)) {
-                const float* ph = m_photo.pixel(x, y);
+                const float* ph = photo_row + 3 * x;
                 const float* g = m_glare.values.pixel(x - m_glare.x0, y - m_glare.y0);
-                const float cs[3] = {ph[0] - m_mf * g[0], ph[1] - m_mf * g[1], ph[2] - m_mf * g[2]};
-                pixel(x, gv, hv, cs, out + 3 * x);
+                const float cs[3] = {ph[0] - k.mf * g[0], ph[1] - k.mf * g[1], ph[2] - k.mf * g[2]};
+                pixel(k, x, gv, hv, cs, out + 3 * x);
             } else {
-                pixel(x, gv, hv, m_photo.pixel(x, y), out + 3 * x);
+                pixel(k, x, gv, hv, photo_row + 3 * x, out + 3 * x);
             }
         }
     }
@@ -84,7 +87,12 @@ private:
         }
     }
 
-    void pixel(int x, const float* gv, const float* hv, const float* cs_px, float o[3]) const {
+    struct Consts {
+        float tf, mf;
+        bool halo_clear, cloud;
+    };
+
+    void pixel(const Consts& k, int x, const float* gv, const float* hv, const float* cs_px, float o[3]) const {
         const int i = x >> m_rp.shift;
         const float tx = float(x & (m_rp.step - 1)) / float(m_rp.step);
         const float* g0 = gv + 6 * i;
@@ -93,19 +101,19 @@ private:
         const float* h1 = hv + 3 * m_half_x.i1[std::size_t(x)];
         const float hx = m_half_x.t[std::size_t(x)];
         float cloud = 0.0f;
-        if (m_cloud_map) {
+        if (k.cloud) {
             const float* q0 = hv + 3 * m_hw + 2 * m_quarter_x.i0[std::size_t(x)];
             const float* q1 = hv + 3 * m_hw + 2 * m_quarter_x.i1[std::size_t(x)];
             const float qx = m_quarter_x.t[std::size_t(x)];
             cloud = q0[0] + qx * (q1[0] - q0[0]);
-            if (m_halo_clear) cloud -= m_mf * (q0[1] + qx * (q1[1] - q0[1]));
+            if (k.halo_clear) cloud -= k.mf * (q0[1] + qx * (q1[1] - q0[1]));
         }
-        const float mix = (1.0f - cloud) * m_tf, keep = 1.0f - mix;  // c + (1 - c)(1 - t) = 1 - (1 - c) t
+        const float mix = (1.0f - cloud) * k.tf, keep = 1.0f - mix;  // c + (1 - c)(1 - t) = 1 - (1 - c) t
         for (int c = 0; c < 3; ++c) {
             const float ratio = g0[c] + tx * (g1[c] - g0[c]);
             const float paper = g0[3 + c] + tx * (g1[3 + c] - g0[3 + c]);
             const float r1 = h0[c] + hx * (h1[c] - h0[c]);
-            o[c] = cs_px[c] * ratio * keep + mix * (m_tf * r1 + paper);
+            o[c] = cs_px[c] * ratio * keep + mix * (k.tf * r1 + paper);
         }
     }
 
