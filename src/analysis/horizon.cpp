@@ -109,7 +109,17 @@ Horizon estimate_horizon(const SkyBorder& border, int width, int height,
                 best_c = c;
             }
         }
-    if (best_inliers > 0 && double(best_inliers) >= s.min_line_support * width) {
+    // Support is measured over the columns where the line lies inside the image: a steeply
+    // rolled horizon leaves through the top or the bottom and the columns beyond say
+    // nothing. At least 35 % of the width must be on it all the same (a short steep flank of
+    // a mountain is no horizon).
+    int line_columns = 0;
+    for (int x = 0; x < width; ++x) {
+        const double y = best_a * (x + 0.5) + best_c;
+        line_columns += y > 0.0 && y < height;
+    }
+    if (best_inliers > 0 && double(best_inliers) >= s.min_line_support * std::max(1, line_columns) &&
+        double(best_inliers) >= 0.35 * width) {
         // Least-squares refit on the inliers (pixel centres at x + 0.5).
         double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
         const double band = tol * std::sqrt(1.0 + best_a * best_a);

@@ -1,7 +1,9 @@
 // Horizon estimation and the camera that reproduces it.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <sunshift/analysis/analyze.h>
 #include <sunshift/core/camera.h>
@@ -32,6 +34,31 @@ TEST_CASE("a straight tilted sky border is the horizon; its angle is recovered",
         CHECK(hz.y_left_px == Approx(240.0 - a * 320.0).margin(1.0));
         CHECK(hz.y_right_px == Approx(240.0 + a * 320.0).margin(1.0));
     }
+}
+
+TEST_CASE("a steeply rolled horizon (50-58 degrees) leaving through the top and bottom is found", "[analysis][horizon]") {
+    // A UAV banking: the line crosses the frame from the top edge to the bottom edge, so the
+    // columns beyond its ends are all sky or all ground (border at 0 or at the bottom).
+    const int w = 480, h = 480;
+    for (const double deg : {50.0, -50.0, 58.0}) {
+        INFO("theta " << deg);
+        const double a = std::tan(deg * M_PI / 180.0);
+        const SkyBorder b = border_from(w, [&](double x) { return std::clamp(240.0 + a * (x - 240.0), 0.0, double(h)); });
+        const Horizon hz = estimate_horizon(b, w, h, HorizonSettings{});
+        CHECK(hz.method == "line");
+        CHECK(hz.theta_deg == Approx(deg).margin(0.3));
+        CHECK(hz.rho_px == Approx(0.0).margin(1.5));
+    }
+    // A short steep flank (a mountain's side over a quarter of the width) is no horizon.
+    const SkyBorder flank = border_from(w, [&](double x) {
+        return x < 120.0 ? 100.0 + 1.5 * x : 280.0 + 40.0 * std::sin(x / 9.0);
+    });
+    const Horizon hf = estimate_horizon(flank, w, h, HorizonSettings{});
+    CHECK(std::fabs(hf.theta_deg) < 40.0);
+    // Beyond the largest roll the fit may return (60 degrees), a line is a skyline.
+    const double a70 = std::tan(70.0 * M_PI / 180.0);
+    const SkyBorder steep = border_from(w, [&](double x) { return std::clamp(240.0 + a70 * (x - 240.0), 0.0, double(h)); });
+    CHECK(estimate_horizon(steep, w, h, HorizonSettings{}).method != "line");
 }
 
 TEST_CASE("an irregular skyline gives a level horizon through its lowest sky", "[analysis][horizon]") {

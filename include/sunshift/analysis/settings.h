@@ -51,12 +51,15 @@ struct HorizonSettings {
     /// the height where it crosses the image's centre column (pixels from the top).
     std::optional<double> angle_deg, height_px;
     /// A straight horizon is accepted when this fraction of the sky border's columns lie
-    /// within `line_tolerance` of one line. (0, 1]
+    /// within `line_tolerance` of one line, counting the columns where the line is inside the
+    /// image (a steeply rolled horizon leaves through the top or bottom), and at least 35 %
+    /// of the width in any case. (0, 1]
     double min_line_support = 0.6;
     /// Inlier distance of the line fit, as a fraction of the image height. (0, 0.2]
     double line_tolerance = 0.006;
-    /// Largest |roll| (degrees) the line fit may return; steeper lines are skylines.
-    double max_roll_deg = 35.0;
+    /// Largest |roll| (degrees) the line fit may return; steeper lines are skylines. 60: a
+    /// banking UAV; 35 (before) missed the 43-48 degree frames of the UAV ground truth.
+    double max_roll_deg = 60.0;
 };
 
 /// Camera intrinsics.
