@@ -47,8 +47,6 @@
 namespace sunshift::render::passes {
 namespace {
 
-double luminance_of(const glm::dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
-
 // Hunt effect (eq. 14) on one colour plane of a row: C'' = (C' / L')^s L' where L' > 0.
 // Branch-free with restrict pointers, one power per iteration, so it vectorises (GCC 12
 // gives up on if-converting three powers in one loop body).

@@ -29,8 +29,6 @@
 namespace sunshift::render::passes {
 namespace {
 
-double luminance_of(const glm::dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
-
 class GlarePass final : public Pass {
 public:
     const PassInfo& info() const override {

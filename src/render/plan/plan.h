@@ -171,6 +171,9 @@ analysis::Scene scene_at_scale(const analysis::Scene& scene, int k, const ExecCo
 /// invalid_argument unless `settings` agree with the plan's in what the plan depends on.
 Status check_plan_settings(const RelightPlan::Data& plan, const RelightSettings& settings);
 
+/// Rec.709 luminance of a linear colour in double.
+inline double luminance_of(const glm::dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
+
 /// Camera-relative azimuth and elevation (degrees) of a world direction.
 void az_el(const glm::dvec3& d, double& az_deg, double& el_deg);
 
