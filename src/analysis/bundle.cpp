@@ -16,7 +16,7 @@
 #include <sunshift/core/color.h>
 
 #include "imaging/filters.h"
-#include "io/atomic_file.h"
+#include <sunshift/io/atomic_file.h>
 
 namespace sunshift::analysis {
 namespace {
@@ -36,7 +36,7 @@ constexpr const char* kOverlay = "overlay.png";
 // A 1-channel (or RGB) map written as stored values, no colour encoding: PNG 8/16 bit, EXR
 // float. Atomic.
 Status write_map(const fs::path& path, const ImageF& img, OIIO::TypeDesc type) {
-    io::detail::AtomicFile file;
+    io::AtomicFile file;
     SUNSHIFT_RETURN_IF_ERROR(file.open(path.string()));
     const bool exr = path.extension() == ".exr";
     auto out = OIIO::ImageOutput::create(exr ? "openexr" : "png");
@@ -202,7 +202,7 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
     });
     for (const Status& r : results) SUNSHIFT_RETURN_IF_ERROR(r);
     // scene.json last: a bundle with a scene.json is complete.
-    io::detail::AtomicFile file;
+    io::AtomicFile file;
     SUNSHIFT_RETURN_IF_ERROR(file.open((d / "scene.json").string()));
     {
         std::ofstream out(file.temp_path());

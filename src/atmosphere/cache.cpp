@@ -23,7 +23,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "io/atomic_file.h"
+#include <sunshift/io/atomic_file.h>
 
 namespace sunshift::atmosphere {
 namespace {
@@ -173,7 +173,7 @@ Status save_luts(const std::string& path, const AtmosphereLuts& l) {
         specs[i].attribute("sunshift:checksum", hex(checksum(l)));
         specs[i].attribute("sunshift:atmosphere", to_json(l.settings));
     }
-    io::detail::AtomicFile file;
+    io::AtomicFile file;
     SUNSHIFT_RETURN_IF_ERROR(file.open(path));
     auto out = OIIO::ImageOutput::create("openexr");
     if (!out || !out->supports("multiimage"))

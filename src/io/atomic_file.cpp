@@ -1,5 +1,5 @@
 // Atomic replacement of a file by write-to-temporary + fsync + rename.
-#include "atomic_file.h"
+#include <sunshift/io/atomic_file.h>
 
 #include <cerrno>
 #include <chrono>
@@ -10,7 +10,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-namespace sunshift::io::detail {
+namespace sunshift::io {
 namespace {
 
 void fsync_path(const std::string& path, int flags) {
@@ -66,4 +66,4 @@ Status AtomicFile::commit() {
     return Status::ok();
 }
 
-}  // namespace sunshift::io::detail
+}  // namespace sunshift::io

@@ -22,7 +22,7 @@
 #include <sunshift/core/rng.h>
 #include <sunshift/version.h>
 
-#include "atomic_file.h"
+#include <sunshift/io/atomic_file.h>
 #include "input.h"
 
 namespace sunshift::io {
@@ -219,7 +219,7 @@ Status write_image(const std::string& path, const ImageF& rgb, const ImageF* alp
         buffer_type = OIIO::TypeDesc::UINT8;
     }
 
-    detail::AtomicFile file;
+    AtomicFile file;
     SUNSHIFT_RETURN_IF_ERROR(file.open(path));
     auto out = OIIO::ImageOutput::create(oiio_format_name(format));
     if (!out)

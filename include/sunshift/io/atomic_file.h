@@ -10,8 +10,10 @@
 
 #include <sunshift/core/status.h>
 
-namespace sunshift::io::detail {
+namespace sunshift::io {
 
+/// Used for every output sunshift writes (images, scene bundles, the LUT cache); public so that
+/// tools built on the library write the same way.
 class AtomicFile {
 public:
     AtomicFile() = default;
@@ -31,4 +33,4 @@ private:
     bool m_committed = false;
 };
 
-}  // namespace sunshift::io::detail
+}  // namespace sunshift::io
