@@ -75,8 +75,11 @@ if(NOT IS_DIRECTORY "${SUNSHIFT_PHOTOS_DIR}")
 endif()
 # The timeout only guards against hangs: under the sanitizers on a busy 2-core machine the
 # default-size LUT comparison took over 600 s (438 s in Release with the machine shared).
+# --warn NoTests: a ctest test whose name Catch does not match (a ';' in a TEST_CASE name cuts
+# it) fails instead of passing with no test run.
 catch_discover_tests(sunshift_tests
     ${_sunshift_test_spec}
+    EXTRA_ARGS --warn NoTests
     WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
     PROPERTIES TIMEOUT 1500)
 

@@ -79,7 +79,7 @@ Scene analyse_synthetic(const fs::path& photo, const fs::path& dir) {
 }
 }  // namespace
 
-TEST_CASE("scene bundle round trip; edited horizon and maps are honoured", "[analysis][bundle]") {
+TEST_CASE("scene bundle round trip: edited horizon and maps are honoured", "[analysis][bundle]") {
     test::TempDir tmp;
     const Scene sc = analyse_synthetic(tmp / "photo.png", tmp / "scene");
     for (const char* f : {"scene.json", "sky_mask.png", "sky_alpha.png", "sun_mask.png", "cloud_binary.png",

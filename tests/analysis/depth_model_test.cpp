@@ -56,7 +56,7 @@ std::string tiny_depth_model(int size) {
 
 }  // namespace
 
-TEST_CASE("an ONNX depth model runs through OpenCV dnn; a broken model is refused", "[analysis][depth]") {
+TEST_CASE("an ONNX depth model runs through OpenCV dnn: a broken model is refused", "[analysis][depth]") {
     test::TempDir tmp;
     {
         std::ofstream out(tmp / "tiny.onnx", std::ios::binary);

@@ -20,7 +20,7 @@ SkyBorder border_from(int w, const std::function<double(double)>& f) {
 }
 }  // namespace
 
-TEST_CASE("a straight tilted sky border is the horizon; its angle is recovered", "[analysis][horizon]") {
+TEST_CASE("a straight tilted sky border is the horizon: its angle is recovered", "[analysis][horizon]") {
     const int w = 640, h = 480;
     for (const double deg : {-12.0, -2.5, 0.0, 7.0, 20.0}) {
         INFO("theta " << deg);

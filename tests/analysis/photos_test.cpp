@@ -159,7 +159,7 @@ void write_depth(const fs::path& p, int w, int h, float value, bool with_nan = f
 }
 }  // namespace
 
-TEST_CASE("depth from a user file: honoured, resampled; NaN and wrong shape refused", "[analysis][depth][bad]") {
+TEST_CASE("depth from a user file: honoured, resampled: NaN and wrong shape refused", "[analysis][depth][bad]") {
     test::TempDir tmp;
     io::LoadedImage img;
     REQUIRE(io::read_image(test::photo("cumulus_sea_palm_island_01.png").string(), img).is_ok());  // 768x512
@@ -197,7 +197,7 @@ TEST_CASE("classical depth grows toward the horizon and orders the layers as fig
         }
 }
 
-TEST_CASE("sunshift analyze: bundle written; bad inputs give clear errors", "[analysis][cli][bad]") {
+TEST_CASE("sunshift analyze: bundle written: bad inputs give clear errors", "[analysis][cli][bad]") {
     test::TempDir tmp;
     const std::string ex = test::example_photo().string();
     auto r = test::run_cli("analyze '" + ex + "' -o '" + (tmp / "scene").string() + "' --timings");

@@ -157,7 +157,7 @@ TEST_CASE("an image with no sky and an all-sky image are reported and give usabl
     }
 }
 
-TEST_CASE("sky mask: smooth dark cloud hanging in the sky is sky; foliage, wires and texture are not", "[analysis][sky]") {
+TEST_CASE("sky mask: smooth dark cloud hanging in the sky is sky: foliage, wires and texture are not", "[analysis][sky]") {
     // A flat skyline at row 360 and four small things in the sky, none touching a side: a
     // smooth dark cloud base (the refinement's dark test cuts it out of the sky), a
     // dark-green blob, a dark blob with strong pixel texture, and a 2 px dark wire.

@@ -84,7 +84,7 @@ TEST_CASE("sky extension: a grey cloud deck that stops the sweep joins the sky",
     CHECK(extend_sky_border(img, sweep, hz, s, 35.0, ctx).rows == sweep.rows);
 }
 
-TEST_CASE("sky extension: a smooth lake under a thin shore stays ground; a reflection is cut", "[analysis][sky]") {
+TEST_CASE("sky extension: a smooth lake under a thin shore stays ground: a reflection is cut", "[analysis][sky]") {
     // Sky above row 200, a 3-row dark textured shore, then a lake mirroring the sky's
     // gradient (as smooth as the sky) down to the bottom.
     const int w = 480, h = 480, shore = 200;

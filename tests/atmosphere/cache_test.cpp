@@ -15,7 +15,7 @@ using namespace sunshift;
 using namespace sunshift::atmosphere;
 namespace fs = std::filesystem;
 
-TEST_CASE("settings JSON round-trips; unknown keys and bad values are refused", "[atmosphere][cache]") {
+TEST_CASE("settings JSON round-trips: unknown keys and bad values are refused", "[atmosphere][cache]") {
     AtmosphereSettings s = test::small_atmosphere(3);
     s.mie_density_scale = 2.5;
     AtmosphereSettings back;
@@ -29,7 +29,7 @@ TEST_CASE("settings JSON round-trips; unknown keys and bad values are refused", 
     CHECK(from_json("not json", back).code() == StatusCode::bad_input);
 }
 
-TEST_CASE("cache: save/load is exact; corrupt, truncated and stale files are rejected",
+TEST_CASE("cache: save/load is exact: corrupt, truncated and stale files are rejected",
           "[atmosphere][cache]") {
     test::TempDir dir;
     const AtmosphereLuts& luts = test::small_luts(2);

@@ -9,7 +9,7 @@
 
 using namespace sunshift;
 
-TEST_CASE("pixel -> direction -> pixel round-trips; the centre looks forward", "[core][camera]") {
+TEST_CASE("pixel -> direction -> pixel round-trips: the centre looks forward", "[core][camera]") {
     CameraSettings s;
     s.vfov_deg = 80;
     s.pitch_deg = 12;
@@ -32,7 +32,7 @@ TEST_CASE("pixel -> direction -> pixel round-trips; the centre looks forward", "
     CHECK_FALSE(cam.project(-c, qx, qy));
 }
 
-TEST_CASE("a level camera puts the horizon on the middle row; roll tilts it", "[core][camera]") {
+TEST_CASE("a level camera puts the horizon on the middle row: roll tilts it", "[core][camera]") {
     CameraSettings s;
     const PinholeCamera level(s, 400, 300);
     double px, py;

@@ -30,7 +30,9 @@ void write_raw(const std::string& path, int w, int h, int nch, OIIO::TypeDesc ty
     auto out = OIIO::ImageOutput::create(path);
     REQUIRE(out);
     REQUIRE(out->open(path, spec));
-    REQUIRE(out->write_image(type, data.data()));
+    // The buffer holds T (the file's sample type is the spec's): passing `type` here read a
+    // float buffer as halves.
+    REQUIRE(out->write_image(OIIO::TypeDesc(OIIO::BaseTypeFromC<T>::value), data.data()));
     REQUIRE(out->close());
 }
 
@@ -79,7 +81,7 @@ TEST_CASE("grey + alpha (2 channels) gives grey RGB and alpha", "[io]") {
     CHECK(img.alpha.at(1, 0, 0) == 1.0f);
 }
 
-TEST_CASE("half EXR and float TIFF are taken as linear; NaN is replaced and counted", "[io]") {
+TEST_CASE("half EXR and float TIFF are taken as linear: NaN is replaced and counted", "[io]") {
     TempDir dir;
     const std::vector<float> px = {0.5f, 2.0f, 1000.0f, std::nanf(""), 0.0f, 0.25f};
     write_raw((dir / "h.exr").string(), 2, 1, 3, OIIO::TypeDesc::HALF, px);

@@ -150,7 +150,7 @@ TEST_CASE("every format records version, command line and parameters", "[io][wri
     }
 }
 
-TEST_CASE("alpha round-trips through PNG and EXR; half EXR clamps at 65504", "[io][write]") {
+TEST_CASE("alpha round-trips through PNG and EXR: half EXR clamps at 65504", "[io][write]") {
     test::TempDir dir;
     ImageF rgb(4, 4, 3, 0.5f);
     rgb.at(0, 0, 0) = 1e6f;
@@ -166,7 +166,9 @@ TEST_CASE("alpha round-trips through PNG and EXR; half EXR clamps at 65504", "[i
         REQUIRE(!back.alpha.empty());
         CHECK(back.alpha.at(1, 1, 0) == 0.0f);
         CHECK(back.alpha.at(2, 1, 0) == Approx(0.5f).margin(1.0 / 255));
-        CHECK(back.rgb.at(3, 3, 1) == Approx(0.5f).margin(0.002));
+        // 8-bit PNG: a code near linear 0.5 is 0.0046 wide and the dither moves it by one
+        // (0.497 read back); a half EXR holds 0.5 exactly.
+        CHECK(back.rgb.at(3, 3, 1) == Approx(0.5f).margin(std::string(name) == "a.png" ? 0.008 : 1e-6));
         if (std::string(name) == "a.exr") CHECK(back.rgb.at(0, 0, 0) == 65504.0f);
     }
 }

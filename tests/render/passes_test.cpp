@@ -121,7 +121,7 @@ TEST_CASE("half and quarter scale: the frame at that size, close to the full fra
     CHECK(b.sun_azimuth_deg == Approx(a.sun_azimuth_deg).margin(1e-9));
 }
 
-TEST_CASE("a plan is made for one quality scale; other scales are refused", "[render][passes][quality][bad]") {
+TEST_CASE("a plan is made for one quality scale: other scales are refused", "[render][passes][quality][bad]") {
     const atmosphere::Sky sky(test::default_luts());
     RelightSettings s;
     s.quality.scale = 3;

@@ -164,7 +164,7 @@ TEST_CASE("a sun moved behind the foreground shows no disc", "[render]") {
     CHECK(luminance(g.hdr.pixel(150, 60)) > 10.0f);
 }
 
-TEST_CASE("Hunt effect: s falls with the sun and stays above grey; the paper's s greys a set sun", "[render]") {
+TEST_CASE("Hunt effect: s falls with the sun and stays above grey: the paper's s greys a set sun", "[render]") {
     const Photo& p = palm_island();
     RelightSettings s;
     s.sun.placement = SunPlacement::angles;
@@ -276,7 +276,7 @@ TEST_CASE("shifted transfer: deviations scaled as f, the change of mean passed t
     CHECK(validate(bad).is_ok());
 }
 
-TEST_CASE("Laplacian blend: constants stay constant; a hard mask leaves no seam", "[render][blend]") {
+TEST_CASE("Laplacian blend: constants stay constant: a hard mask leaves no seam", "[render][blend]") {
     const ImageF a(200, 150, 3, 0.7f), b(200, 150, 3, 0.7f);
     ImageF mask(200, 150, 1, 0.0f);
     for (int y = 0; y < 150; ++y)
@@ -340,7 +340,7 @@ TEST_CASE("golden: a small relit photo at noon, golden hour and sunset", "[rende
     }
 }
 
-TEST_CASE("sunshift render: bundle in, relit image out; bad placements refused", "[render][cli][bad]") {
+TEST_CASE("sunshift render: bundle in, relit image out: bad placements refused", "[render][cli][bad]") {
     test::TempDir tmp;
     const std::string photo = test::photo("cumulus_sea_palm_island_01.png").string();
     auto r = test::run_cli("analyze '" + photo + "' -o '" + (tmp / "scene").string() + "' -q");
