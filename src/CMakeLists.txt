@@ -21,6 +21,7 @@ add_library(sunshift_lib STATIC
     analysis/horizon.cpp
     analysis/sky_border.cpp
     analysis/sky_extend.cpp
+    analysis/sky_path.cpp
     analysis/sky_mask.cpp
     analysis/sun.cpp
     atmosphere/cache.cpp

@@ -24,6 +24,12 @@ Status validate(const AnalysisSettings& s) {
     SUNSHIFT_RETURN_IF_ERROR(range("horizon line support", s.horizon.min_line_support, 0.01, 1.0));
     SUNSHIFT_RETURN_IF_ERROR(range("horizon line tolerance", s.horizon.line_tolerance, 1e-4, 0.2));
     SUNSHIFT_RETURN_IF_ERROR(range("horizon max roll", s.horizon.max_roll_deg, 0.0, 89.0));
+    SUNSHIFT_RETURN_IF_ERROR(range("horizon loose line tolerance", s.horizon.loose_line_tolerance, 1e-4, 0.2));
+    SUNSHIFT_RETURN_IF_ERROR(range("horizon loose line support", s.horizon.loose_line_support, 0.01, 1.0));
+    SUNSHIFT_RETURN_IF_ERROR(range("sky path lambda", s.sky.path_lambda, 0.0, 100.0));
+    SUNSHIFT_RETURN_IF_ERROR(range("sky path tau", s.sky.path_tau, 0.0, 10.0));
+    SUNSHIFT_RETURN_IF_ERROR(range("sky path edge", s.sky.path_edge, 0.0, 100.0));
+    SUNSHIFT_RETURN_IF_ERROR(range("sky path rise", s.sky.path_rise, 0.0, 100.0));
     if (s.horizon.angle_deg) SUNSHIFT_RETURN_IF_ERROR(range("--horizon-angle", *s.horizon.angle_deg, -89.0, 89.0));
     if (s.horizon.x1 && s.horizon.x2 && *s.horizon.x1 == *s.horizon.x2)
         return Status::invalid_argument("--horizon: the two points must differ in x");
@@ -98,6 +104,11 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
         border = extend_sky_border(display, border, sc.horizon, s.sky, s.horizon.max_roll_deg, ctx);
         if ((!trusted && border.extended_px > 0) || border.cut_px > 0)
             sc.horizon = estimate_horizon(border, w, h, s.horizon);
+        // The border as one path over all columns; the horizon follows it.
+        if (s.sky.refine) {
+            border = refine_border_path(display, border, s.sky, ctx);
+            if (border.path_moved_px > 0) sc.horizon = estimate_horizon(border, w, h, s.horizon);
+        }
         choose_vfov(s.camera, info, sc.camera);
         const std::string source = sc.camera.vfov_source;
         sc.camera = camera_from_horizon(sc.horizon, w, h, sc.camera.vfov_deg);
@@ -108,6 +119,7 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
         build_sky_mask(display, border, sc.horizon, s.sky, ctx, sc.sky_mask, sc.sky_alpha, sc.sky);
         sc.sky.extended = border.extended_px;
         sc.sky.cut = border.cut_px;
+        sc.sky.path_moved = border.path_moved_px;
     }
     {
         ScopedTimer t(timings, "Sun");

@@ -79,13 +79,17 @@ json settings_json(const AnalysisSettings& s) {
                 {"fill_fraction", s.sun.fill_fraction}, {"min_seed_luminance", s.sun.min_seed_luminance},
                 {"min_confidence", s.sun.min_confidence}, {"min_falloff", s.sun.min_falloff}};
     j["horizon"] = {{"min_line_support", s.horizon.min_line_support},
-                    {"line_tolerance", s.horizon.line_tolerance}, {"max_roll_deg", s.horizon.max_roll_deg}};
+                    {"line_tolerance", s.horizon.line_tolerance}, {"max_roll_deg", s.horizon.max_roll_deg},
+                    {"loose_line_tolerance", s.horizon.loose_line_tolerance},
+                    {"loose_line_support", s.horizon.loose_line_support}};
     j["sky"] = {{"t_min", s.sky.t_min}, {"t_max", s.sky.t_max}, {"t_step", s.sky.t_step},
                 {"gamma", s.sky.gamma}, {"blue_reset", s.sky.blue_reset},
                 {"median_size", s.sky.median_size}, {"refine", s.sky.refine},
                 {"not_sky_sigma", s.sky.not_sky_sigma}, {"is_sky_sigma", s.sky.is_sky_sigma},
                 {"extend", s.sky.extend}, {"extend_texture", s.sky.extend_texture},
                 {"extend_gap", s.sky.extend_gap}, {"barrier_support", s.sky.barrier_support},
+                {"path", s.sky.path}, {"path_lambda", s.sky.path_lambda}, {"path_tau", s.sky.path_tau},
+                {"path_edge", s.sky.path_edge}, {"path_rise", s.sky.path_rise},
                 {"alpha_radius", s.sky.alpha_radius}, {"alpha_epsilon", s.sky.alpha_epsilon}};
     j["clouds"] = {{"unimodal_std", s.clouds.unimodal_std}, {"unimodal_tau", s.clouds.unimodal_tau},
                    {"histogram_bins", s.clouds.histogram_bins}, {"blur_sigma", s.clouds.blur_sigma},
@@ -157,7 +161,8 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
     j["sky"] = {{"threshold", sc.sky.threshold}, {"energy", sc.sky.energy},
                 {"sky_fraction", sc.sky.sky_fraction}, {"status", sc.sky.status},
                 {"refined_to_ground", sc.sky.refined_to_ground}, {"refined_to_sky", sc.sky.refined_to_sky},
-                {"extended", sc.sky.extended}, {"cut", sc.sky.cut}};
+                {"extended", sc.sky.extended}, {"cut", sc.sky.cut},
+                {"path_moved", sc.sky.path_moved}};
     j["clouds"] = {{"threshold", sc.clouds.threshold}, {"method", sc.clouds.method},
                    {"ratio_std", sc.clouds.ratio_std}, {"cloud_fraction", sc.clouds.cloud_fraction},
                    {"texture_applied", sc.clouds.texture_applied}, {"clear_texture", sc.clouds.clear_texture},

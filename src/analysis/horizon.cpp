@@ -5,7 +5,8 @@
 //  1. "line": if most border columns lie on one straight line (a sea or plain horizon, a
 //     tilted UAV view), that line is the horizon. Found by an exhaustive two-point search
 //     over 64 evenly spaced border samples (deterministic; no random sampling), scored by
-//     inliers over all columns, then refit by least squares on the inliers.
+//     inliers over all columns, then refit by least squares on the inliers; a tight
+//     tolerance first, then a loose one that needs more support.
 //  2. "skyline": otherwise the border is a skyline of mountains, trees or buildings, which
 //     stands above the true horizon. The camera is assumed level (roll 0, as most landscape
 //     photos are) and the horizon put through the lowest sky the border reaches (its 90th
@@ -84,42 +85,47 @@ Horizon estimate_horizon(const SkyBorder& border, int width, int height,
         return level_at(sky_fraction > 0.5 ? double(height) : 0.0, width, height,
                         sky_fraction > 0.5 ? "sky_only" : "none");
 
-    // 1. Straight line through two of 64 evenly spaced samples, most inliers over all columns.
-    const double tol = s.line_tolerance * height;
+    // 1. Straight line through two of 64 evenly spaced samples, most inliers over all columns:
+    //    first with the tight tolerance (a sea or a plain), then with a loose one, 2.5 % of
+    //    the height, that a bumpy tree line or field edge of a rolled UAV view needs but that
+    //    must then hold 85 % of the columns where the line is inside the image (a mountain
+    //    ridge is rarely that straight across the frame).
     const double max_slope = std::tan(s.max_roll_deg * kDeg);
     const int ns = std::min<int>(64, int(xs.size()));
     std::vector<int> sample(static_cast<std::size_t>(ns));
     for (int i = 0; i < ns; ++i) sample[std::size_t(i)] = xs[std::size_t(std::int64_t(i) * (xs.size() - 1) / std::max(1, ns - 1))];
-    int best_inliers = -1;
-    double best_a = 0.0, best_c = 0.0;  // y = a x + c
-    for (int i = 0; i < ns; ++i)
-        for (int j = i + 1; j < ns; ++j) {
-            const int xa = sample[std::size_t(i)], xb = sample[std::size_t(j)];
-            if (xb - xa < width / 8) continue;  // too short a baseline to give the angle
-            const double a = double(border.rows[std::size_t(xb)] - border.rows[std::size_t(xa)]) / (xb - xa);
-            if (std::fabs(a) > max_slope) continue;
-            const double c = border.rows[std::size_t(xa)] - a * xa;
-            const double band = tol * std::sqrt(1.0 + a * a);
-            int inliers = 0;
-            for (int x : xs)
-                if (std::fabs(border.rows[std::size_t(x)] - (a * x + c)) <= band) ++inliers;
-            if (inliers > best_inliers) {
-                best_inliers = inliers;
-                best_a = a;
-                best_c = c;
+    const auto fit = [&](double tol, double support, int& best_inliers, double& best_a, double& best_c) {
+        best_inliers = -1;
+        best_a = best_c = 0.0;  // y = a x + c
+        for (int i = 0; i < ns; ++i)
+            for (int j = i + 1; j < ns; ++j) {
+                const int xa = sample[std::size_t(i)], xb = sample[std::size_t(j)];
+                if (xb - xa < width / 8) continue;  // too short a baseline to give the angle
+                const double a = double(border.rows[std::size_t(xb)] - border.rows[std::size_t(xa)]) / (xb - xa);
+                if (std::fabs(a) > max_slope) continue;
+                const double c = border.rows[std::size_t(xa)] - a * xa;
+                const double band = tol * std::sqrt(1.0 + a * a);
+                int inliers = 0;
+                for (int x : xs)
+                    if (std::fabs(border.rows[std::size_t(x)] - (a * x + c)) <= band) ++inliers;
+                if (inliers > best_inliers) {
+                    best_inliers = inliers;
+                    best_a = a;
+                    best_c = c;
+                }
             }
+        // Support is measured over the columns where the line lies inside the image: a
+        // steeply rolled horizon leaves through the top or the bottom and the columns beyond
+        // say nothing. At least 35 % of the width must be on it all the same (a short steep
+        // flank of a mountain is no horizon).
+        int line_columns = 0;
+        for (int x = 0; x < width; ++x) {
+            const double y = best_a * (x + 0.5) + best_c;
+            line_columns += y > 0.0 && y < height;
         }
-    // Support is measured over the columns where the line lies inside the image: a steeply
-    // rolled horizon leaves through the top or the bottom and the columns beyond say
-    // nothing. At least 35 % of the width must be on it all the same (a short steep flank of
-    // a mountain is no horizon).
-    int line_columns = 0;
-    for (int x = 0; x < width; ++x) {
-        const double y = best_a * (x + 0.5) + best_c;
-        line_columns += y > 0.0 && y < height;
-    }
-    if (best_inliers > 0 && double(best_inliers) >= s.min_line_support * std::max(1, line_columns) &&
-        double(best_inliers) >= 0.35 * width) {
+        if (!(best_inliers > 0 && double(best_inliers) >= support * std::max(1, line_columns) &&
+              double(best_inliers) >= 0.35 * width))
+            return false;
         // Least-squares refit on the inliers (pixel centres at x + 0.5).
         double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
         const double band = tol * std::sqrt(1.0 + best_a * best_a);
@@ -134,6 +140,12 @@ Horizon estimate_horizon(const SkyBorder& border, int width, int height,
             best_a = (n * sxy - sx * sy) / den;
             best_c = (sy - best_a * sx) / n;
         }
+        return true;
+    };
+    int best_inliers = -1;
+    double best_a = 0.0, best_c = 0.0;
+    if (fit(s.line_tolerance * height, s.min_line_support, best_inliers, best_a, best_c) ||
+        fit(s.loose_line_tolerance * height, s.loose_line_support, best_inliers, best_a, best_c)) {
         Horizon h = horizon_from_points(0.0, best_c, double(width), best_a * width + best_c, width, height);
         h.method = "line";
         h.support = double(best_inliers) / width;

@@ -14,9 +14,10 @@
 // Automatic: connected components of near-saturated sky pixels (Y' >= 0.95) are scored by
 // roundness (bounding-box aspect), fill (area over the inscribed ellipse of the box) and
 // size (a sun or its glare covers 0.001 % to 3 % of the frame; large white clouds do not
-// stay round and filled), halved for blobs touching the frame. The best score is the
-// confidence; above min_confidence its
-// component's brightest pixel seeds the same fill as a click.
+// stay round and filled), halved for blobs touching the frame. Candidates at or above
+// min_confidence are tried best first (at most five): a candidate's brightest pixel seeds
+// the same fill as a click, and the first that passes the glow test below is the sun (a
+// runner-up must also fill a round region).
 //
 // Glow test (automatic only). A clipped blob is as often a glint (the sun's reflection on a
 // wall, on wet sand, a lit cloud top, a city light at dusk) as the sun, and size, shape and
@@ -156,6 +157,25 @@ double glow_falloff(const ImageF& display, const ImageF& sky_mask, bool use_mask
     return falloff;
 }
 
+// Ratio of the smaller to the larger eigenvalue of the covariance of the mask's pixel
+// positions (1 for a disc, 0 for a line).
+double fill_roundness(const ImageF& mask) {
+    double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+    for (int y = 0; y < mask.height(); ++y) {
+        const float* m = mask.row(y);
+        for (int x = 0; x < mask.width(); ++x)
+            if (m[x] > 0.5f) {
+                n += 1; sx += x; sy += y;
+                sxx += double(x) * x; syy += double(y) * y; sxy += double(x) * y;
+            }
+    }
+    if (n < 2) return 0.0;
+    const double cxx = sxx / n - (sx / n) * (sx / n), cyy = syy / n - (sy / n) * (sy / n);
+    const double cxy = sxy / n - (sx / n) * (sy / n);
+    const double tr = 0.5 * (cxx + cyy), d = std::sqrt(std::max(0.0, 0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy));
+    return tr + d > 0 ? (tr - d) / (tr + d) : 0.0;
+}
+
 }  // namespace
 
 Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettings& s,
@@ -216,7 +236,8 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
     cv::Mat labels, st, centroids;
     const int n = cv::connectedComponentsWithStats(bright, labels, st, centroids, 8, CV_32S);
     const double npx = double(w) * h;
-    int best = -1;
+    // Candidates by score (ties by label, so the order is fixed).
+    std::vector<std::pair<double, int>> ranked;
     double best_score = 0.0;
     for (int i = 1; i < n; ++i) {
         const double area = st.at<int>(i, cv::CC_STAT_AREA);
@@ -232,43 +253,52 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
         const int bx0 = st.at<int>(i, cv::CC_STAT_LEFT), by0 = st.at<int>(i, cv::CC_STAT_TOP);
         const bool edge = bx0 == 0 || by0 == 0 || bx0 + int(bw) == w || by0 + int(bh) == h;
         const double score = std::sqrt(aspect) * std::min(1.0, fill / 0.7) * size * (edge ? 0.5 : 1.0);
-        if (score > best_score) {
-            best_score = score;
-            best = i;
+        best_score = std::max(best_score, score);
+        if (score >= s.min_confidence) ranked.emplace_back(score, i);
+    }
+    std::sort(ranked.begin(), ranked.end(),
+              [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
+    // The best few candidates in turn: the first that shows a glow is the sun. A glint or a
+    // lit cloud top that outscores the sun on shape alone no longer hides it.
+    constexpr std::size_t kMaxCandidates = 5;
+    double first_falloff = 0.0;
+    for (std::size_t c = 0; c < std::min(kMaxCandidates, ranked.size()); ++c) {
+        const int best = ranked[c].second;
+        int bx = 0, by = 0;
+        float peak = -1.0f;
+        const int x0 = st.at<int>(best, cv::CC_STAT_LEFT), y0 = st.at<int>(best, cv::CC_STAT_TOP);
+        for (int y = y0; y < y0 + st.at<int>(best, cv::CC_STAT_HEIGHT); ++y)
+            for (int x = x0; x < x0 + st.at<int>(best, cv::CC_STAT_WIDTH); ++x)
+                if (labels.at<int>(y, x) == best) {
+                    const float l = luma(display.pixel(x, y));
+                    if (l > peak) {
+                        peak = l;
+                        bx = x;
+                        by = y;
+                    }
+                }
+        SunObservation cand;
+        ImageF cand_mask;
+        fill_from_seed(display, bx, by, s, cand, cand_mask);
+        cand.confidence = ranked[c].first;
+        cand.falloff = glow_falloff(display, sky_mask, use_mask, cand.x, cand.y, cand.radius_px);
+        if (c == 0) first_falloff = cand.falloff;
+        // A runner-up must also fill a round region (the second moments' axis ratio at least
+        // 0.5; a half disc is 0.28): a clipped band of haze cut by the sky border is not.
+        if (cand.falloff >= s.min_falloff && (c == 0 || fill_roundness(cand_mask) >= 0.5)) {
+            obs = cand;
+            sun_mask = std::move(cand_mask);
+            obs.source = "auto";
+            return Status::ok();
         }
     }
+    // None: no sun (the best shape score and its glow are kept for the report).
+    obs = SunObservation{};
+    obs.source = "none";
     obs.confidence = best_score;
-    if (best < 0 || best_score < s.min_confidence) {
-        obs.source = "none";
-        return Status::ok();
-    }
-    int bx = 0, by = 0;
-    float peak = -1.0f;
-    const int x0 = st.at<int>(best, cv::CC_STAT_LEFT), y0 = st.at<int>(best, cv::CC_STAT_TOP);
-    for (int y = y0; y < y0 + st.at<int>(best, cv::CC_STAT_HEIGHT); ++y)
-        for (int x = x0; x < x0 + st.at<int>(best, cv::CC_STAT_WIDTH); ++x)
-            if (labels.at<int>(y, x) == best) {
-                const float l = luma(display.pixel(x, y));
-                if (l > peak) {
-                    peak = l;
-                    bx = x;
-                    by = y;
-                }
-            }
-    fill_from_seed(display, bx, by, s, obs, sun_mask);
-    obs.confidence = best_score;
-    obs.falloff = glow_falloff(display, sky_mask, use_mask, obs.x, obs.y, obs.radius_px);
-    if (obs.falloff < s.min_falloff) {  // a glint: no glow around it
-        const double falloff = obs.falloff;
-        obs = SunObservation{};
-        obs.source = "none";
-        obs.confidence = best_score;
-        obs.falloff = falloff;
-        sun_mask = ImageF(w, h, 1, 0.0f);
-        return Status::ok();
-    }
-    obs.source = "auto";
+    obs.falloff = first_falloff;
     return Status::ok();
 }
+
 
 }  // namespace sunshift::analysis

@@ -27,6 +27,8 @@ void add_analysis_options(CLI::App& cmd_ref, AnalysisOptions& o) {
         ->capture_default_str();
     cmd->add_flag("--no-sky-refine", o.no_refine, "Keep the paper's border mask (no colour refinement)");
     cmd->add_flag("--no-sky-extend", o.no_extend, "Do not extend the sky border through cloud that stopped the sweep");
+    cmd->add_flag("--no-sky-path", o.no_path,
+                  "Keep the per-column border (no optimal path over all columns by colour, texture and edges)");
     cmd->add_option("--cloud-threshold", o.cloud_threshold, "Fixed HYTA threshold tau on normalised B/R")
         ->each([&o](const std::string&) { o.cloud_threshold_given = true; });
     cmd->add_flag("--no-cloud-texture", o.no_cloud_texture,
@@ -71,6 +73,7 @@ Status resolve_analysis(AnalysisOptions& o) {
     if (o.vfov_given) s.camera.vfov_deg = o.vfov;
     if (o.no_refine) s.sky.refine = false;
     if (o.no_extend) s.sky.extend = false;
+    if (o.no_path) s.sky.path = false;
     if (o.cloud_threshold_given) s.clouds.threshold = o.cloud_threshold;
     if (o.no_cloud_texture) s.clouds.texture = false;
     if (!s.depth.file.empty() && !s.depth.model.empty())

@@ -82,17 +82,17 @@ TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][e
     REQUIRE(j["images"].size() == 3);
     for (const auto& im : j["images"]) {
         INFO(im["name"]);
-        // Every frame's sky is found well (0.88-0.97 today).
-        CHECK(im["sky_iou"].get<double>() >= 0.85);
+        // Every frame's sky is found well (0.89-0.97 today) and its roll within 8 degrees
+        // (24, 55 and 5 degree rolls: 3.4, 5.8 and 2.0 degrees off today; the 55 degree one
+        // was 55 off before the sky path and the loose line test).
+        CHECK(im["sky_iou"].get<double>() >= 0.87);
+        CHECK(im["roll_error_deg"].get<double>() <= 8.0);
         CHECK(im["cloud_accuracy"].is_null());  // no cloud truth in this set
         CHECK(!im["sky_only_split"].get<bool>());
     }
-    // The 24 and 5 degree rolls are found (3.2 and 2.0 degrees off today); the 55 degree one
-    // is not yet (the horizon-at-any-roll work).
-    CHECK(j["images"][0]["roll_error_deg"].get<double>() <= 5.0);
-    CHECK(j["images"][2]["roll_error_deg"].get<double>() <= 5.0);
     CHECK(j["summary"]["sky_iou"]["n"] == 3);
-    CHECK(j["summary"]["roll_error_deg"]["median"].get<double>() <= 5.0);
+    CHECK(j["summary"]["roll_error_deg"]["median"].get<double>() <= 4.0);
+    CHECK(j["summary"]["sky_iou"]["mean"].get<double>() >= 0.92);
     // Bad folders: a clear error naming them.
     const test::RunResult bad = test::run_cli("evaluate " + test::quote(dir + "/images"));
     CHECK(bad.exit_code == 2);

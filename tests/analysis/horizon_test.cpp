@@ -61,6 +61,28 @@ TEST_CASE("a steeply rolled horizon (50-58 degrees) leaving through the top and 
     CHECK(estimate_horizon(steep, w, h, HorizonSettings{}).method != "line");
 }
 
+TEST_CASE("a bumpy rolled tree line (50 degrees, +-2 % of the height) is a line but a ridge is not", "[analysis][horizon]") {
+    // Too bumpy for the tight tolerance (0.6 % of the height), straight enough for the loose
+    // one (2.5 %, 85 % of the columns).
+    const int w = 480, h = 480;
+    for (const double deg : {50.0, -35.0, 12.0}) {
+        INFO("theta " << deg);
+        const double a = std::tan(deg * M_PI / 180.0);
+        const SkyBorder b = border_from(w, [&](double x) {
+            return std::clamp(240.0 + a * (x - 240.0) + 9.0 * std::sin(x / 7.0), 0.0, double(h));
+        });
+        const Horizon hz = estimate_horizon(b, w, h, HorizonSettings{});
+        CHECK(hz.method == "line");
+        CHECK(hz.theta_deg == Approx(deg).margin(1.0));
+    }
+    // A mountain ridge falling across the frame with peaks of 8 % of the height stays a level
+    // skyline.
+    const SkyBorder ridge = border_from(w, [&](double x) { return 150.0 + 0.3 * x + 40.0 * std::fabs(std::sin(x / 40.0)); });
+    const Horizon hr = estimate_horizon(ridge, w, h, HorizonSettings{});
+    CHECK(hr.method == "skyline");
+    CHECK(hr.theta_deg == 0.0);
+}
+
 TEST_CASE("an irregular skyline gives a level horizon through its lowest sky", "[analysis][horizon]") {
     const int w = 640, h = 480;
     const SkyBorder b = border_from(w, [](double x) { return 150.0 + 60.0 * std::fabs(std::sin(x / 50.0)); });

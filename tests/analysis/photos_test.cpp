@@ -106,6 +106,17 @@ TEST_CASE("real photos: the sun of the example photo is found without a click", 
     CHECK(sc.stats.sun_power > 0.0);
 }
 
+TEST_CASE("real photos: a sun outscored by a brighter blob on shape is still found", "[analysis][photos][sun]") {
+    // The sun in glare above a mountain lake: a clipped cloud top scores higher on shape
+    // but shows no glow; the runner-up, the sun, does.
+    const Scene sc = analyse("sun_glare_bright_clouds_mountain_lake_01.jpg");
+    REQUIRE(sc.sun.present);
+    CHECK(sc.sun.source == "auto");
+    CHECK(sc.sun.x / sc.width == Approx(0.30).margin(0.05));
+    CHECK(sc.sun.y / sc.height == Approx(0.13).margin(0.05));
+    CHECK(sc.sun.falloff >= 0.1);
+}
+
 TEST_CASE("real photos: clipped haze in a corner of the sky is no sun", "[analysis][photos][sun]") {
     // No sun in view: a clear sky gradient clipping toward its top-left corner. The fill
     // covers the sky near it, so no glow can be seen.

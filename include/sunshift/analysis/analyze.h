@@ -39,6 +39,7 @@ struct SkyBorder {
     int barrier_votes = 0;         ///< columns crossing that line (0: none found)
     /// That line per column (first row that cannot be sky); empty when none was found.
     std::vector<int> barrier;
+    std::int64_t path_moved_px = 0;  ///< sum over columns of |row change| by refine_border_path
 };
 
 /// Shen & Wang's border sweep over t in [t_min, t_max] (one pass over the image: see
@@ -53,6 +54,13 @@ SkyBorder find_sky_border(const ImageF& display, const SkySegmentSettings& setti
 SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, const Horizon& horizon,
                             const SkySegmentSettings& settings, double max_roll_deg,
                             const ExecContext& ctx);
+
+/// Re-decide the border for all columns at once: the path minimising a sky/ground
+/// log-likelihood (colour and texture models learnt from `border`), an edge reward and a
+/// truncated-L1 smoothness, by dynamic programming (sky_path.cpp). It may rise anywhere but
+/// descend only to the deepest swept row nearby and never below `border.barrier`.
+SkyBorder refine_border_path(const ImageF& display, const SkyBorder& border,
+                             const SkySegmentSettings& settings, const ExecContext& ctx);
 
 /// Whether the horizon estimated from `border` can be relied on: an override, or a line or
 /// skyline below the top 5 % of a border holding at least 15 % of the image as sky (a

@@ -60,6 +60,10 @@ struct HorizonSettings {
     /// Largest |roll| (degrees) the line fit may return; steeper lines are skylines. 60: a
     /// banking UAV; 35 (before) missed the 43-48 degree frames of the UAV ground truth.
     double max_roll_deg = 60.0;
+    /// Second, looser line test (a bumpy tree line or field edge seen rolled): tolerance as
+    /// a fraction of the height, and the fraction of the line's in-image columns it must hold.
+    double loose_line_tolerance = 0.025;
+    double loose_line_support = 0.85;
 };
 
 /// Camera intrinsics.
@@ -103,6 +107,13 @@ struct SkySegmentSettings {
     /// Fraction of the columns whose walks must cross one straight line for it to be a
     /// shore or sea horizon (a barrier to the extension).
     double barrier_support = 0.4;
+    /// Beyond the paper: re-decide the border as one optimal path over all columns
+    /// (sky_path.cpp): colour + texture log-likelihood, edge reward, smoothness.
+    bool path = true;
+    double path_lambda = 0.5;  ///< cost per row of step between neighbouring columns (llr units)
+    double path_tau = 0.05;    ///< largest step cost, as a fraction of the height in rows x 1 llr
+    double path_edge = 3.0;    ///< reward for lying on a vertical grey edge (llr units)
+    double path_rise = 2.0;    ///< cost per row of rising above the swept border (llr units)
     /// Soft alpha edge: guided filter (He et al. 2010) of the binary mask with the photo's
     /// luminance as guide; radius in pixels at 1000 px image height (scaled with the image).
     double alpha_radius = 6.0;
