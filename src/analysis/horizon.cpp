@@ -89,7 +89,7 @@ Horizon estimate_horizon(const SkyBorder& border, int width, int height,
     //    first with the tight tolerance (a sea or a plain), then with a loose one, 2.5 % of
     //    the height, that a bumpy tree line or field edge of a rolled UAV view needs but that
     //    must then hold 85 % of the columns where the line is inside the image (a mountain
-    //    ridge is rarely that straight across the frame).
+    //    ridge is rarely that straight across the frame) and be rolled by 8 degrees or more.
     const double max_slope = std::tan(s.max_roll_deg * kDeg);
     const int ns = std::min<int>(64, int(xs.size()));
     std::vector<int> sample(static_cast<std::size_t>(ns));
@@ -144,8 +144,16 @@ Horizon estimate_horizon(const SkyBorder& border, int width, int height,
     };
     int best_inliers = -1;
     double best_a = 0.0, best_c = 0.0;
-    if (fit(s.line_tolerance * height, s.min_line_support, best_inliers, best_a, best_c) ||
-        fit(s.loose_line_tolerance * height, s.loose_line_support, best_inliers, best_a, best_c)) {
+    bool line = fit(s.line_tolerance * height, s.min_line_support, best_inliers, best_a, best_c);
+    if (!line) {
+        // The loose test only for a clearly rolled line: a bumpy skyline fitted within a few
+        // degrees of level is as likely a tree line on a level ground (the level skyline
+        // rule is then as close).
+        line = fit(s.loose_line_tolerance * height, s.loose_line_support, best_inliers, best_a, best_c) &&
+               std::fabs(std::atan(best_a)) >= s.loose_line_min_roll_deg * kDeg;
+        if (!line) best_inliers = -1;
+    }
+    if (line) {
         Horizon h = horizon_from_points(0.0, best_c, double(width), best_a * width + best_c, width, height);
         h.method = "line";
         h.support = double(best_inliers) / width;

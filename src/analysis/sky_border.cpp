@@ -85,8 +85,28 @@ double border_energy(const double sky_cov[9], const double ground_cov[9], double
     return d > 0.0 ? 1.0 / d : 0.0;
 }
 
-SkyBorder find_sky_border(const ImageF& display, const SkySegmentSettings& s,
-                          const ExecContext& ctx) {
+namespace {
+
+// Pixels above rows[x] in each column that look like sky or cloud: blue-dominant, or bright
+// and unsaturated (cloud).
+double sky_like_pixels(const ImageF& display, const std::vector<int>& rows) {
+    double n = 0.0;
+    for (int y = 0; y < display.height(); ++y) {
+        const float* p = display.row(y);
+        for (int x = 0; x < display.width(); ++x) {
+            if (y >= rows[std::size_t(x)]) continue;
+            const float r = p[3 * x], g = p[3 * x + 1], bl = p[3 * x + 2];
+            const float mx = std::max({r, g, bl}), mn = std::min({r, g, bl});
+            const float l = 0.299f * r + 0.587f * g + 0.114f * bl;
+            const bool blue = bl > r && bl >= 0.9f * g;
+            const bool cloud = l > 0.55f && mx - mn < 0.15f * mx;
+            n += blue || cloud;
+        }
+    }
+    return n;
+}
+
+SkyBorder sweep(const ImageF& display, const SkySegmentSettings& s, const ExecContext& ctx) {
     const int w = display.width(), h = display.height();
     SkyBorder out;
     out.rows.assign(std::size_t(w), 0);
@@ -207,17 +227,7 @@ SkyBorder find_sky_border(const ImageF& display, const SkySegmentSettings& s,
             // No smooth sky above a textured ground: the photo is all sky (clouds split by
             // the sweep) or has none. Sky-coloured pixels decide: blue-dominant, or bright
             // and unsaturated (cloud); 70 % of them means all sky.
-            double sky_like = 0.0;
-            for (int y = 0; y < h; ++y) {
-                const float* p = display.row(y);
-                for (int x = 0; x < w; ++x) {
-                    const float r = p[3 * x], g = p[3 * x + 1], bl = p[3 * x + 2];
-                    const float mx = std::max({r, g, bl}), mn = std::min({r, g, bl});
-                    const bool blue = bl > r && bl >= 0.9f * g;
-                    const bool cloud = 0.299f * r + 0.587f * g + 0.114f * bl > 0.55f && mx - mn < 0.15f * mx;
-                    sky_like += blue || cloud;
-                }
-            }
+            const double sky_like = sky_like_pixels(display, std::vector<int>(std::size_t(w), h));
             out.threshold = thresholds[std::size_t(best)];
             std::fill(out.rows.begin(), out.rows.end(), sky_like > 0.7 * double(w) * h ? h : 0);
             return out;
@@ -233,6 +243,35 @@ SkyBorder find_sky_border(const ImageF& display, const SkySegmentSettings& s,
         for (int k = std::max(0, x - half); k <= std::min(w - 1, x + half); ++k) window.push_back(b[k]);
         std::nth_element(window.begin(), window.begin() + window.size() / 2, window.end());
         out.rows[std::size_t(x)] = window[window.size() / 2];
+    }
+    return out;
+}
+
+}  // namespace
+
+SkyBorder find_sky_border(const ImageF& display, const SkySegmentSettings& s,
+                          const ExecContext& ctx) {
+    SkyBorder out = sweep(display, s, ctx);
+    // Beyond the paper: the blue reset lets the sweep through bright hazy ground as well as
+    // through white cloud (a hazy plain under a midday sun, a blue-grey farmland seen from a
+    // UAV), so that no threshold splits the image or the split's sky is not smooth. Then the
+    // sweep is run again without it; its split is taken only if it passes the same tests
+    // (two classes of 4 % or more, a sky smoother than the ground) and its sky spans the top
+    // of the frame, so a photo of cloud alone stays all sky.
+    if (!out.found && s.blue_reset <= 255.0) {
+        SkySegmentSettings plain = s;
+        plain.blue_reset = 256.0;
+        SkyBorder retry = sweep(display, plain, ctx);
+        // The retry's sky must span the top of the frame: more than 5 % of the height of sky
+        // in 75 % of the columns. A cloud-only photo split by its cloud edges has columns of
+        // "ground" from the top (its bright, textured clouds) beside "sky" (a smooth dark
+        // cloud); one UAV frame of the dev set (d5_120) fails this and stays all sky.
+        int open = 0;
+        for (int r : retry.rows) open += r > 0.05 * display.height();
+        if (retry.found && open >= 0.75 * double(retry.rows.size())) {
+            retry.reset_retried = true;
+            return retry;
+        }
     }
     return out;
 }

@@ -17,7 +17,7 @@
 // stay round and filled), halved for blobs touching the frame. Candidates at or above
 // min_confidence are tried best first (at most five): a candidate's brightest pixel seeds
 // the same fill as a click, and the first that passes the glow test below is the sun (a
-// runner-up must also fill a round region).
+// runner-up must also fill a round region of some size).
 //
 // Glow test (automatic only). A clipped blob is as often a glint (the sun's reflection on a
 // wall, on wet sand, a lit cloud top, a city light at dusk) as the sun, and size, shape and
@@ -261,6 +261,7 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
     // The best few candidates in turn: the first that shows a glow is the sun. A glint or a
     // lit cloud top that outscores the sun on shape alone no longer hides it.
     constexpr std::size_t kMaxCandidates = 5;
+    const double diagonal = std::hypot(double(w), double(h));
     double first_falloff = 0.0;
     for (std::size_t c = 0; c < std::min(kMaxCandidates, ranked.size()); ++c) {
         const int best = ranked[c].second;
@@ -284,8 +285,11 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
         cand.falloff = glow_falloff(display, sky_mask, use_mask, cand.x, cand.y, cand.radius_px);
         if (c == 0) first_falloff = cand.falloff;
         // A runner-up must also fill a round region (the second moments' axis ratio at least
-        // 0.5; a half disc is 0.28): a clipped band of haze cut by the sky border is not.
-        if (cand.falloff >= s.min_falloff && (c == 0 || fill_roundness(cand_mask) >= 0.5)) {
+        // 0.5; a half disc is 0.28): a clipped band of haze cut by the sky border is not; and
+        // a large one (radius 0.5 % of the diagonal): a city light or a glint on a cable is
+        // a few pixels.
+        const bool runner_up_ok = fill_roundness(cand_mask) >= 0.5 && cand.radius_px >= 0.005 * diagonal;
+        if (cand.falloff >= s.min_falloff && (c == 0 || runner_up_ok)) {
             obs = cand;
             sun_mask = std::move(cand_mask);
             obs.source = "auto";

@@ -241,3 +241,31 @@ TEST_CASE("sunshift analyze: bundle written: bad inputs give clear errors", "[an
     r = test::run_cli("analyze '" + (tmp / "none.jpg").string() + "' -o '" + (tmp / "s7").string() + "'");
     CHECK(r.exit_code == 2);
 }
+
+TEST_CASE("the shared collection: photos of sky only are not split into sky and a ground of cloud", "[analysis][photos][collection]") {
+    // Textured bright cloud beside smooth dark cloud splits a sweep without the blue reset
+    // (sky_border.cpp's second sweep must refuse it).
+    const std::pair<const char*, double> cases[] = {
+        {"sky_only_cirrus_cumulus_kite_01.jpg", 0.98},
+        {"sky_only_sun_behind_clouds_rays_01.jpg", 0.98},
+        {"sky_only_sun_glare_behind_cumulus_01.jpg", 0.98},
+        {"sky_only_dusk_cumulus_01.jpg", 0.85},  // its darkest cumulus, bottom right, is still ground
+    };
+    for (const auto& [name, least] : cases) {
+        INFO(name);
+        io::LoadedImage img;
+        REQUIRE(io::read_image(test::collection_photo(name).string(), img).is_ok());
+        Scene sc;
+        REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(), sc).is_ok());
+        CHECK(sc.sky.sky_fraction >= least);
+    }
+}
+
+TEST_CASE("real photos: a hazy plain under a midday sun is ground, not sky", "[analysis][photos]") {
+    // Its bright haze has blue above 128: the first sweep ran through it (all sky).
+    const Scene sc = analyse("sun_visible_midday_clear_01.jpg");
+    CHECK(sc.sky.sky_fraction >= 0.85);
+    CHECK(sc.sky.sky_fraction <= 0.96);
+    CHECK(sc.horizon.method != "sky_only");
+    CHECK(std::fabs(sc.camera.roll_deg) <= 1.0);
+}

@@ -205,3 +205,39 @@ TEST_CASE("sky mask: smooth dark cloud hanging in the sky is sky: foliage, wires
     build_sky_mask(img, b, hz, s, ctx, mask, alpha, st);
     CHECK(mask.at(120, 140, 0) == 1.0f);
 }
+
+TEST_CASE("sky border: bright hazy ground that the blue reset lets through is found by a second sweep", "[analysis][sky]") {
+    // A smooth blue sky over the bottom 20 %: a textured bright haze (blue above 128 nearly
+    // everywhere, so the paper's reset removes its gradients and the first sweep runs to the
+    // bottom of every column).
+    const int w = 320, h = 240, ground = 192;
+    ImageF img(w, h, 3);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float* p = img.pixel(x, y);
+            Rng rng(hash_key(5, StageId::test, x, y, 0, 0));
+            const double n = rng.uniform_double() - 0.5;
+            if (y < ground) {
+                p[0] = float(0.55 + 0.2 * y / h);
+                p[1] = float(0.70 + 0.1 * y / h);
+                p[2] = 0.95f;
+            } else {
+                p[0] = float(0.70 + 0.25 * n);
+                p[1] = float(0.72 + 0.25 * n);
+                p[2] = float(0.78 + 0.25 * n);
+            }
+        }
+    const SkyBorder b = find_sky_border(img, SkySegmentSettings{}, ExecContext());
+    REQUIRE(b.found);
+    CHECK(b.reset_retried);
+    int near = 0;
+    for (int r : b.rows) near += std::abs(r - ground) <= 2;
+    CHECK(near >= 0.95 * w);
+    // Without the reset from the start the same split is found at once.
+    SkySegmentSettings plain;
+    plain.blue_reset = 256.0;
+    const SkyBorder p = find_sky_border(img, plain, ExecContext());
+    CHECK(p.found);
+    CHECK(!p.reset_retried);
+    CHECK(p.rows == b.rows);
+}

@@ -33,6 +33,7 @@ struct SkyBorder {
     double energy = 0.0;    ///< J_t at t
     bool found = false;     ///< false if no threshold split the image into sky and ground
     double texture_ratio = 0.0;  ///< mean gradient of the sky side over the ground side's
+    bool reset_retried = false;  ///< the split came from a second sweep without the blue reset
     double extend_tau = 0.0;     ///< texture threshold of extend_sky_border (0 if not run)
     std::int64_t extended_px = 0;  ///< pixels extend_sky_border added to the sky
     std::int64_t cut_px = 0;       ///< sky pixels below a shore line it removed
@@ -43,7 +44,8 @@ struct SkyBorder {
 };
 
 /// Shen & Wang's border sweep over t in [t_min, t_max] (one pass over the image: see
-/// sky_border.cpp), then the median filter. `display` is RGB in [0, 1].
+/// sky_border.cpp), then the median filter; swept again without the blue reset when the
+/// first sweep finds no split. `display` is RGB in [0, 1].
 SkyBorder find_sky_border(const ImageF& display, const SkySegmentSettings& settings,
                           const ExecContext& ctx);
 
