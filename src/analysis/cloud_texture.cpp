@@ -51,22 +51,35 @@ void correct_clouds_by_texture(const ImageF& display, const ImageF& sky_mask, co
     const int r = std::max(2, int(std::lround(h / 150.0)));
     const ImageF gsum = imaging::box_filter(grad, r, ctx);
     const ImageF vsum = imaging::box_filter(valid, r, ctx);
-    // T where at least a third of the window is valid, else -1 (unknown).
+    // T where at least a third of the window is valid, else -1 (unknown). Per row: the sky
+    // and clear counts and the clear pixels' T (every other pixel), joined in row order.
     ImageF tex(w, h, 1, -1.0f);
-    for (std::size_t i = 0; i < tex.size(); ++i)
-        if (vsum.data()[i] > 0.33f) tex.data()[i] = gsum.data()[i] / vsum.data()[i];
-
+    std::vector<std::int64_t> row_sky(static_cast<std::size_t>(h), 0), row_clear(static_cast<std::size_t>(h), 0);
+    std::vector<std::vector<float>> row_t(static_cast<std::size_t>(h));
+    imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            const float* gs = gsum.row(y);
+            const float* vs = vsum.row(y);
+            const float* m = sky_mask.row(y);
+            const float* c = cloud_binary.row(y);
+            float* t = tex.row(y);
+            for (int x = 0; x < w; ++x) {
+                if (vs[x] > 0.33f) t[x] = gs[x] / vs[x];
+                if (m[x] < 0.5f) continue;
+                ++row_sky[std::size_t(y)];
+                if (c[x] > 0.5f) continue;
+                ++row_clear[std::size_t(y)];
+                if (t[x] >= 0.0f && ((x ^ y) & 1) == 0) row_t[std::size_t(y)].push_back(t[x]);
+            }
+        }
+    });
     std::int64_t sky = 0, clear = 0;
     std::vector<float> clear_t;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            if (sky_mask.at(x, y, 0) < 0.5f) continue;
-            ++sky;
-            if (cloud_binary.at(x, y, 0) > 0.5f) continue;
-            ++clear;
-            const float t = tex.at(x, y, 0);
-            if (t >= 0.0f && ((x ^ y) & 1) == 0) clear_t.push_back(t);  // every other pixel
-        }
+    for (int y = 0; y < h; ++y) {
+        sky += row_sky[std::size_t(y)];
+        clear += row_clear[std::size_t(y)];
+        clear_t.insert(clear_t.end(), row_t[std::size_t(y)].begin(), row_t[std::size_t(y)].end());
+    }
     if (sky == 0 || double(clear) < 0.05 * double(sky) || clear_t.empty()) return;
     std::nth_element(clear_t.begin(), clear_t.begin() + clear_t.size() / 4, clear_t.end());
     const double t_clear = clear_t[clear_t.size() / 4];
@@ -75,15 +88,20 @@ void correct_clouds_by_texture(const ImageF& display, const ImageF& sky_mask, co
 
     // Textured clear pixels -> cloud.
     const double rough = std::max(s.texture_factor * t_clear, t_clear + 1.5);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            if (sky_mask.at(x, y, 0) < 0.5f) continue;
-            float& c = cloud_binary.at(x, y, 0);
-            if (c <= 0.5f && tex.at(x, y, 0) > rough) {
-                c = 1.0f;
-                ++st.to_cloud_px;
-            }
+    std::vector<std::int64_t> row_to(static_cast<std::size_t>(h), 0);
+    imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            const float* m = sky_mask.row(y);
+            const float* t = tex.row(y);
+            float* c = cloud_binary.row(y);
+            for (int x = 0; x < w; ++x)
+                if (m[x] >= 0.5f && c[x] <= 0.5f && t[x] > rough) {
+                    c[x] = 1.0f;
+                    ++row_to[std::size_t(y)];
+                }
         }
+    });
+    for (std::int64_t n : row_to) st.to_cloud_px += n;
     st.cloud_fraction = double(sky - clear + st.to_cloud_px) / double(sky);
 }
 

@@ -149,16 +149,22 @@ CloudStats detect_clouds(const ImageF& display, const ImageF& sky_mask, const Cl
         st.method = "mce";
     }
     const float tau = float(st.threshold);
-    double clouds = 0.0;
-    for (int y = 0; y < h; ++y) {
-        float* c = cloud_binary.row(y);
-        for (int x = 0; x < w; ++x)
-            if (sky_mask.at(x, y, 0) >= 0.5f && ratio_n(display.pixel(x, y)) < tau) {
-                c[x] = 1.0f;
-                clouds += 1;
-            }
-    }
-    st.cloud_fraction = clouds / total.n;
+    std::vector<std::int64_t> row_clouds(static_cast<std::size_t>(h), 0);
+    imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            float* c = cloud_binary.row(y);
+            const float* m = sky_mask.row(y);
+            const float* p = display.row(y);
+            for (int x = 0; x < w; ++x)
+                if (m[x] >= 0.5f && ratio_n(p + 3 * x) < tau) {
+                    c[x] = 1.0f;
+                    ++row_clouds[std::size_t(y)];
+                }
+        }
+    });
+    std::int64_t clouds = 0;
+    for (std::int64_t c : row_clouds) clouds += c;
+    st.cloud_fraction = double(clouds) / total.n;
     return st;
 }
 

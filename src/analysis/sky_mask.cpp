@@ -40,24 +40,39 @@ struct ColourModel {
     bool valid = false;
 };
 
-ColourModel fit_model(const ImageF& display, const ImageF& mask) {
+ColourModel fit_model(const ImageF& display, const ImageF& mask, const ExecContext& ctx) {
     ColourModel m;
-    double n = 0, s[3] = {0, 0, 0}, ss[9] = {0}, sl = 0, sll = 0;
-    for (int y = 0; y < display.height(); ++y) {
-        const float* p = display.row(y);
-        const float* k = mask.row(y);
-        for (int x = 0; x < display.width(); ++x) {
-            if (k[x] < 0.5f) continue;
-            const double v[3] = {p[3 * x], p[3 * x + 1], p[3 * x + 2]};
-            for (int i = 0; i < 3; ++i) {
-                s[i] += v[i];
-                for (int j = 0; j < 3; ++j) ss[3 * i + j] += v[i] * v[j];
+    // Per row: count, RGB sums, the 9 products, luminance sum and square (added in row order).
+    constexpr int kSums = 15;
+    const int h = display.height();
+    std::vector<double> rows(std::size_t(h) * kSums, 0.0);
+    imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            double* r = &rows[std::size_t(y) * kSums];
+            const float* p = display.row(y);
+            const float* k = mask.row(y);
+            for (int x = 0; x < display.width(); ++x) {
+                if (k[x] < 0.5f) continue;
+                const double v[3] = {p[3 * x], p[3 * x + 1], p[3 * x + 2]};
+                for (int i = 0; i < 3; ++i) {
+                    r[1 + i] += v[i];
+                    for (int j = 0; j < 3; ++j) r[4 + 3 * i + j] += v[i] * v[j];
+                }
+                const double l = 0.299 * v[0] + 0.587 * v[1] + 0.114 * v[2];
+                r[13] += l;
+                r[14] += l * l;
+                r[0] += 1;
             }
-            const double l = 0.299 * v[0] + 0.587 * v[1] + 0.114 * v[2];
-            sl += l;
-            sll += l * l;
-            n += 1;
         }
+    });
+    double n = 0, s[3] = {0, 0, 0}, ss[9] = {0}, sl = 0, sll = 0;
+    for (int y = 0; y < h; ++y) {
+        const double* r = &rows[std::size_t(y) * kSums];
+        n += r[0];
+        for (int i = 0; i < 3; ++i) s[i] += r[1 + i];
+        for (int i = 0; i < 9; ++i) ss[i] += r[4 + i];
+        sl += r[13];
+        sll += r[14];
     }
     if (n < 16) return m;
     double cov[9];
@@ -174,7 +189,7 @@ void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizo
     stats.energy = border.energy;
     stats.refined_to_ground = stats.refined_to_sky = 0;
 
-    const ColourModel model = s.refine ? fit_model(display, mask) : ColourModel{};
+    const ColourModel model = s.refine ? fit_model(display, mask, ctx) : ColourModel{};
     if (model.valid) {
         // Narrow spikes of the per-column border: a cloud edge that stopped one column early,
         // or white surf/snow (blue > 128, gradients reset) that let one run deep. Against the

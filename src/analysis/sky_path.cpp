@@ -103,22 +103,50 @@ std::vector<float> log_density(const std::vector<double>& h) {
     return out;
 }
 
-// Pixel-scale texture of the grey image (8-bit units): |dI/dx| + |dI/dy|.
-ImageF pixel_texture(const ImageF& grey, const ExecContext& ctx) {
-    const int w = grey.width(), h = grey.height();
-    ImageF t(w, h, 1, 0.0f);
+inline float grey_at(const float* p) { return 0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2]; }
+
+// The working copies, in one pass over the photo: per f x f cell the mean colour, the mean
+// grey, and the mean pixel-scale texture |dI/dx| + |dI/dy| of the grey image (8-bit units;
+// the forward differences clamp at the photo's edges). Cells at the edges average what they
+// hold.
+struct WorkingImages {
+    ImageF colour, grey, texture;
+};
+
+WorkingImages working_images(const ImageF& display, int f, const ExecContext& ctx) {
+    const int W = display.width(), H = display.height();
+    const int w = (W + f - 1) / f, h = (H + f - 1) / f;
+    WorkingImages out{ImageF(w, h, 3, 0.0f), ImageF(w, h, 1, 0.0f), ImageF(w, h, 1, 0.0f)};
     imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
+        std::vector<double> sum(std::size_t(w) * 5);
+        std::vector<float> g0(static_cast<std::size_t>(W)), g1(static_cast<std::size_t>(W));
         for (int y = y0; y < y1; ++y) {
-            const float* g = grey.row(y);
-            const float* gn = grey.row(std::min(h - 1, y + 1));
-            float* o = t.row(y);
+            std::fill(sum.begin(), sum.end(), 0.0);
+            const int Y0 = y * f, Y1 = std::min(H, Y0 + f);
+            for (int X = 0; X < W; ++X) g0[std::size_t(X)] = grey_at(display.pixel(X, Y0));
+            for (int Y = Y0; Y < Y1; ++Y) {
+                const float* pn = display.row(std::min(H - 1, Y + 1));
+                for (int X = 0; X < W; ++X) g1[std::size_t(X)] = grey_at(pn + 3 * X);
+                const float* p = display.row(Y);
+                for (int X = 0; X < W; ++X) {
+                    double* c = &sum[std::size_t(X / f) * 5];
+                    const float g = g0[std::size_t(X)];
+                    c[0] += p[3 * X]; c[1] += p[3 * X + 1]; c[2] += p[3 * X + 2]; c[3] += g;
+                    c[4] += std::fabs(g0[std::size_t(std::min(W - 1, X + 1))] - g) + std::fabs(g1[std::size_t(X)] - g);
+                }
+                std::swap(g0, g1);
+            }
             for (int x = 0; x < w; ++x) {
-                const int xn = std::min(w - 1, x + 1);
-                o[x] = 255.0f * (std::fabs(g[xn] - g[x]) + std::fabs(gn[x] - g[x]));
+                const double n = double(Y1 - Y0) * (std::min(W, (x + 1) * f) - x * f);
+                const double* c = &sum[std::size_t(x) * 5];
+                float* o = out.colour.pixel(x, y);
+                for (int k = 0; k < 3; ++k) o[k] = float(c[k] / n);
+                out.grey.at(x, y, 0) = float(c[3] / n);
+                out.texture.at(x, y, 0) = float(255.0 * c[4] / n);
             }
         }
     });
-    return t;
+    return out;
 }
 
 }  // namespace
@@ -132,11 +160,10 @@ SkyBorder refine_border_path(const ImageF& display, const SkyBorder& border,
 
     // Working copy of at most ~480 rows.
     const int f = std::max(1, int(std::ceil(H / 480.0)));
-    const ImageF grey_full = imaging::grey_of(display, ctx);
-    ImageF colour = f > 1 ? imaging::downsample(display, f, ctx) : display;
-    ImageF texture = imaging::box_filter(
-        f > 1 ? imaging::downsample(pixel_texture(grey_full, ctx), f, ctx) : pixel_texture(grey_full, ctx), 1, ctx);
-    ImageF grey = f > 1 ? imaging::downsample(grey_full, f, ctx) : grey_full;
+    WorkingImages work = working_images(display, f, ctx);
+    const ImageF& colour = work.colour;
+    const ImageF& grey = work.grey;
+    const ImageF texture = imaging::box_filter(work.texture, 1, ctx);
     const int w = colour.width(), h = colour.height();
 
     // The swept border at the working scale (the mean over each cell's columns).
@@ -296,7 +323,7 @@ SkyBorder refine_border_path(const ImageF& display, const SkyBorder& border,
                 row = p * f;
                 float best = -1.0f;
                 for (int Y = lo; Y <= hi; ++Y) {
-                    const float g = std::fabs(grey_full.at(X, Y, 0) - grey_full.at(X, Y - 1, 0));
+                    const float g = std::fabs(grey_at(display.pixel(X, Y)) - grey_at(display.pixel(X, Y - 1)));
                     if (g > best) { best = g; row = Y; }
                 }
             }

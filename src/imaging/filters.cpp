@@ -155,22 +155,57 @@ ImageF downsample(const ImageF& src, int f, const ExecContext& ctx) {
     return out;
 }
 
+namespace {
+
+// Bilinear source coordinates of each output column (pixel-centre aligned), the same for
+// every row: the two source columns and the weight of the second.
+struct UpsampleColumns {
+    std::vector<int> xa, xb;
+    std::vector<float> tx;
+};
+
+UpsampleColumns upsample_columns(int sw, int w) {
+    UpsampleColumns c;
+    c.xa.resize(std::size_t(w));
+    c.xb.resize(std::size_t(w));
+    c.tx.resize(std::size_t(w));
+    const double sx = double(sw) / w;
+    for (int x = 0; x < w; ++x) {
+        const double fx = std::clamp((x + 0.5) * sx - 0.5, 0.0, double(sw - 1));
+        const int xa = std::min(int(fx), std::max(0, sw - 2));
+        c.xa[std::size_t(x)] = xa;
+        c.xb[std::size_t(x)] = std::min(xa + 1, sw - 1);
+        c.tx[std::size_t(x)] = float(fx - xa);
+    }
+    return c;
+}
+
+// Row y of the bilinear upsampling: the two source rows and the weight of the second.
+inline void upsample_row(int y, int sh, double sy, int& ya, int& yb, float& ty) {
+    const double fy = std::clamp((y + 0.5) * sy - 0.5, 0.0, double(sh - 1));
+    ya = std::min(int(fy), std::max(0, sh - 2));
+    yb = std::min(ya + 1, sh - 1);
+    ty = float(fy - ya);
+}
+
+}  // namespace
+
 ImageF upsample(const ImageF& src, int w, int h, const ExecContext& ctx) {
     const int sw = src.width(), sh = src.height(), c = src.channels();
     ImageF out(w, h, c);
-    const double sx = double(sw) / w, sy = double(sh) / h;
+    const double sy = double(sh) / h;
+    const UpsampleColumns cols = upsample_columns(sw, w);
     parallel_ranges(h, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
-            const double fy = std::clamp((y + 0.5) * sy - 0.5, 0.0, double(sh - 1));
-            const int ya = std::min(int(fy), std::max(0, sh - 2)), yb = std::min(ya + 1, sh - 1);
-            const float ty = float(fy - ya);
+            int ya, yb;
+            float ty;
+            upsample_row(y, sh, sy, ya, yb, ty);
             const float* ra = src.row(ya);
             const float* rb = src.row(yb);
             float* o = out.row(y);
             for (int x = 0; x < w; ++x) {
-                const double fx = std::clamp((x + 0.5) * sx - 0.5, 0.0, double(sw - 1));
-                const int xa = std::min(int(fx), std::max(0, sw - 2)), xb = std::min(xa + 1, sw - 1);
-                const float tx = float(fx - xa);
+                const int xa = cols.xa[std::size_t(x)], xb = cols.xb[std::size_t(x)];
+                const float tx = cols.tx[std::size_t(x)];
                 for (int k = 0; k < c; ++k) {
                     const float top = ra[xa * c + k] + tx * (ra[xb * c + k] - ra[xa * c + k]);
                     const float bot = rb[xa * c + k] + tx * (rb[xb * c + k] - rb[xa * c + k]);
@@ -189,20 +224,27 @@ ImageF fast_guided_filter(const ImageF& guide, const ImageF& src, int radius, do
     const ImageF gi = downsample(guide, factor, ctx), pi = downsample(src, factor, ctx);
     ImageF ma, mb;
     guided_coefficients(gi, pi, std::max(1, radius / factor), eps, ctx, ma, mb);
-    // Bring a and b up together (one bilinear pass), then apply at full resolution.
-    ImageF mab(gi.width(), gi.height(), 2);
-    for (std::size_t i = 0; i < ma.size(); ++i) {
-        mab.data()[2 * i] = ma.data()[i];
-        mab.data()[2 * i + 1] = mb.data()[i];
-    }
-    const ImageF up = upsample(mab, w, h, ctx);
+    // Bring a and b up bilinearly and apply them at full resolution in one pass (the same
+    // arithmetic as upsample(), without the full-size coefficient images).
+    const int sw = ma.width(), sh = ma.height();
+    const double sy = double(sh) / h;
+    const UpsampleColumns cols = upsample_columns(sw, w);
     ImageF out(w, h, 1);
     parallel_ranges(h, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
-            const float* u = up.row(y);
+            int ya, yb;
+            float ty;
+            upsample_row(y, sh, sy, ya, yb, ty);
+            const float *aa = ma.row(ya), *ab = ma.row(yb), *ba = mb.row(ya), *bb = mb.row(yb);
             const float* g = guide.row(y);
             float* o = out.row(y);
-            for (int x = 0; x < w; ++x) o[x] = u[2 * x] * g[x] + u[2 * x + 1];
+            for (int x = 0; x < w; ++x) {
+                const int xa = cols.xa[std::size_t(x)], xb = cols.xb[std::size_t(x)];
+                const float tx = cols.tx[std::size_t(x)];
+                const float at = aa[xa] + tx * (aa[xb] - aa[xa]), abt = ab[xa] + tx * (ab[xb] - ab[xa]);
+                const float bt = ba[xa] + tx * (ba[xb] - ba[xa]), bbt = bb[xa] + tx * (bb[xb] - bb[xa]);
+                o[x] = (at + ty * (abt - at)) * g[x] + (bt + ty * (bbt - bt));
+            }
         }
     });
     return out;
