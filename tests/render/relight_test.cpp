@@ -546,6 +546,41 @@ TEST_CASE("a moved sun takes its glare along: the old place darkens, the new one
     CHECK(new_after > old_after);
 }
 
+TEST_CASE("the photo's glare veil over the foreground: bounded, on the ground near the sun only", "[render][glare]") {
+    // The example's low sun veils the ridge below it. The plan's veil is zero on full sky,
+    // at most 70 % of a foreground pixel, positive on the ground just below the sun, and
+    // falls off away from it.
+    const Photo& p = example_sun();
+    const atmosphere::Sky sky(test::default_luts());
+    RelightPlan plan;
+    REQUIRE(make_plan(p.img.rgb, p.scene, sky, RelightSettings{}, ExecContext(), plan).is_ok());
+    const MapCrop& veil = plan.data().glare_foreground;
+    REQUIRE(!veil.values.empty());
+    const ImageF& alpha = p.scene.sky_alpha;
+    double near = 0, near_n = 0, far = 0, far_n = 0;
+    const double r = plan.data().glare_radius_px;
+    for (int j = 0; j < veil.values.height(); ++j)
+        for (int i = 0; i < veil.values.width(); ++i) {
+            const int x = veil.x0 + i, y = veil.y0 + j;
+            const float* v = veil.values.pixel(i, j);
+            const float a = alpha.at(x, y, 0);
+            for (int c = 0; c < 3; ++c) {
+                REQUIRE(v[c] >= 0.0f);
+                REQUIRE(v[c] <= 0.7f * std::max(0.0f, p.img.rgb.at(x, y, c)) * (1.0f - a) + 1e-6f);
+            }
+            if (a > 0.01f) continue;
+            const double d = std::hypot(x + 0.5 - p.scene.sun.x, y + 0.5 - p.scene.sun.y);
+            const double l = luminance(v);
+            if (d < 0.25 * r) { near += l; near_n += 1; }
+            if (d > 0.75 * r) { far += l; far_n += 1; }
+        }
+    REQUIRE(near_n > 0);
+    REQUIRE(far_n > 0);
+    INFO("mean veil near the sun " << near / near_n << ", far " << far / far_n);
+    CHECK(near / near_n > 0.01);
+    CHECK(near / near_n > 3.0 * far / far_n);
+}
+
 TEST_CASE("a clear sky's sun leaves no white 'cloud' where it was", "[render][glare]") {
     // HYTA calls the white glare beside midday clear's sun cloud (a crescent hugging the
     // clipped fill). Once the sun has set to 10 degrees that "cloud" must go with the halo:

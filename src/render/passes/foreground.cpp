@@ -27,7 +27,11 @@
 // photo's haze H = min(S0, 0.8 P) (the in-scatter at the original sun, at most 80 % of the
 // pixel: depth and the model's clear air are estimates) comes off the surface, which is
 // relit; H S1 / S0 (the same haze under the new sun) goes back after the Hunt effect.
-//   reads  plan: irradiance0, vis0, sun_power0, foreground_fill, aerial0; the photo, sky alpha,
+// Before all of this, once the sun has moved (m > 0), the photo's glare veil comes off the
+// foreground: photo - m V, V the plan's glare_foreground (the sky's halo profile over the
+// ground, at most 70 % of a pixel); the glare pass draws the glare again at the new sun.
+//   reads  plan: irradiance0, vis0, sun_power0, foreground_fill, aerial0, glare_foreground;
+//          moved (sun_placement); the photo, sky alpha,
 //          depth; sun1, vis1, vis_ratio (sun_placement); aerial1 (aerial); the sky rows
 //          (sky_layer, for gain "sky"); settings.foreground
 //   writes gain, hunt_s, beta, foreground (a RowLayer)
@@ -69,6 +73,7 @@ public:
         m_hunt = f.hunt_s < 1.0;
         m_beta = f.beta;
         m_aerial = f.plan.aerial_perspective;
+        m_moved = float(f.moved);
     }
 
     const char* name() const override { return "foreground"; }
@@ -88,6 +93,22 @@ public:
         float* haze = pl + n;
         float* mixed = haze + 3 * n;
         const float* ph = m_photo.row(y) + 3 * x0;  // indexed by x - x0
+        // The photo's glare veil comes off once the sun has moved (plan glare_foreground).
+        const MapCrop& veil = m_plan.glare_foreground;
+        if (m_moved > 0.0f && !veil.values.empty() && y >= veil.y0 && y < veil.y0 + veil.values.height()) {
+            const float m = m_moved;
+            for (int x = x0; x < x1; ++x) {
+                const int i = x - x0;
+                float* o = mixed + 3 * i;
+                if (veil.contains(x, y)) {
+                    const float* v = veil.values.pixel(x - veil.x0, y - veil.y0);
+                    for (int c = 0; c < 3; ++c) o[c] = ph[3 * i + c] - m * v[c];
+                } else {
+                    for (int c = 0; c < 3; ++c) o[c] = ph[3 * i + c];
+                }
+            }
+            ph = mixed;
+        }
         if (beta > 0.0f) {
             const float* fill0 = m_fill.row(m_quarter_y.i0[std::size_t(y)]);
             const float* fill1 = m_fill.row(m_quarter_y.i1[std::size_t(y)]);
@@ -156,7 +177,7 @@ private:
     const imaging::ExpandTaps &m_quarter_x, &m_quarter_y;
     const RelightPlan::Data& m_plan;
     const AerialGrid& m_aerial1;
-    float m_g[3] = {1, 1, 1}, m_hs = 1, m_beta = 0;
+    float m_g[3] = {1, 1, 1}, m_hs = 1, m_beta = 0, m_moved = 0;
     bool m_hunt = false, m_aerial = false;
 };
 
@@ -168,7 +189,9 @@ public:
                                 {{"photo", Varies::photo},
                                  {"plan.irradiance0", Varies::photo},
                                  {"plan.foreground_fill", Varies::photo},
+                                 {"plan.glare_foreground", Varies::photo},
                                  {"sun1", Varies::sun},
+                                 {"moved", Varies::sun},
                                  {"vis1", Varies::sun},
                                  {"aerial1", Varies::sun},
                                  {"sky", Varies::sun},

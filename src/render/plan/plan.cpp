@@ -555,13 +555,26 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
             p.glare.x0 = gx0;
             p.glare.y0 = gy0;
             p.glare.values = ImageF::uninitialized(gx1 - gx0, gy1 - gy0, 3);
+            p.glare_foreground.x0 = gx0;
+            p.glare_foreground.y0 = gy0;
+            p.glare_foreground.values = ImageF::uninitialized(gx1 - gx0, gy1 - gy0, 3);
             const Rings screen = ring_pass([&](int y, Rings& rg) {
                 const bool sample_row = ((y - gy0) & 1) == 0;
                 float* o = p.glare.values.row(y - gy0);
+                float* of = p.glare_foreground.values.row(y - gy0);
                 for (int x = gx0; x < gx1; ++x) {
                     float* g = o + 3 * (x - gx0);
                     g[0] = g[1] = g[2] = 0.0f;
                     const float a = alpha.at(x, y, 0);
+                    // The veil over the foreground: the halo's ring value, at most 70 % of
+                    // the pixel (the ground under it keeps its own light).
+                    float* gf = of + 3 * (x - gx0);
+                    gf[0] = gf[1] = gf[2] = 0.0f;
+                    const int fbin = a < 1.0f ? ring_of(x, y) : -1;
+                    if (fbin >= 0)
+                        for (int c = 0; c < 3; ++c)
+                            gf[c] = (1.0f - a) * std::min(halo[std::size_t(fbin) * 3 + std::size_t(c)],
+                                                          0.7f * std::max(0.0f, photo.at(x, y, c)));
                     const int bin = a > 0.0f ? ring_of(x, y) : -1;
                     if (bin < 0) continue;
                     float bg[3];

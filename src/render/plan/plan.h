@@ -118,6 +118,11 @@ struct RelightPlan::Data {
     /// photo minus its glare-free sky there (see plan.cpp). Removed from the photo's sky and
     /// added back at the new sun's position when the sun moves.
     MapCrop glare;
+    /// The same glare's veil over the foreground (3 channels, photo units, same crop):
+    /// (1 - alpha) min(H(d), 0.7 photo), H the sky's radial halo profile. Lens veiling glare
+    /// and the sunlit haze in front of a backlit ridge lie on the ground as on the sky; taken
+    /// off the foreground (times the move) when the sun moves, at most 70 % of a pixel.
+    MapCrop glare_foreground;
     /// Its radial mean profile as a screen layer, G / (1 - B) in [0, 1] (1 on the clipped
     /// core; per channel, bins of glare_bin_px from the sun's centre over sky pixels,
     /// non-increasing): the glare drawn around a moved sun after the tone map, symmetric so
