@@ -53,6 +53,7 @@ Status validate(const AnalysisSettings& s) {
     if (s.clouds.noise_octaves < 1 || s.clouds.noise_octaves > 8)
         return Status::invalid_argument("cloud noise octaves must be in [1, 8]");
     SUNSHIFT_RETURN_IF_ERROR(range("sun min falloff", s.sun.min_falloff, -1.0, 1.0));
+    SUNSHIFT_RETURN_IF_ERROR(range("sun min smoothness", s.sun.min_smoothness, 0.0, 1.0));
     SUNSHIFT_RETURN_IF_ERROR(range("cloud texture factor", s.clouds.texture_factor, 1.01, 100.0));
     SUNSHIFT_RETURN_IF_ERROR(range("depth camera height", s.depth.camera_height_m, 0.01, 10000.0));
     SUNSHIFT_RETURN_IF_ERROR(range("depth max distance", s.depth.max_distance_m, 10.0, 1e7));

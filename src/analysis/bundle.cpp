@@ -77,7 +77,8 @@ json settings_json(const AnalysisSettings& s) {
     j["sun"] = {{"mode", sun_modes[int(s.sun.mode)]}, {"click_x", s.sun.click_x},
                 {"click_y", s.sun.click_y}, {"search_radius", s.sun.search_radius},
                 {"fill_fraction", s.sun.fill_fraction}, {"min_seed_luminance", s.sun.min_seed_luminance},
-                {"min_confidence", s.sun.min_confidence}, {"min_falloff", s.sun.min_falloff}};
+                {"min_confidence", s.sun.min_confidence}, {"min_falloff", s.sun.min_falloff},
+                {"min_smoothness", s.sun.min_smoothness}};
     j["horizon"] = {{"min_line_support", s.horizon.min_line_support},
                     {"line_tolerance", s.horizon.line_tolerance}, {"max_roll_deg", s.horizon.max_roll_deg},
                     {"loose_line_tolerance", s.horizon.loose_line_tolerance},
@@ -152,7 +153,7 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
                 {"y_px", sc.sun.y}, {"radius_px", sc.sun.radius_px}, {"area_px", sc.sun.area_px},
                 {"clipped", sc.sun.clipped}, {"clipped_fraction", sc.sun.clipped_fraction},
                 {"confidence", sc.sun.confidence}, {"peak_luminance", sc.sun.peak_luminance},
-                {"falloff", sc.sun.falloff}};
+                {"falloff", sc.sun.falloff}, {"smoothness", sc.sun.smoothness}};
     j["horizon"] = {{"theta_deg", sc.horizon.theta_deg}, {"rho_px", sc.horizon.rho_px},
                     {"y_left_px", sc.horizon.y_left_px}, {"y_right_px", sc.horizon.y_right_px},
                     {"method", sc.horizon.method}, {"support", sc.horizon.support}};
@@ -263,6 +264,7 @@ Status load_scene(const std::string& dir, Scene& sc, bool check_photo, const Exe
         s.sun.confidence = get_or(su, "confidence", 0.0);
         s.sun.peak_luminance = get_or(su, "peak_luminance", 0.0);
         s.sun.falloff = get_or(su, "falloff", 0.0);
+        s.sun.smoothness = get_or(su, "smoothness", -1.0);
         // The horizon's crossings are the editable truth; theta, rho and the camera follow.
         const json& ho = j.at("horizon");
         const double yl = ho.at("y_left_px").get<double>(), yr = ho.at("y_right_px").get<double>();

@@ -33,6 +33,13 @@
 // the 10 real suns found score 0.18-1 (the lowest: a sun hidden behind cloud with rays) with
 // 10-32 directions tested at k = 1; the five rejected glints score -0.56-0.0, and the three
 // untestable candidates (2-6 directions) were all bright haze or a lit cloud, none the sun.
+//
+// Smoothness test (automatic only). A glow falls smoothly; a lit cloud top's brightness ends
+// at the cloud's edge, in one step. Along 32 rays from 1.2 R to 4 R over sky, of the rays
+// whose luminance drops (by 0.03 or more), the fraction where no single step takes 35 % of
+// the drop must reach min_smoothness (0.15), when 8 or more rays can be tested. On the
+// shared photos the real suns score 0.20-1 (or cannot be tested); two lit cumulus tops score
+// 0.05 and 0.11 and are rejected; a third and a UAV's bright haze (0.50-0.52) are not.
 #include <sunshift/analysis/analyze.h>
 
 #include <algorithm>
@@ -176,6 +183,36 @@ double fill_roundness(const ImageF& mask) {
     return tr + d > 0 ? (tr - d) / (tr + d) : 0.0;
 }
 
+// The smoothness test of the file comment: in 32 directions, 29 sky samples from 1.2 R to
+// 4 R; of the directions where the luminance drops by 0.03 or more over them, the fraction
+// whose largest single step is under 35 % of the drop. -1 when fewer than 8 directions can
+// be tested.
+double glow_smoothness(const ImageF& display, const ImageF& sky_mask, double cx, double cy, double radius) {
+    const int w = display.width(), h = display.height();
+    const double r = std::max(radius, 0.01 * std::hypot(double(w), double(h)));
+    int tested = 0, smooth = 0;
+    for (int a = 0; a < 32; ++a) {
+        const double angle = 2.0 * std::numbers::pi * (a + 0.5) / 32.0;
+        const double c = std::cos(angle), sn = std::sin(angle);
+        double prev = -1, first = -1, last = -1, max_step = 0;
+        bool ok = true;
+        for (int k = 0; k <= 28; ++k) {
+            const double d = (1.2 + 0.1 * k) * r;
+            const int px = int(std::floor(cx + d * c)), py = int(std::floor(cy + d * sn));
+            if (px < 0 || py < 0 || px >= w || py >= h || sky_mask.at(px, py, 0) <= 0.5f) { ok = false; break; }
+            const double l = luma(display.pixel(px, py));
+            if (first < 0) first = l;
+            if (prev >= 0) max_step = std::max(max_step, prev - l);
+            prev = l;
+            last = l;
+        }
+        if (!ok || first - last < 0.03) continue;
+        ++tested;
+        smooth += max_step < 0.35 * (first - last);
+    }
+    return tested >= 8 ? double(smooth) / tested : -1.0;
+}
+
 }  // namespace
 
 Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettings& s,
@@ -218,6 +255,7 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
         obs.source = "click";
         obs.confidence = 1.0;
         obs.falloff = 1.0;
+        obs.smoothness = 1.0;
         return Status::ok();
     }
 
@@ -284,12 +322,14 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
         cand.confidence = ranked[c].first;
         cand.falloff = glow_falloff(display, sky_mask, use_mask, cand.x, cand.y, cand.radius_px);
         if (c == 0) first_falloff = cand.falloff;
+        cand.smoothness = glow_smoothness(display, sky_mask, cand.x, cand.y, cand.radius_px);
         // A runner-up must also fill a round region (the second moments' axis ratio at least
         // 0.5; a half disc is 0.28): a clipped band of haze cut by the sky border is not; and
         // a large one (radius 0.5 % of the diagonal): a city light or a glint on a cable is
         // a few pixels.
         const bool runner_up_ok = fill_roundness(cand_mask) >= 0.5 && cand.radius_px >= 0.005 * diagonal;
-        if (cand.falloff >= s.min_falloff && (c == 0 || runner_up_ok)) {
+        const bool smooth = cand.smoothness < 0.0 || cand.smoothness >= s.min_smoothness;
+        if (cand.falloff >= s.min_falloff && smooth && (c == 0 || runner_up_ok)) {
             obs = cand;
             sun_mask = std::move(cand_mask);
             obs.source = "auto";

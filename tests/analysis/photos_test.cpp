@@ -117,6 +117,21 @@ TEST_CASE("real photos: a sun outscored by a brighter blob on shape is still fou
     CHECK(sc.sun.falloff >= 0.1);
 }
 
+TEST_CASE("real photos: a lit cumulus top is no sun: its brightness ends at the cloud's edge", "[analysis][photos][sun]") {
+    // Palm island: a small clipped blob on a cumulus top passes the shape and glow tests
+    // (falloff 0.12) but its rays fall in one step at the cloud's edge (smoothness 0.05).
+    const Scene sc = analyse("cumulus_sea_palm_island_01.png");
+    CHECK(!sc.sun.present);
+    CHECK(sc.sun.confidence >= 0.5);
+    // The example photo's sun, a real glow, is smooth.
+    io::LoadedImage img;
+    REQUIRE(io::read_image(test::example_photo().string(), img).is_ok());
+    Scene ex;
+    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(), ex).is_ok());
+    REQUIRE(ex.sun.present);
+    CHECK(ex.sun.smoothness >= 0.5);
+}
+
 TEST_CASE("real photos: clipped haze in a corner of the sky is no sun", "[analysis][photos][sun]") {
     // No sun in view: a clear sky gradient clipping toward its top-left corner. The fill
     // covers the sky near it, so no glow can be seen.

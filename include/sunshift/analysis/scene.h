@@ -36,6 +36,10 @@ struct SunObservation {
     /// rejected as a glint. 1 for a click; 0 for no candidate or one with too little sky
     /// around it to test.
     double falloff = 0.0;
+    /// Automatic detection's smoothness test (sun.cpp), in [0, 1], -1 untestable: the share of
+    /// rays from the candidate whose glow falls without a single large step (a cloud's edge);
+    /// 1 for a click.
+    double smoothness = -1.0;
 };
 
 /// The horizon as the paper parameterises it, plus the equivalent crossings.

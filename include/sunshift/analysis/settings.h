@@ -41,6 +41,8 @@ struct SunSettings {
     /// ... and only when the sky's luminance falls off around it (the glow test of
     /// sun.cpp: a glint on a wall, wet sand or a cloud top has no glare). [-1, 1]
     double min_falloff = 0.1;
+    /// Least glow smoothness of an automatic candidate (sun.cpp), when it can be tested.
+    double min_smoothness = 0.15;
 };
 
 /// Horizon line and camera orientation (paper 4.1, 4.3).
