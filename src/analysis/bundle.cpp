@@ -156,7 +156,8 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
                 {"falloff", sc.sun.falloff}, {"smoothness", sc.sun.smoothness}};
     j["horizon"] = {{"theta_deg", sc.horizon.theta_deg}, {"rho_px", sc.horizon.rho_px},
                     {"y_left_px", sc.horizon.y_left_px}, {"y_right_px", sc.horizon.y_right_px},
-                    {"method", sc.horizon.method}, {"support", sc.horizon.support}};
+                    {"method", sc.horizon.method}, {"support", sc.horizon.support},
+                    {"confidence", sc.horizon.confidence}};
     j["camera"] = {{"roll_deg", sc.camera.roll_deg}, {"pitch_deg", sc.camera.pitch_deg},
                    {"vfov_deg", sc.camera.vfov_deg}, {"vfov_source", sc.camera.vfov_source}};
     j["sky"] = {{"threshold", sc.sky.threshold}, {"energy", sc.sky.energy},
@@ -271,6 +272,7 @@ Status load_scene(const std::string& dir, Scene& sc, bool check_photo, const Exe
         s.horizon = horizon_from_points(0.0, yl, double(s.width), yr, s.width, s.height);
         s.horizon.method = get_or<std::string>(ho, "method", "override");
         s.horizon.support = get_or(ho, "support", 0.0);
+        s.horizon.confidence = get_or(ho, "confidence", 0.0);
         const json& ca = j.at("camera");
         const double vfov = ca.at("vfov_deg").get<double>();
         if (!(vfov > 0.0 && vfov < 179.0)) return Status::bad_input(jp.string() + ": camera.vfov_deg out of (0, 179)");

@@ -13,6 +13,9 @@
 //     percentile row over the columns
 //     where it ends inside the image), the lowest place it can be without hiding visible sky below it.
 //  3. no sky: at the top edge ("none"); all sky: at the bottom edge ("sky_only").
+// Each carries a confidence in [0, 1]: override 1; a line 0.5 + 0.5 support (the loose
+// test's 0.4 + 0.3 support); a skyline 0.4 (its roll is assumed); sky only 0.1 (a guess:
+// render puts the sun by elevation, and a user can give --horizon); none 0.
 // An override (two points, or angle + height) replaces all of this.
 //
 // Camera (pinhole, vertical fov v, focal f = (H/2) / tan(v/2) pixels): the horizon is the
@@ -38,6 +41,12 @@ void fill_crossings(Horizon& h, int width, int height) {
     h.y_right_px = y_at(double(width));
 }
 
+// A sky-only photo's horizon is a guess below the frame (confidence 0.1); no sky: 0.
+Horizon guessed(Horizon h) {
+    h.confidence = h.method == "sky_only" ? 0.1 : 0.0;
+    return h;
+}
+
 Horizon level_at(double y, int width, int height, const char* method) {
     Horizon h;
     h.theta_deg = 0.0;
@@ -59,6 +68,7 @@ Horizon horizon_from_points(double x1, double y1, double x2, double y2, int widt
     // rho = n . (P - C) with the downward normal n = (-sin t, cos t).
     h.rho_px = -std::sin(t) * (x1 - 0.5 * width) + std::cos(t) * (y1 - 0.5 * height);
     h.method = "override";
+    h.confidence = 1.0;
     fill_crossings(h, width, height);
     return h;
 }
@@ -80,10 +90,10 @@ Horizon estimate_horizon(const SkyBorder& border, int width, int height,
     std::int64_t sky_px = 0;
     for (int b : border.rows) sky_px += b;
     const double sky_fraction = double(sky_px) / (double(width) * height);
-    if (sky_fraction < 0.005) return level_at(0.0, width, height, "none");
+    if (sky_fraction < 0.005) return level_at(0.0, width, height, "none");  // confidence 0
     if (xs.size() < std::size_t(std::max(2, width / 20)))
-        return level_at(sky_fraction > 0.5 ? double(height) : 0.0, width, height,
-                        sky_fraction > 0.5 ? "sky_only" : "none");
+        return guessed(level_at(sky_fraction > 0.5 ? double(height) : 0.0, width, height,
+                                sky_fraction > 0.5 ? "sky_only" : "none"));
 
     // 1. Straight line through two of 64 evenly spaced samples, most inliers over all columns:
     //    first with the tight tolerance (a sea or a plain), then with a loose one, 2.5 % of
@@ -145,6 +155,7 @@ Horizon estimate_horizon(const SkyBorder& border, int width, int height,
     int best_inliers = -1;
     double best_a = 0.0, best_c = 0.0;
     bool line = fit(s.line_tolerance * height, s.min_line_support, best_inliers, best_a, best_c);
+    const bool tight = line;
     if (!line) {
         // The loose test only for a clearly rolled line: a bumpy skyline fitted within a few
         // degrees of level is as likely a tree line on a level ground (the level skyline
@@ -157,6 +168,7 @@ Horizon estimate_horizon(const SkyBorder& border, int width, int height,
         Horizon h = horizon_from_points(0.0, best_c, double(width), best_a * width + best_c, width, height);
         h.method = "line";
         h.support = double(best_inliers) / width;
+        h.confidence = (tight ? 0.5 : 0.4) + (tight ? 0.5 : 0.3) * std::min(1.0, h.support);
         return h;
     }
     // 2. Irregular skyline: level, through the lowest sky (95th percentile of the border).
@@ -165,11 +177,12 @@ Horizon estimate_horizon(const SkyBorder& border, int width, int height,
     std::vector<int> rows;
     for (int b : border.rows)
         if (b > 0 && b < height - 1) rows.push_back(b);
-    if (rows.empty()) return level_at(double(height), width, height, "sky_only");
+    if (rows.empty()) return guessed(level_at(double(height), width, height, "sky_only"));
     std::sort(rows.begin(), rows.end());
     const double y = rows[std::size_t(0.9 * double(rows.size() - 1))];
     Horizon h = level_at(y, width, height, "skyline");
     h.support = best_inliers > 0 ? double(best_inliers) / width : 0.0;
+    h.confidence = 0.4;  // a level camera assumed; the height is a bound, not a fit
     return h;
 }
 

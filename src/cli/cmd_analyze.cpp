@@ -49,15 +49,16 @@ int run_analyze(AnalyzeOptions& o) {
         else
             std::printf("  sun: none (%s; best candidate confidence %.2f)\n",
                         s.sun.mode == analysis::SunMode::none ? "--no-sun" : "not detected", scene.sun.confidence);
-        std::printf("  horizon: %s, theta %.2f deg, y %.1f .. %.1f px; camera roll %.2f, pitch %.2f, vfov %.1f deg (%s)\n",
-                    scene.horizon.method.c_str(), scene.horizon.theta_deg, scene.horizon.y_left_px,
+        std::printf("  horizon: %s (confidence %.2f), theta %.2f deg, y %.1f .. %.1f px; camera roll %.2f, pitch %.2f, vfov %.1f deg (%s)\n",
+                    scene.horizon.method.c_str(), scene.horizon.confidence, scene.horizon.theta_deg, scene.horizon.y_left_px,
                     scene.horizon.y_right_px, scene.camera.roll_deg, scene.camera.pitch_deg,
                     scene.camera.vfov_deg, scene.camera.vfov_source.c_str());
         std::printf("  sky: %.1f %% of the image (%s), threshold t = %.0f; clouds: %.1f %% of the sky (%s, tau %.3f)\n",
                     100.0 * scene.sky.sky_fraction, scene.sky.status.c_str(), scene.sky.threshold,
                     100.0 * scene.clouds.cloud_fraction, scene.clouds.method.c_str(), scene.clouds.threshold);
         if (scene.sky.status == "no_sky") std::printf("  note: no sky found: the sky mask is empty\n");
-        if (scene.sky.status == "all_sky") std::printf("  note: the photo is (nearly) all sky\n");
+        if (scene.sky.status == "all_sky")
+            std::printf("  note: the photo is (nearly) all sky: the horizon is a guess below the frame (give --horizon if known)\n");
     }
     if (o.timings) std::printf("%s", timings.table().c_str());
     return kExitOk;

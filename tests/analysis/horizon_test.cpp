@@ -137,3 +137,26 @@ TEST_CASE("the camera from the horizon renders the horizon on the same line", "[
             CHECK(projected > 5);
         }
 }
+
+TEST_CASE("horizon confidence: override 1, a line above a skyline, a sky-only guess low, none 0", "[analysis][horizon]") {
+    const int w = 640, h = 480;
+    const Horizon line = estimate_horizon(border_from(w, [](double x) { return 240.0 + 0.1 * x; }), w, h, HorizonSettings{});
+    const Horizon skyline = estimate_horizon(
+        border_from(w, [](double x) { return 150.0 + 60.0 * std::fabs(std::sin(x / 50.0)); }), w, h, HorizonSettings{});
+    const Horizon sky_only = estimate_horizon(border_from(w, [&](double) { return double(h); }), w, h, HorizonSettings{});
+    const Horizon none = estimate_horizon(border_from(w, [](double) { return 0.0; }), w, h, HorizonSettings{});
+    HorizonSettings o;
+    o.angle_deg = 3.0;
+    o.height_px = 200.0;
+    const Horizon over = estimate_horizon(border_from(w, [](double) { return 100.0; }), w, h, o);
+    REQUIRE(line.method == "line");
+    REQUIRE(skyline.method == "skyline");
+    REQUIRE(sky_only.method == "sky_only");
+    REQUIRE(none.method == "none");
+    CHECK(over.confidence == 1.0);
+    CHECK(line.confidence >= 0.9);
+    CHECK(skyline.confidence < line.confidence);
+    CHECK(sky_only.confidence < skyline.confidence);
+    CHECK(sky_only.confidence > 0.0);
+    CHECK(none.confidence == 0.0);
+}

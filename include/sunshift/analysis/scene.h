@@ -55,6 +55,9 @@ struct Horizon {
     /// irregular border, assumed level), "none" (no sky: at the top edge) or "sky_only".
     std::string method;
     double support = 0.0;     ///< fraction of border columns on the line (method "line")
+    /// How far the estimate can be trusted, [0, 1]: override 1, line 0.5-1, skyline 0.4,
+    /// sky only 0.1 (a guess), none 0 (horizon.cpp).
+    double confidence = 0.0;
 };
 
 /// Camera orientation and field of view derived from the horizon (paper 4.3).
