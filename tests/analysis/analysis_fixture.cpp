@@ -8,13 +8,17 @@
 
 namespace sunshift::test {
 
+double pixel_noise(int x, int y, std::uint64_t seed) {
+    Rng rng(hash_key(seed, StageId::test, x, y, 0, 0));
+    return rng.uniform_double() - 0.5;
+}
+
 ImageF synthetic_landscape(int w, int h, const std::function<double(double)>& skyline, std::uint64_t seed) {
     ImageF img(w, h, 3);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             float* p = img.pixel(x, y);
-            Rng rng(hash_key(seed, StageId::test, x, y, 0, 0));
-            const double n = rng.uniform_double() - 0.5;
+            const double n = pixel_noise(x, y, seed);
             if (y + 0.5 < skyline(x + 0.5)) {
                 // Sky: deeper blue at the top, paler toward the skyline; faint noise.
                 const double t = double(y) / h;

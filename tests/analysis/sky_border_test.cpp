@@ -215,8 +215,7 @@ TEST_CASE("sky border: bright hazy ground that the blue reset lets through is fo
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             float* p = img.pixel(x, y);
-            Rng rng(hash_key(5, StageId::test, x, y, 0, 0));
-            const double n = rng.uniform_double() - 0.5;
+            const double n = test::pixel_noise(x, y, 5);
             if (y < ground) {
                 p[0] = float(0.55 + 0.2 * y / h);
                 p[1] = float(0.70 + 0.1 * y / h);

@@ -18,11 +18,7 @@ using namespace sunshift::analysis;
 
 namespace {
 
-// Faint per-pixel noise in [-0.5, 0.5) (counter-based, seeded by position).
-double noise(int x, int y, std::uint64_t seed) {
-    Rng rng(hash_key(seed, StageId::test, x, y, 0, 0));
-    return rng.uniform_double() - 0.5;
-}
+double noise(int x, int y, std::uint64_t seed) { return test::pixel_noise(x, y, seed); }
 
 void set(ImageF& img, int x, int y, double r, double g, double b) {
     float* p = img.pixel(x, y);

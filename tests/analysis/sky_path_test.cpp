@@ -10,15 +10,14 @@
 #include <sunshift/analysis/analyze.h>
 #include <sunshift/core/rng.h>
 
+#include "analysis/analysis_fixture.h"
+
 using namespace sunshift;
 using namespace sunshift::analysis;
 
 namespace {
 
-double noise(int x, int y, std::uint64_t seed) {
-    Rng rng(hash_key(seed, StageId::test, x, y, 0, 0));
-    return rng.uniform_double() - 0.5;
-}
+double noise(int x, int y, std::uint64_t seed) { return test::pixel_noise(x, y, seed); }
 
 // The true border: a 25 degree roll with a tree line's bumps of +-2 % of the height.
 double truth(double x, int w, int h) {
