@@ -98,7 +98,7 @@ Horizon estimate_horizon(const SkyBorder& border, int width, int height,
     // 1. Straight line through two of 64 evenly spaced samples, most inliers over all columns:
     //    first with the tight tolerance (a sea or a plain), then with a loose one, 2.5 % of
     //    the height, that a bumpy tree line or field edge of a rolled UAV view needs but that
-    //    must then hold 85 % of the columns where the line is inside the image (a mountain
+    //    must then hold 80 % of the columns where the line is inside the image (a mountain
     //    ridge is rarely that straight across the frame) and be rolled by 8 degrees or more.
     const double max_slope = std::tan(s.max_roll_deg * kDeg);
     const int ns = std::min<int>(64, int(xs.size()));

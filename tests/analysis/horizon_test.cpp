@@ -63,7 +63,7 @@ TEST_CASE("a steeply rolled horizon (50-58 degrees) leaving through the top and 
 
 TEST_CASE("a bumpy rolled tree line (50 degrees, +-2 % of the height) is a line but a ridge is not", "[analysis][horizon]") {
     // Too bumpy for the tight tolerance (0.6 % of the height), straight enough for the loose
-    // one (2.5 %, 85 % of the columns).
+    // one (2.5 %, 80 % of the columns).
     const int w = 480, h = 480;
     for (const double deg : {50.0, -35.0, 12.0}) {
         INFO("theta " << deg);

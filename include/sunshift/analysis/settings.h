@@ -65,7 +65,7 @@ struct HorizonSettings {
     /// Second, looser line test (a bumpy tree line or field edge seen rolled): tolerance as
     /// a fraction of the height, and the fraction of the line's in-image columns it must hold.
     double loose_line_tolerance = 0.025;
-    double loose_line_support = 0.85;
+    double loose_line_support = 0.8;
     double loose_line_min_roll_deg = 8.0;  ///< ... and the least roll it may return
 };
 
