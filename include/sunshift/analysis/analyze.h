@@ -3,10 +3,11 @@
 // steps are public so tests (and tools) can run them alone.
 //
 // Order and why: the sky border (Shen & Wang sweep) comes first because the horizon is
-// estimated from it; the horizon then bounds the sky refinement (no sky below the horizon,
-// so a lake's reflection stays ground); the sun detector looks inside the sky; clouds are
-// found among sky pixels; depth needs the horizon (ground-plane prior) and the masks
-// (figure-10 refinement).
+// estimated from it; it is extended through cloud (sky_extend.cpp) and re-decided as one
+// path over all columns (sky_path.cpp), the horizon following each; the horizon then bounds
+// the sky refinement (no sky below the horizon, so a lake's reflection stays ground); the
+// sun detector looks inside the sky; clouds are found among sky pixels; depth needs the
+// horizon (ground-plane prior) and the masks (figure-10 refinement).
 #pragma once
 
 #include <string>
