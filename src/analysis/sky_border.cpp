@@ -87,14 +87,12 @@ double border_energy(const double sky_cov[9], const double ground_cov[9], double
 
 namespace {
 
-// Pixels above rows[x] in each column that look like sky or cloud: blue-dominant, or bright
-// and unsaturated (cloud).
-double sky_like_pixels(const ImageF& display, const std::vector<int>& rows) {
+// Pixels that look like sky or cloud: blue-dominant, or bright and unsaturated (cloud).
+double sky_like_pixels(const ImageF& display) {
     double n = 0.0;
     for (int y = 0; y < display.height(); ++y) {
         const float* p = display.row(y);
         for (int x = 0; x < display.width(); ++x) {
-            if (y >= rows[std::size_t(x)]) continue;
             const float r = p[3 * x], g = p[3 * x + 1], bl = p[3 * x + 2];
             const float mx = std::max({r, g, bl}), mn = std::min({r, g, bl});
             const float l = 0.299f * r + 0.587f * g + 0.114f * bl;
@@ -227,7 +225,7 @@ SkyBorder sweep(const ImageF& display, const SkySegmentSettings& s, const ExecCo
             // No smooth sky above a textured ground: the photo is all sky (clouds split by
             // the sweep) or has none. Sky-coloured pixels decide: blue-dominant, or bright
             // and unsaturated (cloud); 70 % of them means all sky.
-            const double sky_like = sky_like_pixels(display, std::vector<int>(std::size_t(w), h));
+            const double sky_like = sky_like_pixels(display);
             out.threshold = thresholds[std::size_t(best)];
             std::fill(out.rows.begin(), out.rows.end(), sky_like > 0.7 * double(w) * h ? h : 0);
             return out;

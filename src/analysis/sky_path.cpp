@@ -46,7 +46,6 @@
 #include <sunshift/analysis/analyze.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 

@@ -165,12 +165,12 @@ double glow_falloff(const ImageF& display, const ImageF& sky_mask, bool use_mask
 }
 
 // Ratio of the smaller to the larger eigenvalue of the covariance of the mask's pixel
-// positions (1 for a disc, 0 for a line).
-double fill_roundness(const ImageF& mask) {
+// positions (1 for a disc, 0 for a line), over the box [x0, x1) x [y0, y1) that holds it.
+double fill_roundness(const ImageF& mask, int x0, int y0, int x1, int y1) {
     double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
-    for (int y = 0; y < mask.height(); ++y) {
+    for (int y = std::max(0, y0); y < std::min(mask.height(), y1); ++y) {
         const float* m = mask.row(y);
-        for (int x = 0; x < mask.width(); ++x)
+        for (int x = std::max(0, x0); x < std::min(mask.width(), x1); ++x)
             if (m[x] > 0.5f) {
                 n += 1; sx += x; sy += y;
                 sxx += double(x) * x; syy += double(y) * y; sxy += double(x) * y;
@@ -187,7 +187,8 @@ double fill_roundness(const ImageF& mask) {
 // 4 R; of the directions where the luminance drops by 0.03 or more over them, the fraction
 // whose largest single step is under 35 % of the drop. -1 when fewer than 8 directions can
 // be tested.
-double glow_smoothness(const ImageF& display, const ImageF& sky_mask, double cx, double cy, double radius) {
+double glow_smoothness(const ImageF& display, const ImageF& sky_mask, bool use_mask, double cx, double cy,
+                       double radius) {
     const int w = display.width(), h = display.height();
     const double r = std::max(radius, 0.01 * std::hypot(double(w), double(h)));
     int tested = 0, smooth = 0;
@@ -199,7 +200,10 @@ double glow_smoothness(const ImageF& display, const ImageF& sky_mask, double cx,
         for (int k = 0; k <= 28; ++k) {
             const double d = (1.2 + 0.1 * k) * r;
             const int px = int(std::floor(cx + d * c)), py = int(std::floor(cy + d * sn));
-            if (px < 0 || py < 0 || px >= w || py >= h || sky_mask.at(px, py, 0) <= 0.5f) { ok = false; break; }
+            if (px < 0 || py < 0 || px >= w || py >= h || (use_mask && sky_mask.at(px, py, 0) <= 0.5f)) {
+                ok = false;
+                break;
+            }
             const double l = luma(display.pixel(px, py));
             if (first < 0) first = l;
             if (prev >= 0) max_step = std::max(max_step, prev - l);
@@ -322,14 +326,19 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
         cand.confidence = ranked[c].first;
         cand.falloff = glow_falloff(display, sky_mask, use_mask, cand.x, cand.y, cand.radius_px);
         if (c == 0) first_falloff = cand.falloff;
-        cand.smoothness = glow_smoothness(display, sky_mask, cand.x, cand.y, cand.radius_px);
+        cand.smoothness = glow_smoothness(display, sky_mask, use_mask, cand.x, cand.y, cand.radius_px);
         // A runner-up must also fill a round region (the second moments' axis ratio at least
         // 0.5; a half disc is 0.28): a clipped band of haze cut by the sky border is not; and
         // a large one (radius 0.5 % of the diagonal): a city light or a glint on a cable is
         // a few pixels.
-        const bool runner_up_ok = fill_roundness(cand_mask) >= 0.5 && cand.radius_px >= 0.005 * diagonal;
+        // (The fill lies within 10 % of the diagonal of its seed.)
+        const int reach = int(std::ceil(0.1 * diagonal)) + 1;
+        const auto runner_up_ok = [&] {
+            return cand.radius_px >= 0.005 * diagonal &&
+                   fill_roundness(cand_mask, bx - reach, by - reach, bx + reach + 1, by + reach + 1) >= 0.5;
+        };
         const bool smooth = cand.smoothness < 0.0 || cand.smoothness >= s.min_smoothness;
-        if (cand.falloff >= s.min_falloff && smooth && (c == 0 || runner_up_ok)) {
+        if (cand.falloff >= s.min_falloff && smooth && (c == 0 || runner_up_ok())) {
             obs = cand;
             sun_mask = std::move(cand_mask);
             obs.source = "auto";
