@@ -10,6 +10,7 @@
 
 #include <sunshift/analysis/analyze.h>
 #include <sunshift/atmosphere/cache.h>
+#include <sunshift/clouds/noise.h>
 #include <sunshift/io/image_io.h>
 #include <sunshift/render/relight.h>
 
@@ -17,28 +18,43 @@ using namespace sunshift;
 
 namespace {
 
-struct Setup {
+struct Photo {
     ImageF photo;
     analysis::Scene scene;
-    atmosphere::AtmosphereLuts luts;
 };
+
+struct Setup {
+    Photo clear, cloudy;
+    atmosphere::AtmosphereLuts luts;
+    render::CloudResources clouds;
+};
+
+// A photo resized to w x h (nearest; content is all that matters) and analysed.
+Photo load(const char* path, int w, int h) {
+    Photo q;
+    io::LoadedImage img;
+    (void)io::read_image(path, img);
+    q.photo = ImageF(w, h, 3);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < 3; ++c)
+                q.photo.at(x, y, c) = img.rgb.at(x * img.rgb.width() / w, y * img.rgb.height() / h, c);
+    io::ImageInfo info = img.info;
+    info.path.clear();
+    (void)analysis::analyze(q.photo, info, analysis::AnalysisSettings{}, ExecContext(), q.scene);
+    return q;
+}
 
 const Setup& setup() {
     static const Setup s = [] {
         Setup q;
-        io::LoadedImage img;
-        (void)io::read_image(SUNSHIFT_BENCH_PHOTO, img);
-        // Box-resize 2400 x 1600 to 1210 x 907 (nearest-area; content is all that matters).
-        q.photo = ImageF(1210, 907, 3);
-        for (int y = 0; y < 907; ++y)
-            for (int x = 0; x < 1210; ++x)
-                for (int c = 0; c < 3; ++c)
-                    q.photo.at(x, y, c) = img.rgb.at(x * 2400 / 1210, y * 1600 / 907, c);
-        io::ImageInfo info = img.info;
-        info.path.clear();
-        (void)analysis::analyze(q.photo, info, analysis::AnalysisSettings{}, ExecContext(), q.scene);
-        const atmosphere::CacheSettings cache{(std::filesystem::temp_directory_path() / "sunshift-bench-cache").string()};
-        (void)atmosphere::get_luts(q.luts, atmosphere::AtmosphereSettings{}, cache, ExecContext());
+        q.clear = load(SUNSHIFT_BENCH_PHOTO, 1210, 907);
+        q.cloudy = load(SUNSHIFT_BENCH_CLOUDY_PHOTO, 1210, 907);
+        const std::string dir = (std::filesystem::temp_directory_path() / "sunshift-bench-cache").string();
+        (void)atmosphere::get_luts(q.luts, atmosphere::AtmosphereSettings{}, atmosphere::CacheSettings{dir}, ExecContext());
+        clouds::NoiseTextures t;
+        (void)clouds::get_noise(t, clouds::NoiseSettings{}, dir, true, true, ExecContext());
+        q.clouds.noise = std::make_shared<const clouds::CloudNoise>(t, ExecContext());
         return q;
     }();
     return s;
@@ -74,12 +90,27 @@ void BM_RelightFrame1210x907(benchmark::State& state) {
     const atmosphere::Sky sky(s.luts);
     run_frames(state, [&](const render::RelightSettings& rs, StageTimings& t) {
         render::Frame f;
-        const bool ok = render::relight(s.photo, s.scene, sky, rs, ctx, f, &t).is_ok();
+        const bool ok = render::relight(s.clear.photo, s.clear.scene, sky, rs, ctx, f, &t, &s.clouds).is_ok();
         benchmark::DoNotOptimize(f.image.data().data());
         return ok;
     });
 }
 BENCHMARK(BM_RelightFrame1210x907)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// A cloudy frame (cumulus over a sea: clouds over about half the sky), the photo's clouds
+// kept and relit by the volume at full quality, plan included.
+void BM_CloudyFrame1210x907(benchmark::State& state) {
+    const Setup& s = setup();
+    const ExecContext ctx(ExecSettings{int(state.range(0)), 64, 0});
+    const atmosphere::Sky sky(s.luts);
+    run_frames(state, [&](const render::RelightSettings& rs, StageTimings& t) {
+        render::Frame f;
+        const bool ok = render::relight(s.cloudy.photo, s.cloudy.scene, sky, rs, ctx, f, &t, &s.clouds).is_ok();
+        benchmark::DoNotOptimize(f.image.data().data());
+        return ok;
+    });
+}
+BENCHMARK(BM_CloudyFrame1210x907)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // Frames of a sequence or an editing session: the plan made once, every frame into the same
 // Frame (its buffers reused).
@@ -90,7 +121,7 @@ void BM_RelightSequenceFrame1210x907(benchmark::State& state) {
     render::RelightSettings plan_settings;
     plan_settings.sun.placement = render::SunPlacement::angles;
     render::RelightPlan plan;
-    if (!render::make_plan(s.photo, s.scene, sky, plan_settings, ctx, plan).is_ok()) {
+    if (!render::make_plan(s.clear.photo, s.clear.scene, sky, plan_settings, ctx, plan, nullptr, &s.clouds).is_ok()) {
         state.SkipWithError("plan failed");
         return;
     }
@@ -107,7 +138,7 @@ void BM_MeanSkyColour1210x907(benchmark::State& state) {
     const Setup& s = setup();
     const ExecContext ctx(ExecSettings{int(state.range(0)), 64, 0});
     for (auto _ : state) {
-        const auto m = render::weighted_mean_rgb(s.photo, s.scene.sky_alpha, ctx);
+        const auto m = render::weighted_mean_rgb(s.clear.photo, s.clear.scene.sky_alpha, ctx);
         benchmark::DoNotOptimize(m);
     }
     state.SetItemsProcessed(state.iterations() * 1210 * 907);

@@ -33,6 +33,10 @@ add_library(sunshift_lib STATIC
     atmosphere/sky.cpp
     atmosphere/spectral_data.cpp
     atmosphere/spectrum.cpp
+    clouds/march.cpp
+    clouds/noise.cpp
+    clouds/noise_cache.cpp
+    clouds/volume.cpp
     core/allocator.cpp
     core/camera.cpp
     core/color.cpp
@@ -54,6 +58,7 @@ add_library(sunshift_lib STATIC
     post/exposure.cpp
     post/tonemap.cpp
     # The relit frame: the per-photo plan, then the passes in the order relight() runs them.
+    render/plan/clouds.cpp
     render/plan/plan.cpp
     render/plan/sun_guess.cpp
     render/plan/transfer.cpp
@@ -61,6 +66,7 @@ add_library(sunshift_lib STATIC
     render/passes/sun_placement.cpp
     render/passes/sky_render.cpp
     render/passes/transfer.cpp
+    render/passes/clouds.cpp
     render/passes/sun_disc.cpp
     render/passes/sky_layer.cpp
     render/passes/aerial.cpp
@@ -90,6 +96,7 @@ add_executable(sunshift
     cli/cmd_analyze.cpp
     cli/analysis_options.cpp
     cli/atmosphere_options.cpp
+    cli/cloud_options.cpp
     cli/cmd_precompute.cpp
     cli/cmd_render.cpp
     cli/cmd_sky.cpp

@@ -15,6 +15,7 @@
 #include "analysis_options.h"
 #include "args.h"
 #include "atmosphere_options.h"
+#include "cloud_options.h"
 #include "commands.h"
 
 namespace sunshift::cli {
@@ -23,6 +24,7 @@ namespace {
 struct RenderOptions {
     CommonOptions common;
     AtmosphereOptions atmosphere;
+    CloudOptions clouds;
     std::string input, output, aovs, strip;
     AnalysisOptions analysis;  ///< photo input: analysed inline with these
     bool analysis_given = false;
@@ -116,8 +118,15 @@ int run_render(RenderOptions& o, const std::string& command_line) {
         if (int rc = report(load_atmosphere(o.atmosphere, o.common.quiet, ctx, luts))) return rc;
     }
     const atmosphere::Sky sky(luts);
+    render::CloudResources cloud_resources;
+    {
+        ScopedTimer t(&timings, "Cloud noise");
+        if (int rc = report(resolve_clouds(o.clouds, o.atmosphere, photo.rgb.width(), photo.rgb.height(), ctx,
+                                           rs.clouds, cloud_resources)))
+            return rc;
+    }
     render::RelightPlan plan;
-    if (int rc = report(render::make_plan(photo.rgb, scene, sky, rs, ctx, plan, &timings))) return rc;
+    if (int rc = report(render::make_plan(photo.rgb, scene, sky, rs, ctx, plan, &timings, &cloud_resources))) return rc;
     render::Frame frame;
     if (int rc = report(render::relight(plan, rs, ctx, frame, &timings))) return rc;
 
@@ -148,6 +157,8 @@ int run_render(RenderOptions& o, const std::string& command_line) {
                    {"sun_disc", rs.sun.disc ? "1" : "0"},
                    {"glare", rs.glare.enabled ? "1" : "0"},
                    {"scale", std::to_string(rs.quality.scale)},
+                   {"clouds", rs.clouds.mode},
+                   {"sun_transmittance", std::to_string(frame.sun_transmittance)},
                    {"key_scale", std::to_string(frame.key_scale)},
                    {"camera", "roll " + std::to_string(scene.camera.roll_deg) + " pitch " +
                                   std::to_string(scene.camera.pitch_deg) + " vfov " + std::to_string(scene.camera.vfov_deg)},
@@ -209,7 +220,13 @@ int run_render(RenderOptions& o, const std::string& command_line) {
                     frame.original_sun.c_str(), frame.transfer_t, frame.hunt_s);
     if (!o.common.quiet && !o.original_sun.empty() && frame.original_sun == "photo")
         std::fprintf(stderr, "note: --original-sun ignored: the photo's own sun was found\n");
-    if (o.timings) std::printf("%s", timings.table().c_str());
+    if (o.timings) {
+        std::printf("%s", timings.table().c_str());
+        if (frame.cloud_rays > 0)
+            std::printf("clouds: %lld view rays marched, %.1f density samples a ray; sun transmittance %.3f\n",
+                        static_cast<long long>(frame.cloud_rays), double(frame.cloud_samples) / double(frame.cloud_rays),
+                        frame.sun_transmittance);
+    }
     return kExitOk;
 }
 
@@ -270,6 +287,7 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line) {
     cmd->add_option("--adaptation", o->relight.tone_map.adaptation,
                     "Tone map re-exposure for the brightness change, 0 (none) to 1 (full)")
         ->capture_default_str();
+    add_cloud_options(*cmd, o->clouds, o->relight.clouds);
     cmd->add_flag("--aerial-perspective", o->relight.aerial.enabled,
                   "Relight the haze between the camera and the foreground (from the depth map)");
     cmd->add_flag("--hdr", o->hdr, "Write the linear frame before tone mapping (use an .exr output)");

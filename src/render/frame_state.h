@@ -81,6 +81,23 @@ struct FrameState {
     // transfer: f applied to the new render (f1) and, per coarse node, the ratio f1 / f0 and
     // (1 - t) f1 (rp, 6 channels).
     CoarseGrid f1, rp;
+    LabTransfer transfer1;  ///< the f applied to the new render
+
+    // clouds (passes/clouds.cpp): per frame pixel, where the photo's soft cloud mask is at
+    // least kCloudMin (cloud_keep, cloud_paper) or the added clouds are (cloud_over):
+    //   buf.cloud_colour (3 ch): keep, add: the volume's ratio new / original sun of the
+    //     clouds and the sky behind them; paper: the transferred rendered cloud colour;
+    //   buf.cloud_over (4 ch): add, procedural: rendered clouds (photo units, aerial
+    //     perspective in) and their transmittance, composited over the sky layer.
+    // cloud_fill: the photo's clouds are taken out (remove, procedural, paper): the sky
+    // layer puts the plan's clear_fill under them.
+    static constexpr float kCloudMin = 0.004f;
+    /// The pixels keep marches: the photo's cloud, and the sun's own (the analysis clears the
+    /// mask under the sun, whose glare hides the cloud there; the sky layer weighs them by the
+    /// cloud cover around, which is pushed in over the sun).
+    static bool keep_marches(float cloud, float sun) { return cloud >= kCloudMin || sun > 0.0f; }
+    bool cloud_keep = false, cloud_paper = false, cloud_over = false, cloud_fill = false;
+    double sun_transmittance = 1.0;  ///< of the clouds toward the new sun
 
     // sun_disc: the new disc (limb-darkened, behind clouds), photo units, on its box.
     MapCrop sun_disc;

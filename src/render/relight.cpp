@@ -10,7 +10,8 @@
 //
 // The method pass by pass (each file has the maths): the new sun (sun_placement); the clear
 // sky for it (sky_render, 5.1); Reinhard's transfer onto it (transfer, 6.1); its disc
-// (sun_disc); the photo's sky relit by the ratio of the transferred renders, clouds kept, the
+// (sun_disc); the volumetric clouds and what becomes of the photo's (clouds, 5.2, 7.2-7.3);
+// the photo's sky relit by the ratio of the transferred renders, clouds kept, the
 // photo's glare taken out (sky_layer, eq. 12); aerial perspective (aerial); the foreground's
 // gain and Hunt effect (foreground, eqs. 13-14); the Laplacian blend in a compressed domain
 // (blend, 6.3); the HDR frame with the disc and exposure (composite); Reinhard 2002 (tone_map,
@@ -37,6 +38,7 @@ const Pass* const* pass_list(std::size_t& n) {
         &passes::sun_placement(),  // the new sun, its move and visibility
         &passes::sky_render(),     // 5.1   clear sky for the new sun
         &passes::transfer(),       // 6.1   colour transfer onto it
+        &passes::clouds(),         // 5.2   volumetric clouds, the photo's relit
         &passes::sun_disc(),       // 5.1   the new disc
         &passes::sky_layer(),      // 6.1   relit sky C's (rows)
         &passes::aerial(),         //       haze at the new sun
@@ -82,6 +84,13 @@ Status validate(const RelightSettings& s) {
         return Status::invalid_argument("--exposure must be within +-30 EV");
     if (s.quality.scale != 1 && s.quality.scale != 2 && s.quality.scale != 4)
         return Status::invalid_argument("--scale must be 1 (full), 2 (half) or 4 (quarter)");
+    if (!member(s.clouds.mode, {"keep", "paper", "remove", "add", "procedural", "off"}))
+        return Status::invalid_argument("--clouds must be keep, paper, remove, add, procedural or off");
+    if (!(s.clouds.coverage >= 0.0 && s.clouds.coverage <= 1.0))
+        return Status::invalid_argument("--coverage must be in [0, 1]");
+    if (s.clouds.march_scale != 1 && s.clouds.march_scale != 2 && s.clouds.march_scale != 4)
+        return Status::invalid_argument("--cloud-scale must be 1, 2 or 4");
+    SUNSHIFT_RETURN_IF_ERROR(clouds::validate(s.clouds.volume));
     return Status::ok();
 }
 
@@ -106,9 +115,10 @@ std::vector<PassDescription> frame_passes() {
 }
 
 Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere::Sky& sky,
-               const RelightSettings& s, const ExecContext& ctx, Frame& frame, StageTimings* timings) {
+               const RelightSettings& s, const ExecContext& ctx, Frame& frame, StageTimings* timings,
+               const CloudResources* clouds) {
     RelightPlan plan;
-    SUNSHIFT_RETURN_IF_ERROR(make_plan(photo, sc, sky, s, ctx, plan, timings));
+    SUNSHIFT_RETURN_IF_ERROR(make_plan(photo, sc, sky, s, ctx, plan, timings, clouds));
     return relight(plan, s, ctx, frame, timings);
 }
 

@@ -20,6 +20,7 @@ enum class StageId : std::uint32_t {
     cloud_mask_noise = 2,  ///< soft cloud mask boundary noise (analysis)
     clouds = 3,            ///< cloud ray-march jitter
     shafts = 4,            ///< light-shaft ray-march jitter
+    cloud_noise = 5,       ///< cloud noise textures: Worley feature points, Perlin gradients
 };
 
 /// SplitMix64 finaliser: a bijective 64-bit mixer.

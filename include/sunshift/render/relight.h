@@ -16,6 +16,7 @@
 
 #include <sunshift/analysis/scene.h>
 #include <sunshift/atmosphere/sky.h>
+#include <sunshift/clouds/volume.h>
 #include <sunshift/core/exec.h>
 #include <sunshift/core/image.h>
 #include <sunshift/core/timer.h>
@@ -31,7 +32,7 @@ double guess_sun_elevation(const std::array<double, 3>& sky_mean);
 /// same Frame (a sequence, a strip, an editing session) reuses their memory instead of
 /// faulting in fresh pages. Not part of the result.
 struct FrameBuffers {
-    ImageF sky_half, sky_small, layer_b, reduce_tmp;
+    ImageF sky_half, sky_small, layer_b, reduce_tmp, cloud_colour, cloud_over;
     std::vector<ImageF> pyramid, collapse;
 };
 
@@ -46,6 +47,8 @@ struct Frame {
     double sun_visible = 0.0;  ///< visible fraction of the new sun disc
     double key_scale = 1.0;    ///< k of the tone map
     double edge_fill = 0.0;    ///< beta: how much of the foreground fill replaced the photo under the sky edge
+    double sun_transmittance = 1.0;  ///< of the clouds toward the new sun (1 without the volume)
+    std::int64_t cloud_rays = 0, cloud_samples = 0;  ///< view rays marched, density samples taken
     double original_elevation_deg = 0.0, original_azimuth_deg = 0.0;  ///< the photo's sun
     std::string original_sun;  ///< where it comes from: photo | guessed | default
     FrameBuffers buffers;      ///< reused by the next relight() into this Frame
@@ -90,13 +93,23 @@ private:
     std::shared_ptr<const Data> m_data;
 };
 
+/// What the clouds pass needs besides the settings (settings.clouds.mode other than off):
+/// the noise textures as the marcher samples them (clouds::CloudNoise, from
+/// clouds::get_noise: cached on disk) and, for mode add, the painted coverage (1 channel,
+/// the photo's size, [0, 1]; empty: procedural coverage). Without resources, make_plan()
+/// generates the noise itself (about 0.3 s on two cores).
+struct CloudResources {
+    std::shared_ptr<const clouds::CloudNoise> noise;
+    ImageF mask;
+};
+
 /// Make the plan of `photo` (linear, as read) and its scene. Of the settings it uses the
 /// sky altitude, the default sun (of a sunless photo) and its guess, the sun size, the
 /// foreground normals, aerial perspective and the quality scale (at 2 or 4 the plan holds the
 /// photo and the scene's maps box-downsampled by it, and every frame is that size).
 Status make_plan(const ImageF& photo, const analysis::Scene& scene, const atmosphere::Sky& sky,
                  const RelightSettings& settings, const ExecContext& ctx, RelightPlan& plan,
-                 StageTimings* timings = nullptr);
+                 StageTimings* timings = nullptr, const CloudResources* clouds = nullptr);
 
 /// Relight the plan's photo for the new sun. invalid_argument if `settings` differ from the
 /// plan's in what the plan depends on.
@@ -118,6 +131,6 @@ std::vector<PassDescription> frame_passes();
 /// make_plan() then relight(): one frame.
 Status relight(const ImageF& photo, const analysis::Scene& scene, const atmosphere::Sky& sky,
                const RelightSettings& settings, const ExecContext& ctx, Frame& frame,
-               StageTimings* timings = nullptr);
+               StageTimings* timings = nullptr, const CloudResources* clouds = nullptr);
 
 }  // namespace sunshift::render

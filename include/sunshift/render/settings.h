@@ -3,8 +3,10 @@
 // The CLI (`sunshift render`) is the only code that fills them from flags.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
+#include <sunshift/clouds/settings.h>
 #include <sunshift/core/status.h>
 
 namespace sunshift::render {
@@ -76,6 +78,29 @@ struct GlareSettings {
     bool enabled = true;  ///< off: the photo's sun and glare are taken out and not drawn again
 };
 
+/// Volumetric clouds (clouds pass, paper 5.2 and 7.2-7.3; include/sunshift/clouds/).
+struct CloudSettings {
+    /// What becomes of the photo's clouds:
+    ///  keep        they stay (their structure is the photo's) and take the new light: the
+    ///              photo's cloud pixels times the ratio of the volume's radiance (clouds and
+    ///              the sky behind them) at the new and the original sun. The default.
+    ///  paper       rendered clouds inside the soft mask, colour-transferred like the sky (the
+    ///              paper's method, for comparison).
+    ///  remove      the clear sky where they were.
+    ///  add         kept, with rendered clouds added where `mask` (CloudResources) says, or,
+    ///              without a mask, from the procedural coverage.
+    ///  procedural  removed, and rendered clouds of `coverage` everywhere in the sky.
+    ///  off         no volume: the photo's clouds relit by the clear sky's ratio (as before
+    ///              the volume existed; no noise textures needed).
+    std::string mode = "keep";
+    double coverage = 0.5;  ///< procedural coverage, [0, 1] (about the cloudy fraction)
+    clouds::CloudVolumeSettings volume;
+    /// The march's resolution: every pixel (1), or every 2nd or 4th with a depth-aware
+    /// upsample (the preview). [1, 2, 4]
+    int march_scale = 1;
+    std::uint32_t frame = 0;  ///< frame number: the jitter's stream (sequences)
+};
+
 /// Tone mapping (composite and tone_map passes, paper 6.3).
 struct ToneMapSettings {
     /// reinhard (2002 global) | reinhard-local (2002 dodging and burning) | none
@@ -104,6 +129,7 @@ struct RelightSettings {
     ForegroundSettings foreground;
     AerialSettings aerial;
     GlareSettings glare;
+    CloudSettings clouds;
     ToneMapSettings tone_map;
     QualitySettings quality;
     bool keep_aovs = false;  ///< fill Frame::aovs with the layers the passes publish

@@ -10,6 +10,7 @@ namespace sunshift::render::passes {
 const Pass& sun_placement();  ///< the new sun, how far it moved, its visibility
 const Pass& sky_render();     ///< the sky for the new sun (5.1)
 const Pass& transfer();       ///< colour transfer onto the new render (6.1)
+const Pass& clouds();         ///< volumetric clouds and what becomes of the photo's (5.2, 7.2-7.3)
 const Pass& sun_disc();       ///< the new sun's disc (5.1)
 const Pass& sky_layer();      ///< the relit sky C's (6.1, eq. 12, with the photo's sky kept)
 const Pass& aerial();         ///< aerial perspective at the new sun (beyond the paper)

@@ -39,28 +39,70 @@ public:
         m_remove_glare = !m_glare.values.empty() && f.moved > 0.0;
         m_hw = m_cr1.width();
         m_qw = (f.w + RelightPlan::Data::kSmallFactor - 1) / RelightPlan::Data::kSmallFactor;
+        const ImageF& mask = f.plan.scene->cloud_mask;
+        m_mask = mask.empty() ? nullptr : &mask;
+        const ImageF& sun_mask = f.plan.scene->sun_mask;
+        m_sun = sun_mask.empty() ? nullptr : &sun_mask;
+        m_keep = f.cloud_keep && m_mask;
+        m_paper = f.cloud_paper && m_mask;
+        m_fill = f.cloud_fill && m_mask;
+        m_colour = (m_keep || m_paper) ? &f.buf.cloud_colour : nullptr;
+        m_over = f.cloud_over ? &f.buf.cloud_over : nullptr;
+        m_clear = m_fill ? &f.plan.clear_fill : nullptr;
+        // The photo's clouds are not kept when they are taken out.
+        m_kept_clouds = !m_fill;
     }
 
     const char* name() const override { return "sky"; }
     // gv: 6 gw floats (the grid interpolated vertically); hv: 3 x half width (the half-size
-    // sky, likewise), then the cover's 2 x quarter width.
-    std::size_t scratch_floats() const override { return std::size_t(6 * m_rp.gw + 3 * m_hw + 2 * m_qw); }
+    // sky, likewise), then the cover's 2 x quarter width, then the clear fill's 3 x quarter width.
+    std::size_t scratch_floats() const override { return std::size_t(6 * m_rp.gw + 3 * m_hw + 5 * m_qw); }
 
     void row(int y, int x0, int x1, float* scratch, float* out) const override {
         float* gv = scratch;
         float* hv = scratch + 6 * m_rp.gw;
         prepare_row(y, gv, hv);
         // The per-pixel constants as locals (a float store may alias a float member).
-        const Consts k{m_tf, m_mf, m_halo_clear, m_cloud_map != nullptr};
+        const Consts k{m_tf, m_mf, m_halo_clear, m_cloud_map != nullptr && m_kept_clouds};
         const float* photo_row = m_photo.row(y);
+        const bool volume = m_keep || m_paper || m_fill || m_over;
+        if (!volume) {
+            for (int x = x0; x < x1; ++x) {
+                if (m_remove_glare && m_glare.contains(x, y)) {
+                    float cs[3];
+                    without_glare(k.mf, x, y, photo_row + 3 * x, cs);
+                    pixel(k, x, gv, hv, cs, nullptr, out + 3 * x);
+                } else {
+                    pixel(k, x, gv, hv, photo_row + 3 * x, nullptr, out + 3 * x);
+                }
+            }
+            return;
+        }
+        const float* mask_row = m_mask ? m_mask->row(y) : nullptr;
+        const float* sun_row = m_sun ? m_sun->row(y) : nullptr;
+        const float* fill_v = hv + 3 * m_hw + 2 * m_qw;
         for (int x = x0; x < x1; ++x) {
-            if (m_remove_glare && m_glare.contains(x, y)) {
-                const float* ph = photo_row + 3 * x;
-                const float* g = m_glare.values.pixel(x - m_glare.x0, y - m_glare.y0);
-                const float cs[3] = {ph[0] - k.mf * g[0], ph[1] - k.mf * g[1], ph[2] - k.mf * g[2]};
-                pixel(k, x, gv, hv, cs, out + 3 * x);
-            } else {
-                pixel(k, x, gv, hv, photo_row + 3 * x, out + 3 * x);
+            float cs[3] = {photo_row[3 * x], photo_row[3 * x + 1], photo_row[3 * x + 2]};
+            if (m_remove_glare && m_glare.contains(x, y)) without_glare(k.mf, x, y, photo_row + 3 * x, cs);
+            const float m = mask_row ? mask_row[x] : 0.0f;
+            if (m_fill && m > 0.0f) {
+                // The photo's cloud replaced by its clear sky in proportion to the soft mask.
+                const float* q0 = fill_v + 3 * m_quarter_x.i0[std::size_t(x)];
+                const float* q1 = fill_v + 3 * m_quarter_x.i1[std::size_t(x)];
+                const float qx = m_quarter_x.t[std::size_t(x)];
+                for (int c = 0; c < 3; ++c) cs[c] += m * (q0[c] + qx * (q1[c] - q0[c]) - cs[c]);
+            }
+            const float sun = sun_row ? sun_row[x] : 0.0f;
+            const float* rc = m_keep && FrameState::keep_marches(m, sun) ? m_colour->pixel(x, y) : nullptr;
+            float* o = out + 3 * x;
+            pixel(k, x, gv, hv, cs, rc, o, m, sun);
+            if (m_paper && m >= FrameState::kCloudMin) {
+                const float* pc = m_colour->pixel(x, y);
+                for (int c = 0; c < 3; ++c) o[c] += m * (pc[c] - o[c]);
+            }
+            if (m_over) {
+                const float* ov = m_over->pixel(x, y);
+                for (int c = 0; c < 3; ++c) o[c] = ov[c] + ov[3] * o[c];
             }
         }
     }
@@ -85,6 +127,19 @@ private:
             float* cv = hv + 3 * m_hw;
             for (int i = 0; i < 2 * m_qw; ++i) cv[i] = q0[i] + qy * (q1[i] - q0[i]);
         }
+        if (m_clear) {
+            const float* q0 = m_clear->row(m_quarter_y.i0[std::size_t(y)]);
+            const float* q1 = m_clear->row(m_quarter_y.i1[std::size_t(y)]);
+            const float qy = m_quarter_y.t[std::size_t(y)];
+            float* cv = hv + 3 * m_hw + 2 * m_qw;
+            for (int i = 0; i < 3 * m_qw; ++i) cv[i] = q0[i] + qy * (q1[i] - q0[i]);
+        }
+    }
+
+    // Cs - m G: the photo's glare taken out once the sun has moved.
+    void without_glare(float mf, int x, int y, const float* ph, float cs[3]) const {
+        const float* g = m_glare.values.pixel(x - m_glare.x0, y - m_glare.y0);
+        for (int c = 0; c < 3; ++c) cs[c] = ph[c] - mf * g[c];
     }
 
     struct Consts {
@@ -92,7 +147,10 @@ private:
         bool halo_clear, cloud;
     };
 
-    void pixel(const Consts& k, int x, const float* gv, const float* hv, const float* cs_px, float o[3]) const {
+    // rc: the volume's ratio for the photo's cloud at this pixel (clouds pass, keep), or null:
+    // the cloud term takes the clear sky's ratio R as well.
+    void pixel(const Consts& k, int x, const float* gv, const float* hv, const float* cs_px, const float* rc,
+               float o[3], float m = 0.0f, float sun = 0.0f) const {
         const int i = x >> m_rp.shift;
         const float tx = float(x & (m_rp.step - 1)) / float(m_rp.step);
         const float* g0 = gv + 6 * i;
@@ -109,11 +167,17 @@ private:
             if (k.halo_clear) cloud -= k.mf * (q0[1] + qx * (q1[1] - q0[1]));
         }
         const float mix = (1.0f - cloud) * k.tf, keep = 1.0f - mix;  // c + (1 - c)(1 - t) = 1 - (1 - c) t
+        // The pixel's cloud share for the volume's ratio: the mask, or under the sun (where
+        // the mask was cleared) the cover around it.
+        if (rc) m = std::max(m, sun * cloud);
         for (int c = 0; c < 3; ++c) {
             const float ratio = g0[c] + tx * (g1[c] - g0[c]);
             const float paper = g0[3 + c] + tx * (g1[3 + c] - g0[3 + c]);
             const float r1 = h0[c] + hx * (h1[c] - h0[c]);
-            o[c] = cs_px[c] * ratio * keep + mix * (k.tf * r1 + paper);
+            // Cs (c Rc + (1 - c)(1 - t) R): the cloud part relit by the volume's ratio, in
+            // proportion m to the pixel's cloud (Rc = m Rvol + (1 - m) R).
+            const float relit = rc ? cloud * (ratio + m * (rc[c] - ratio)) + (keep - cloud) * ratio : ratio * keep;
+            o[c] = cs_px[c] * relit + mix * (k.tf * r1 + paper);
         }
     }
 
@@ -123,8 +187,10 @@ private:
     const imaging::ExpandTaps &m_half_x, &m_half_y, &m_quarter_x, &m_quarter_y;
     const MapCrop& m_glare;
     const ImageF* m_cloud_map = nullptr;
+    const ImageF *m_mask = nullptr, *m_sun = nullptr, *m_colour = nullptr, *m_over = nullptr, *m_clear = nullptr;
     float m_tf = 0, m_mf = 0;
     bool m_halo_clear = false, m_remove_glare = false;
+    bool m_keep = false, m_paper = false, m_fill = false, m_kept_clouds = true;
     int m_hw = 0, m_qw = 0;
 };
 

@@ -1,6 +1,7 @@
 // Pass sun_disc (paper 5.1): the new sun's disc, the atmosphere's transmitted solar radiance
 // with limb darkening (Sky::sun_radiance) over the disc of the (scaled) solar radius, dimmed
-// by the soft cloud mask in front of it, in photo units, on its bounding box. Not drawn when
+// by the clouds in front of it (the volume's transmittance toward the sun; without the
+// volume, the soft cloud mask), in photo units, on its bounding box. Not drawn when
 // its centre is off the frame by more than its radius, nor with settings.sun.disc off; a disc
 // narrower than a pixel goes into the pixel it lies in with its flux. The
 // composite pass adds it after the blend (its radiance is 10^5-10^6 times the sky's).
@@ -22,6 +23,13 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// What the clouds let through at disc pixel (x, y): the volume's transmittance toward the
+// sun (clouds pass), or without the volume 1 - the soft cloud mask there.
+double clouds_in_front(const FrameState& f, const analysis::Scene& sc, int x, int y) {
+    if (f.plan.clouds_mode != "off") return f.sun_transmittance;
+    return 1.0 - (sc.cloud_mask.empty() ? 0.0 : sc.cloud_mask.at(x, y, 0));
+}
+
 // A disc narrower than a pixel (a half- or quarter-scale frame, a small --sun-size) covers no
 // pixel centre. Its light goes into the pixel it lies in, keeping its flux: radiance x the
 // disc's solid angle pi (a r)^2 over the pixel's solid angle (1 / f^2 at the centre of a
@@ -36,7 +44,7 @@ void splat_subpixel_disc(const FrameState& f, double px, double py, MapCrop& dis
     const double cover = std::min(1.0, kPi * radius_rad * radius_rad * focal_px * focal_px);
     const atmosphere::Rgb l = p.sky->sun_radiance(p.camera_pos, f.sun1, f.sun1, f.settings.sun.size);
     const analysis::Scene& sc = *p.scene;
-    const double k = cover * p.exposure * (1.0 - (sc.cloud_mask.empty() ? 0.0 : sc.cloud_mask.at(x, y, 0)));
+    const double k = cover * p.exposure * clouds_in_front(f, sc, x, y);
     float* o = disc.values.pixel(x - disc.x0, y - disc.y0);
     o[0] = float(k * l.x);
     o[1] = float(k * l.y);
@@ -51,6 +59,7 @@ public:
                                 {{"plan.camera", Varies::photo},
                                  {"scene.cloud_mask", Varies::photo},
                                  {"sun1", Varies::sun},
+                                 {"sun_transmittance", Varies::sun},
                                  {"settings.sun.size", Varies::settings}},
                                 {"sun_disc"},
                                 {"sun"}};
@@ -76,7 +85,7 @@ public:
                         const glm::dvec3 v = p.camera.direction(x + 0.5, y + 0.5);
                         if (glm::dot(v, f.sun1) < p.cos_disc) continue;
                         const atmosphere::Rgb l = p.sky->sun_radiance(p.camera_pos, v, f.sun1, f.settings.sun.size);
-                        const double k = p.exposure * (1.0 - (sc.cloud_mask.empty() ? 0.0 : sc.cloud_mask.at(x, y, 0)));
+                        const double k = p.exposure * clouds_in_front(f, sc, x, y);
                         float* o = disc.values.pixel(x - bx0, y - by0);
                         o[0] = float(k * l.x);
                         o[1] = float(k * l.y);

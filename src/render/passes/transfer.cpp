@@ -24,7 +24,7 @@ public:
                                  {"buf.sky_small", Varies::sun},
                                  {"angle_deg", Varies::sun},
                                  {"settings.transfer", Varies::settings}},
-                                {"t", "f1", "rp"},
+                                {"t", "transfer1", "f1", "rp"},
                                 {}};
         return k;
     }
@@ -48,6 +48,7 @@ public:
             lab_statistics(f.buf.sky_small, p.alpha_small, f.ctx, mu1, sd1);
             tf = p.transfer.shifted(mu1);
         }
+        f.transfer1 = tf;
         f.f1 = transfer_grid(f.buf.sky_small, tf, f.w, f.h, f.ctx);
         if (f.f1.gw != p.f0.gw || f.f1.gh != p.f0.gh) return Status::internal("relight: transfer grids differ in size");
 

@@ -78,25 +78,35 @@ void az_el(const glm::dvec3& d, double& az, double& el) {
     az = std::atan2(d.x, d.y) / kDeg;
 }
 
-double disc_visibility(const RelightPlan::Data& p, const glm::dvec3& sun, double el) {
+namespace {
+double disc_visibility_impl(const RelightPlan::Data& p, const glm::dvec3& sun, double el, bool through_mask) {
     double px, py;
     const int w = p.w, h = p.h;
     if (!p.camera.project(sun, px, py) || px < 0 || py < 0 || px >= w || py >= h) return el > 0 ? 1.0 : 0.0;
     const ImageF& alpha = p.scene->sky_alpha;
-    const ImageF& cloud = p.scene->cloud_mask;
+    const ImageF* cloud = through_mask && !p.scene->cloud_mask.empty() ? &p.scene->cloud_mask : nullptr;
     const double rad = std::max(2.0, p.disc_radius_px) + 1.0;
     double vis = 0.0, n = 0.0;
     for (int y = std::max(0, int(py - rad)); y <= std::min(h - 1, int(py + rad)); ++y)
         for (int x = std::max(0, int(px - rad)); x <= std::min(w - 1, int(px + rad)); ++x) {
             if (glm::dot(p.camera.direction(x + 0.5, y + 0.5), sun) < p.cos_disc) continue;
-            vis += alpha.at(x, y, 0) * (1.0 - (cloud.empty() ? 0.0 : cloud.at(x, y, 0)));
+            vis += alpha.at(x, y, 0) * (1.0 - (cloud ? cloud->at(x, y, 0) : 0.0));
             n += 1.0;
         }
     if (n > 0) return vis / n;
     // A disc narrower than a pixel (a reduced-scale frame, a small --sun-size) covers no pixel
     // centre: the pixel it lies in decides, as at full size the disc's own pixels do.
     const int x = std::clamp(int(px), 0, w - 1), y = std::clamp(int(py), 0, h - 1);
-    return alpha.at(x, y, 0) * (1.0 - (cloud.empty() ? 0.0 : cloud.at(x, y, 0)));
+    return alpha.at(x, y, 0) * (1.0 - (cloud ? cloud->at(x, y, 0) : 0.0));
+}
+}  // namespace
+
+double disc_visibility(const RelightPlan::Data& p, const glm::dvec3& sun, double el) {
+    return disc_visibility_impl(p, sun, el, true);
+}
+
+double disc_visibility_alpha(const RelightPlan::Data& p, const glm::dvec3& sun, double el) {
+    return disc_visibility_impl(p, sun, el, false);
 }
 
 // Light on the foreground's surfaces from the sun (scaled by its visible fraction `vis`)
@@ -226,15 +236,17 @@ Status check_plan_settings(const RelightPlan::Data& p, const RelightSettings& s)
     if (s.sky.altitude_m != p.altitude_m || s.sun.size != p.sun_size ||
         s.sun.default_elevation_deg != p.default_elevation_deg || s.sun.default_azimuth_deg != p.default_azimuth_deg ||
         s.sun.guess_original != p.guess_original_sun || s.aerial.enabled != p.aerial_requested ||
-        (s.foreground.normals == "hemisphere") != p.hemisphere_normals || s.quality.scale != p.scale)
+        (s.foreground.normals == "hemisphere") != p.hemisphere_normals || s.quality.scale != p.scale ||
+        s.clouds.mode != p.clouds_mode)
         return Status::invalid_argument(
-            "relight: altitude, sun size, default sun, aerial perspective, foreground normals or quality scale differ "
-            "from the plan's; make a new plan");
+            "relight: altitude, sun size, default sun, aerial perspective, foreground normals, quality scale or cloud "
+            "mode differ from the plan's; make a new plan");
     return Status::ok();
 }
 
 Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, const atmosphere::Sky& sky,
-                 const RelightSettings& s, const ExecContext& ctx, RelightPlan& plan, StageTimings* timings) {
+                 const RelightSettings& s, const ExecContext& ctx, RelightPlan& plan, StageTimings* timings,
+                 const CloudResources* clouds) {
     SUNSHIFT_RETURN_IF_ERROR(validate(s));
     if (full_photo.width() != full_scene.width || full_photo.height() != full_scene.height)
         return Status::bad_input("the photo is " + std::to_string(full_photo.width()) + "x" +
@@ -402,6 +414,7 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
         ScopedTimer tm(timings, "Plan: aerial perspective");
         p.aerial0 = aerial_grid(p, p.sun0, ctx);
     }
+    SUNSHIFT_RETURN_IF_ERROR(plan_clouds(p, s, clouds, ctx, timings));
     p.vis0 = disc_visibility(p, p.sun0, p.el0);
     p.irradiance0 = ground_irradiance(p, p.sun0, p.vis0);
     p.sun_power0 = p.vis0 * direct_illuminance(p, p.sun0);

@@ -8,6 +8,7 @@
 
 #include <glm/vec3.hpp>
 
+#include <sunshift/clouds/volume.h>
 #include <sunshift/core/camera.h>
 #include <sunshift/render/relight.h>
 
@@ -134,6 +135,23 @@ struct RelightPlan::Data {
     double sun0_px = 0, sun0_py = 0;       ///< the photo's sun, pixels
     glm::dvec3 sun_disc_radiance0{0.0};    ///< radiance at the original disc centre
 
+    // Clouds (plan/clouds.cpp; the clouds pass). Made for settings.clouds.mode (the plan
+    // depends on it) unless that is "off".
+    std::string clouds_mode = "off";
+    std::shared_ptr<const clouds::CloudNoise> cloud_noise;  ///< the sampling noise
+    /// Coverage of the light samples of the photo's clouds, 1/4 size: the soft cloud mask's
+    /// 4 x 4 means over the sky, the cloud cover (cloud_split) under the foreground (the
+    /// light rays pass above it), so that cloud near the skyline still shades.
+    ImageF cloud_light_cover;
+    ImageF added_mask;         ///< add: the painted coverage at the frame's size, 1 channel (empty: procedural)
+    ImageF added_light_cover;  ///< ... its 4 x 4 means
+    /// remove, procedural, paper: the photo's clear sky under its clouds, 1/4 size, 3
+    /// channels: the ratio photo / cr0 over the clear sky (alpha (1 - cloud) weighted 4 x 4
+    /// means) pushed under the clouds (push-pull), times cr0, so the fill keeps the
+    /// rendered sky's gradient (brighter toward the horizon and the sun) and the photo's
+    /// colour at the cloud's edges.
+    ImageF clear_fill;
+
     bool aerial_requested = false;         ///< the setting
     bool hemisphere_normals = true;        ///< foreground_normals == "hemisphere"
     bool aerial_perspective = false;       ///< ... and a depth map to apply it with
@@ -168,6 +186,14 @@ float foreground_hole(float alpha);
 /// take the cover around them (push-pull).
 ImageF cloud_cover(const ImageF& cloud_mask, const ImageF& sky_alpha, const ImageF& sun_mask, double sigma_px,
                    const ExecContext& ctx);
+
+/// The cloud part of the plan (plan/clouds.cpp): noise, light coverage, added mask, clear fill.
+Status plan_clouds(RelightPlan::Data& p, const RelightSettings& settings, const CloudResources* resources,
+                   const ExecContext& ctx, StageTimings* timings);
+
+/// Visible fraction of the disc from the sky alpha alone (the clouds pass multiplies it by
+/// the volume's transmittance toward the sun).
+double disc_visibility_alpha(const RelightPlan::Data& p, const glm::dvec3& sun, double el_deg);
 
 /// The scene of a photo box-downsampled by k: maps averaged over k x k blocks (the binary ones
 /// thresholded at one half), pixel positions and sizes divided by k, angles kept.

@@ -1,0 +1,257 @@
+// The cloud ray march (include/sunshift/clouds/march.h has the method).
+#include <sunshift/clouds/march.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include <sunshift/core/fast_math.h>
+
+namespace sunshift::clouds {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+constexpr float kLog2e = 1.44269504f;
+
+inline float fexp(float x) { return fast_exp2(x * kLog2e); }
+inline float clamp01(float v) { return v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v); }
+
+// Fixed off-axis pushes of the light cone: unit vectors spread over the sphere (a spherical
+// Fibonacci set), the same for every sample so that the shadow is smooth, not noisy.
+struct Cone {
+    float v[16][3];
+    Cone() {
+        for (int k = 0; k < 16; ++k) {
+            const float z = 1.0f - (2.0f * float(k) + 1.0f) / 16.0f;
+            const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+            const float a = 2.39996323f * float(k);  // the golden angle
+            v[k][0] = r * std::cos(a);
+            v[k][1] = r * std::sin(a);
+            v[k][2] = z;
+        }
+    }
+};
+const Cone kCone;
+
+}  // namespace
+
+float henyey_greenstein(float c, float g) {
+    const float g2 = g * g, d = 1.0f + g2 - 2.0f * g * c;
+    return (1.0f - g2) / (4.0f * kPi * d * std::sqrt(d));
+}
+
+CloudLight::CloudLight(const atmosphere::Sky& sky, const CloudVolumeSettings& s, const glm::dvec3& sun, double scale,
+                       const ExecContext&)
+    : m_base(float(s.base_m)), m_top(float(s.top_m)) {
+    m_sun[0] = float(sun.x);
+    m_sun[1] = float(sun.y);
+    m_sun[2] = float(sun.z);
+    const double R = sky.luts().model.bottom_radius;
+    // Any point whose zenith makes mu_s with the sun: the sky is spherically symmetric.
+    const glm::dvec3 s_dir = glm::normalize(sun);
+    const glm::dvec3 other = std::fabs(s_dir.z) < 0.9 ? glm::dvec3(0, 0, 1) : glm::dvec3(1, 0, 0);
+    const glm::dvec3 perp = glm::normalize(glm::cross(s_dir, other));
+    m_table.resize(std::size_t(kHeights) * kMu * 6);
+    for (int i = 0; i < kHeights; ++i) {
+        const double h = s.base_m + (s.top_m - s.base_m) * i / (kHeights - 1);
+        for (int j = 0; j < kMu; ++j) {
+            const double mu = kMuMin + (1.0 - kMuMin) * j / (kMu - 1);
+            const glm::dvec3 up = mu * s_dir + std::sqrt(std::max(0.0, 1.0 - mu * mu)) * perp;
+            const glm::dvec3 point = (R + h) * up;
+            atmosphere::Rgb e_sun, e_sky, e_sun_up, e_sky_up;
+            sky.sun_and_sky_irradiance(point, s_dir, s_dir, e_sun, e_sky);
+            sky.sun_and_sky_irradiance(point, up, s_dir, e_sun_up, e_sky_up);
+            float* o = &m_table[(std::size_t(i) * kMu + std::size_t(j)) * 6];
+            for (int c = 0; c < 3; ++c) {
+                o[c] = float(scale * e_sun[c]);
+                o[3 + c] = float(scale * e_sky_up[c]);
+            }
+        }
+    }
+}
+
+void CloudLight::at(float h, float mu, float sun[3], float sky[3]) const {
+    const float fh = clamp01((h - m_base) / (m_top - m_base)) * float(kHeights - 1);
+    const float fm = clamp01((mu - kMuMin) / (1.0f - kMuMin)) * float(kMu - 1);
+    const int i = std::min(int(fh), kHeights - 2), j = std::min(int(fm), kMu - 2);
+    const float ti = fh - float(i), tj = fm - float(j);
+    const float* a = &m_table[(std::size_t(i) * kMu + std::size_t(j)) * 6];
+    const float* b = a + std::size_t(kMu) * 6;
+    for (int c = 0; c < 6; ++c) {
+        const float lo = a[c] + tj * (a[6 + c] - a[c]), hi = b[c] + tj * (b[6 + c] - b[c]);
+        (c < 3 ? sun[c] : sky[c - 3]) = lo + ti * (hi - lo);
+    }
+}
+
+CoverageField::CoverageField(const ImageF& map, const CameraSettings& cs, int w, int h) : m_map(&map) {
+    const PinholeCamera cam(cs, w, h);
+    for (int c = 0; c < 3; ++c) {
+        m_fwd[c] = float(cam.forward()[c]);
+        m_right[c] = float(cam.right()[c]);
+        m_up[c] = float(cam.up()[c]);
+    }
+    // project(): px = (x / (tan_v aspect) + 1) w / 2, py = (1 - y / tan_v) h / 2, then to map pixels.
+    const double tan_v = std::tan(0.5 * cs.vfov_deg * 3.14159265358979323846 / 180.0);
+    const double aspect = double(w) / h;
+    const double mx = double(map.width()) / w, my = double(map.height()) / h;
+    m_kx = float(0.5 * w / (tan_v * aspect) * mx);
+    m_sx = float(0.5 * w * mx);
+    m_ky = float(-0.5 * h / tan_v * my);
+    m_sy = float(0.5 * h * my);
+}
+
+CoverageField::CoverageField(const CloudNoise& noise, const CloudVolumeSettings& s, double coverage)
+    : m_noise(&noise), m_coverage(float(coverage)), m_inv_period(float(1.0 / s.curl_period_m)),
+      m_wind_x(float(s.wind_x_m)), m_wind_y(float(s.wind_y_m)) {}
+
+float CoverageField::at(const float p[3]) const {
+    if (m_constant) return m_coverage;
+    if (m_noise) {
+        const float n = m_noise->weather((p[0] + m_wind_x) * m_inv_period, (p[1] + m_wind_y) * m_inv_period);
+        return clamp01(m_coverage + 1.6f * (n - 0.5f));
+    }
+    const float z = p[0] * m_fwd[0] + p[1] * m_fwd[1] + p[2] * m_fwd[2];
+    const ImageF& m = *m_map;
+    float px, py;
+    if (z <= 1e-3f) {
+        px = 0.5f * float(m.width());
+        py = 0.0f;  // behind the camera: the top of the frame's sky
+    } else {
+        const float inv = 1.0f / z;
+        px = m_sx + m_kx * (p[0] * m_right[0] + p[1] * m_right[1] + p[2] * m_right[2]) * inv;
+        py = m_sy + m_ky * (p[0] * m_up[0] + p[1] * m_up[1] + p[2] * m_up[2]) * inv;
+    }
+    // Bilinear, clamped to the edge.
+    const float fx = std::clamp(px - 0.5f, 0.0f, float(m.width() - 1)), fy = std::clamp(py - 0.5f, 0.0f, float(m.height() - 1));
+    const int x0 = std::min(int(fx), m.width() - 2 < 0 ? 0 : m.width() - 2);
+    const int y0 = std::min(int(fy), m.height() - 2 < 0 ? 0 : m.height() - 2);
+    const int x1 = std::min(x0 + 1, m.width() - 1), y1 = std::min(y0 + 1, m.height() - 1);
+    const float tx = fx - float(x0), ty = fy - float(y0);
+    const float a = m.at(x0, y0, 0) + tx * (m.at(x1, y0, 0) - m.at(x0, y0, 0));
+    const float b = m.at(x0, y1, 0) + tx * (m.at(x1, y1, 0) - m.at(x0, y1, 0));
+    return a + ty * (b - a);
+}
+
+void march(const MarchInput& in, const double dir_d[3], float view_coverage, float jitter, MarchResult& out) {
+    out = MarchResult{};
+    const CloudVolume& vol = *in.volume;
+    const CloudVolumeSettings& s = vol.settings();
+    double t0d, t1d;
+    if (!vol.shell_span(dir_d, t0d, t1d)) return;
+    const float dir[3] = {float(dir_d[0]), float(dir_d[1]), float(dir_d[2])};
+    const float t0 = float(t0d), t1 = float(t1d);
+    // More steps toward the horizon: n = steps at 30 degrees up and above, steps_horizon at 0.
+    const float up = clamp01(dir[2] / 0.5f);
+    const int n = int(float(s.steps) + (1.0f - up) * float(s.steps_horizon - s.steps) + 0.5f);
+    const float ds = (t1 - t0) / float(n);
+    const float sigma_t = float(s.extinction), albedo = float(s.albedo);
+    const float detail_far = float(s.detail_distance_m);
+    const float ls = float(s.light_step_m);
+    const int nl = s.light_samples;
+    const float base = float(s.base_m), inv_thick = float(1.0 / (s.top_m - s.base_m));
+    // Optical depth toward the sun past which no octave sees light: a^(octaves-1) tau > 4.6.
+    const float kOpaque = 4.6f / std::pow(float(s.ms_a), float(s.ms_octaves - 1));
+    const float gf = float(s.g_forward), gb = float(s.g_back), wf = float(s.forward_weight);
+    const float amb = float(s.ambient) / kPi;
+    const float ms_a = float(s.ms_a), ms_b = float(s.ms_b), ms_c = float(s.ms_c);
+    const int octaves = s.ms_octaves;
+    // Per sun: cos theta and the phase of every octave (constant along the ray).
+    float phase[2][8];
+    for (int k = 0; k < in.suns; ++k) {
+        const float* sd = in.lights[k]->sun_dir();
+        const float c = dir[0] * sd[0] + dir[1] * sd[1] + dir[2] * sd[2];
+        float g_scale = 1.0f;
+        for (int o = 0; o < octaves; ++o) {
+            phase[k][o] = wf * henyey_greenstein(c, gf * g_scale) + (1.0f - wf) * henyey_greenstein(c, gb * g_scale);
+            g_scale *= ms_c;
+        }
+    }
+
+    auto coverage_at = [&](const float p[3]) { return view_coverage >= 0.0f ? view_coverage : in.light_coverage->at(p); };
+    auto sample_density = [&](float t, bool detail, float p[3], float& f, float& h) {
+        p[0] = dir[0] * t;
+        p[1] = dir[1] * t;
+        p[2] = dir[2] * t;
+        h = vol.height(p);
+        f = (h - base) * inv_thick;
+        if (f <= 0.0f || f >= 1.0f) return 0.0f;
+        float d = vol.density(p, f, coverage_at(p), detail);
+        if (d > 0.0f && in.fade) d *= vol.fade(t);
+        return d;
+    };
+
+    float T = 1.0f, depth_w = 0.0f, depth_sum = 0.0f;
+    float t = t0 + jitter * ds;
+    int empty_run = 0;
+    bool fine = false;
+    while (t < t1) {
+        float p[3], f, h;
+        if (!fine) {
+            const float d = sample_density(t, false, p, f, h);
+            ++out.samples;
+            if (d <= 0.0f) {
+                t += 2.0f * ds;
+                continue;
+            }
+            fine = true;
+            empty_run = 0;
+            t = std::max(t0, t - ds);  // step back: the cloud starts within the last coarse step
+            continue;
+        }
+        const float d = sample_density(t, t < detail_far, p, f, h);
+        ++out.samples;
+        if (d <= 0.0f) {
+            if (++empty_run >= 6) fine = false;
+            t += ds;
+            continue;
+        }
+        empty_run = 0;
+        const float sigma = sigma_t * d;
+        const float step_T = fexp(-sigma * ds);
+        const float w = T * (1.0f - step_T);  // this step's share of the opacity
+        const float powder = 1.0f - fexp(-2.0f * sigma * ls);
+        for (int k = 0; k < in.suns; ++k) {
+            const CloudLight& L = *in.lights[k];
+            const float* sd = L.sun_dir();
+            // Optical depth toward the sun through the cone.
+            float od = 0.0f;
+            for (int j = 0; j < nl; ++j) {
+                const float a = (float(j) + 0.5f) * ls;
+                const float* cv = kCone.v[j];
+                const float q[3] = {p[0] + sd[0] * a + 0.4f * a * cv[0], p[1] + sd[1] * a + 0.4f * a * cv[1],
+                                    p[2] + sd[2] * a + 0.4f * a * cv[2]};
+                const float fq = (vol.height(q) - base) * inv_thick;
+                if (fq <= 0.0f || fq >= 1.0f) continue;
+                od += vol.density_coarse(q, fq, in.light_coverage->at(q)) * ls;
+                if (sigma_t * od > kOpaque) break;  // even the last octave sees exp(-4.6)
+            }
+            if (sigma_t * od <= kOpaque) {
+                const float a = 18.0f * ls;
+                const float q[3] = {p[0] + sd[0] * a, p[1] + sd[1] * a, p[2] + sd[2] * a};
+                const float fq = (vol.height(q) - base) * inv_thick;
+                if (fq > 0.0f && fq < 1.0f) od += vol.density_coarse(q, fq, in.light_coverage->at(q)) * 3.0f * ls;
+            }
+            const float tau = sigma_t * od;
+            float scatter = 0.0f, a_i = 1.0f, b_i = 1.0f;
+            for (int o = 0; o < octaves; ++o) {
+                scatter += b_i * phase[k][o] * fexp(-a_i * tau) * (o > 0 ? powder : 1.0f);
+                a_i *= ms_a;
+                b_i *= ms_b;
+            }
+            float e_sun[3], e_sky[3];
+            L.at(h, vol.mu_s(p, h, sd), e_sun, e_sky);
+            const float ambient = amb * (0.5f + 0.5f * f);
+            for (int c = 0; c < 3; ++c) out.radiance[k][c] += w * albedo * (e_sun[c] * scatter + e_sky[c] * ambient);
+        }
+        depth_sum += w * t;
+        depth_w += w;
+        T *= step_T;
+        if (T < 0.01f) break;
+        t += ds;
+    }
+    out.transmittance = T;
+    out.depth_m = depth_w > 0.0f ? depth_sum / depth_w : 0.0f;
+}
+
+}  // namespace sunshift::clouds

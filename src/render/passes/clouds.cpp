@@ -1,0 +1,282 @@
+// Pass clouds (paper 5.2, 7.2-7.3): the volumetric clouds (include/sunshift/clouds/) marched
+// per sky pixel through the photo's camera, lit by the atmosphere at the new sun, and what
+// becomes of the photo's clouds (settings.clouds.mode, render/settings.h):
+//   keep   per pixel of the photo's soft cloud mask m >= kCloudMin, one march of the volume
+//          at full coverage along the view ray (the pixel is cloud; how much of it is, the
+//          mask says) lit for the original and the new sun at once; the light samples read
+//          the photo's cloud cover where they project (plan cloud_light_cover: the mask
+//          projected onto the cloud layer along the view rays), so a cloud shades its
+//          neighbours as the photo has them. With the clear sky S_k behind the cloud:
+//              C_k = L_k + T S_k,   ratio = (C_1 + e) / (C_0 + e),  e = 1e-4,
+//          (S_k the 1/4-size renders of the sky_render pass and the plan, identical for an
+//          unmoved sun, so the ratio is exactly 1 there and the photo comes back). The sky
+//          layer relights the photo's pixel by m ratio + (1 - m) R (R the clear sky's
+//          ratio): the photo's soft cloud edge is part cloud, part sky. The structure stays
+//          the photo's, the light (orange undersides, dark bases, a sun behind them) the
+//          volume's. (A march at coverage m thinned the edges to clear sky, whose bluer
+//          ratio then lit the photo's bright cloud edges as a blue-white fringe.)
+//   paper  the same pixels rendered with coverage 1 (the paper sets C_w = 1 and masks with
+//          the soft mask), C = L + T S_1, colour-transferred like the sky: t C + (1 - t) f(C).
+//   add, procedural: rendered clouds of the painted mask (coverage along the view ray =
+//          the mask at the pixel) or of the procedural coverage (the weather noise, per
+//          sample), faded toward the horizon, over the sky layer: L + T x sky.
+//   remove, procedural, paper: the sky layer fills the photo's clouds with the plan's
+//          clear sky.
+// The new sun's disc and the foreground's direct light are dimmed by the volume's
+// transmittance toward the sun (the march of the view ray through the sun's pixel).
+//   reads  plan: cloud_noise, cloud_light_cover, added_mask, added_light_cover, cr0, camera,
+//          exposure; scene cloud_mask, sky_alpha; sun1, sun0, t, transfer1, buf.sky_small
+//   writes buf.cloud_colour, buf.cloud_over, the cloud_* flags, sun_transmittance, vis1,
+//          vis_ratio
+//   layers clouds (rendered cloud radiance), cloud_transmittance
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <optional>
+
+#include <sunshift/clouds/march.h>
+#include <sunshift/core/parallel.h>
+#include <sunshift/core/rng.h>
+
+#include "render/frame_state.h"
+#include "render/passes/passes.h"
+
+namespace sunshift::render::passes {
+namespace {
+
+constexpr int kSmall = RelightPlan::Data::kSmallFactor;
+
+// Bilinear lookup of a 1/4-size render at frame pixel (x, y), the same weights for every
+// render (so equal renders give equal values).
+void quarter_sample(const ImageF& q, int x, int y, float out[3]) {
+    const float fx = std::clamp((float(x) + 0.5f) / float(kSmall) - 0.5f, 0.0f, float(q.width() - 1));
+    const float fy = std::clamp((float(y) + 0.5f) / float(kSmall) - 0.5f, 0.0f, float(q.height() - 1));
+    const int x0 = std::min(int(fx), std::max(0, q.width() - 2)), y0 = std::min(int(fy), std::max(0, q.height() - 2));
+    const int x1 = std::min(x0 + 1, q.width() - 1), y1 = std::min(y0 + 1, q.height() - 1);
+    const float tx = fx - float(x0), ty = fy - float(y0);
+    for (int c = 0; c < 3; ++c) {
+        const float a = q.at(x0, y0, c) + tx * (q.at(x1, y0, c) - q.at(x0, y0, c));
+        const float b = q.at(x0, y1, c) + tx * (q.at(x1, y1, c) - q.at(x0, y1, c));
+        out[c] = a + ty * (b - a);
+    }
+}
+
+class CloudsPass final : public Pass {
+public:
+    const PassInfo& info() const override {
+        static const PassInfo k{"Clouds",
+                                "5.2, 7.2-7.3 (volumetric clouds after Schneider 2015; keep: beyond the paper)",
+                                {{"plan.cloud_noise", Varies::photo},
+                                 {"plan.cloud_light_cover", Varies::photo},
+                                 {"plan.added_mask", Varies::photo},
+                                 {"scene.cloud_mask", Varies::photo},
+                                 {"plan.cr0", Varies::photo},
+                                 {"sun1", Varies::sun},
+                                 {"buf.sky_small", Varies::sun},
+                                 {"t", Varies::sun},
+                                 {"transfer1", Varies::sun},
+                                 {"settings.clouds", Varies::settings}},
+                                {"buf.cloud_colour", "buf.cloud_over", "sun_transmittance", "vis1", "vis_ratio"},
+                                {"clouds", "cloud_transmittance", "cloud_ratio"}};
+        return k;
+    }
+
+    Status run(FrameState& f) const override {
+        const RelightPlan::Data& p = f.plan;
+        const std::string& mode = p.clouds_mode;
+        if (mode == "off") return Status::ok();
+        const CloudSettings& cs = f.settings.clouds;
+        const analysis::Scene& sc = *p.scene;
+        const double R = p.sky->luts().model.bottom_radius;
+        const clouds::CloudVolume vol(*p.cloud_noise, cs.volume, R, f.settings.sky.altitude_m);
+        std::optional<ScopedTimer> tables(std::in_place, f.timings, "light tables");
+        const clouds::CloudLight light1(*p.sky, cs.volume, f.sun1, p.exposure, f.ctx);
+        const bool has_mask = !sc.cloud_mask.empty() && !p.cloud_light_cover.empty();
+        f.cloud_keep = (mode == "keep" || mode == "add") && has_mask;
+        f.cloud_paper = mode == "paper" && has_mask;
+        f.cloud_over = mode == "add" || mode == "procedural";
+        f.cloud_fill = (mode == "remove" || mode == "procedural" || mode == "paper") && !p.clear_fill.empty();
+        std::optional<clouds::CloudLight> light0;
+        if (f.cloud_keep) light0.emplace(*p.sky, cs.volume, p.sun0, p.exposure, f.ctx);
+        tables.reset();
+        ScopedTimer marching(f.timings, "march");
+
+        std::optional<clouds::CoverageField> photo_cover, added_cover;
+        const clouds::CoverageField full_cover(1.0f);
+        if (has_mask) photo_cover.emplace(p.cloud_light_cover, p.camera_settings, f.w, f.h);
+        const bool painted = !p.added_mask.empty();
+        if (f.cloud_over) {
+            if (mode == "add" && painted)
+                added_cover.emplace(p.added_light_cover, p.camera_settings, f.w, f.h);
+            else
+                added_cover.emplace(*p.cloud_noise, cs.volume, cs.coverage);
+        }
+
+        clouds::MarchInput keep_in, paper_in, over_in;
+        keep_in.volume = paper_in.volume = over_in.volume = &vol;
+        if (f.cloud_keep) {
+            keep_in.lights[0] = &*light0;
+            keep_in.lights[1] = &light1;
+            keep_in.suns = 2;
+            keep_in.light_coverage = &*photo_cover;
+            keep_in.fade = false;
+        }
+        paper_in.lights[0] = &light1;
+        paper_in.light_coverage = &full_cover;
+        paper_in.fade = false;
+        over_in.lights[0] = &light1;
+        over_in.light_coverage = added_cover ? &*added_cover : nullptr;
+        over_in.fade = true;
+
+        if (f.cloud_keep || f.cloud_paper) imaging::ensure_size(f.buf.cloud_colour, f.w, f.h, 3);
+        if (f.cloud_over) imaging::ensure_size(f.buf.cloud_over, f.w, f.h, 4);
+        ImageF layer, layer_t;
+        if (f.keep_aovs()) {
+            layer = ImageF(f.w, f.h, 3, 0.0f);
+            layer_t = ImageF(f.w, f.h, 1, 1.0f);
+        }
+        const LabTransfer& tf = f.transfer1;
+        const float t = float(f.t);
+        const std::uint64_t seed = f.ctx.seed();
+        std::atomic<std::int64_t> rays{0}, samples{0};
+        const ImageF& alpha = sc.sky_alpha;
+        parallel_tiles(Roi{0, 0, f.w, f.h}, f.ctx, [&](const Tile& tile) {
+            std::int64_t n_rays = 0, n_samples = 0;
+            for (int y = tile.roi.y0; y < tile.roi.y1; ++y)
+                for (int x = tile.roi.x0; x < tile.roi.x1; ++x) {
+                    const float m = has_mask ? sc.cloud_mask.at(x, y, 0) : 0.0f;
+                    const float sun = sc.sun_mask.empty() ? 0.0f : sc.sun_mask.at(x, y, 0);
+                    const bool want_keep = f.cloud_keep && FrameState::keep_marches(m, sun);
+                    const bool want_paper = f.cloud_paper && m >= FrameState::kCloudMin;
+                    const float added = painted ? p.added_mask.at(x, y, 0) : -1.0f;
+                    const bool want_over =
+                        f.cloud_over && alpha.at(x, y, 0) > 0.02f && (!painted || added >= FrameState::kCloudMin);
+                    if (f.cloud_over) {
+                        float* o = f.buf.cloud_over.pixel(x, y);
+                        o[0] = o[1] = o[2] = 0.0f;
+                        o[3] = 1.0f;
+                    }
+                    if (!want_keep && !want_paper && !want_over) continue;
+                    const glm::dvec3 d = p.camera.direction(x + 0.5, y + 0.5);
+                    const double dir[3] = {d.x, d.y, d.z};
+                    const float jitter = rng_for(seed, StageId::clouds, x, y, 0, cs.frame).uniform();
+                    clouds::MarchResult r;
+                    float s1[3];
+                    if (want_keep || want_paper) quarter_sample(f.buf.sky_small, x, y, s1);
+                    if (want_keep) {
+                        clouds::march(keep_in, dir, 1.0f, jitter, r);
+                        float s0[3];
+                        quarter_sample(p.cr0, x, y, s0);
+                        float* o = f.buf.cloud_colour.pixel(x, y);
+                        for (int c = 0; c < 3; ++c)
+                            o[c] = (r.radiance[1][c] + r.transmittance * s1[c] + 1e-4f) /
+                                   (r.radiance[0][c] + r.transmittance * s0[c] + 1e-4f);
+                        ++n_rays;
+                        n_samples += r.samples;
+                        if (f.keep_aovs()) {
+                            for (int c = 0; c < 3; ++c) layer.at(x, y, c) = r.radiance[1][c];
+                            layer_t.at(x, y, 0) = r.transmittance;
+                        }
+                    } else if (want_paper) {
+                        clouds::march(paper_in, dir, 1.0f, jitter, r);
+                        float cc[3], fc[3];
+                        for (int c = 0; c < 3; ++c) cc[c] = r.radiance[0][c] + r.transmittance * s1[c];
+                        tf.apply(cc, fc);
+                        float* o = f.buf.cloud_colour.pixel(x, y);
+                        for (int c = 0; c < 3; ++c) o[c] = t * cc[c] + (1.0f - t) * fc[c];
+                        ++n_rays;
+                        n_samples += r.samples;
+                        if (f.keep_aovs()) {
+                            for (int c = 0; c < 3; ++c) layer.at(x, y, c) = r.radiance[0][c];
+                            layer_t.at(x, y, 0) = r.transmittance;
+                        }
+                    }
+                    if (want_over) {
+                        clouds::march(over_in, dir, painted ? added : -1.0f, jitter, r);
+                        float* o = f.buf.cloud_over.pixel(x, y);
+                        for (int c = 0; c < 3; ++c) o[c] = r.radiance[0][c];
+                        o[3] = r.transmittance;
+                        ++n_rays;
+                        n_samples += r.samples;
+                        if (f.keep_aovs()) {
+                            for (int c = 0; c < 3; ++c) layer.at(x, y, c) += r.radiance[0][c];
+                            layer_t.at(x, y, 0) *= r.transmittance;
+                        }
+                    }
+                }
+            rays += n_rays;
+            samples += n_samples;
+        });
+        f.frame.cloud_rays = rays.load();
+        f.frame.cloud_samples = samples.load();
+
+        // The sun behind the clouds: the transmittance of its own view ray.
+        f.sun_transmittance = sun_transmittance(f, vol, light1, photo_cover, added_cover);
+        f.frame.sun_transmittance = f.sun_transmittance;
+        if (f.angle_deg >= 1e-9) {
+            f.vis1 = disc_visibility_alpha(p, f.sun1, f.el1) * f.sun_transmittance;
+            f.vis_ratio = p.vis0 > 0 ? std::clamp(f.vis1 / p.vis0, 0.0, 1.0) : (f.vis1 > 0 ? 1.0 : 0.0);
+            f.frame.sun_visible = f.vis1;
+        }
+        if (f.keep_aovs()) {
+            if (f.cloud_keep) f.publish("cloud_ratio", f.buf.cloud_colour);
+            f.publish("clouds", std::move(layer));
+            f.publish("cloud_transmittance", std::move(layer_t));
+        }
+        return Status::ok();
+    }
+
+private:
+    // Coverage along the sun's view ray: the photo's mask at the sun's pixel (keep, add,
+    // paper; none off the frame: there the sun counts as clear, as disc_visibility has it),
+    // the painted mask there or the procedural field (add, procedural); remove: no clouds.
+    static double sun_transmittance(const FrameState& f, const clouds::CloudVolume& vol, const clouds::CloudLight& light,
+                                    const std::optional<clouds::CoverageField>& photo_cover,
+                                    const std::optional<clouds::CoverageField>& added_cover) {
+        const RelightPlan::Data& p = f.plan;
+        const std::string& mode = p.clouds_mode;
+        if (mode == "remove" || f.el1 < -1.0) return 1.0;
+        double px = -1, py = -1;
+        const bool inside = p.camera.project(f.sun1, px, py) && px >= 0 && py >= 0 && px < f.w && py < f.h;
+        const int x = inside ? int(px) : 0, y = inside ? int(py) : 0;
+        const double dir[3] = {f.sun1.x, f.sun1.y, f.sun1.z};
+        const float jitter = 0.5f;
+        double T = 1.0;
+        clouds::MarchInput in;
+        in.volume = &vol;
+        in.lights[0] = &light;
+        clouds::MarchResult r;
+        const analysis::Scene& sc = *p.scene;
+        if ((f.cloud_keep || f.cloud_paper) && inside) {
+            const float m = sc.cloud_mask.at(x, y, 0);
+            if (m >= FrameState::kCloudMin) {
+                in.light_coverage = &*photo_cover;
+                in.fade = false;
+                clouds::march(in, dir, f.cloud_paper ? 1.0f : m, jitter, r);
+                T *= r.transmittance;
+            }
+        }
+        if (f.cloud_over && added_cover) {
+            const bool painted = !p.added_mask.empty();
+            if (!painted || inside) {
+                const float c = painted ? p.added_mask.at(x, y, 0) : -1.0f;
+                if (!painted || c >= FrameState::kCloudMin) {
+                    in.light_coverage = &*added_cover;
+                    in.fade = true;
+                    clouds::march(in, dir, c, jitter, r);
+                    T *= r.transmittance;
+                }
+            }
+        }
+        return T;
+    }
+};
+
+}  // namespace
+
+const Pass& clouds() {
+    static const CloudsPass k;
+    return k;
+}
+
+}  // namespace sunshift::render::passes

@@ -1,0 +1,121 @@
+// The cloud part of the plan (plan.h, RelightPlan::Data "Clouds"): what the clouds pass
+// (passes/clouds.cpp) needs of the photo, made once: the sampling noise, the light samples'
+// coverage of the photo's clouds, the painted coverage of mode add, and the clear sky under
+// the photo's clouds for the modes that take them out.
+#include <algorithm>
+#include <cmath>
+
+#include <sunshift/clouds/noise.h>
+#include <sunshift/core/parallel.h>
+
+#include "imaging/filters.h"
+#include "imaging/pyramid.h"
+#include "render/plan/plan.h"
+
+namespace sunshift::render {
+namespace {
+
+constexpr int kSmall = RelightPlan::Data::kSmallFactor;
+using imaging::parallel_ranges;
+
+// 4 x 4 means of a 1-channel map (the last block clipped).
+ImageF block_means(const ImageF& m, const ExecContext& ctx) {
+    const int w = m.width(), h = m.height(), qw = (w + kSmall - 1) / kSmall, qh = (h + kSmall - 1) / kSmall;
+    ImageF out = ImageF::uninitialized(qw, qh, 1);
+    parallel_ranges(qh, ctx, [&](int j0, int j1) {
+        for (int j = j0; j < j1; ++j)
+            for (int i = 0; i < qw; ++i) {
+                double sum = 0, n = 0;
+                for (int y = j * kSmall; y < std::min(h, (j + 1) * kSmall); ++y)
+                    for (int x = i * kSmall; x < std::min(w, (i + 1) * kSmall); ++x) {
+                        sum += m.at(x, y, 0);
+                        n += 1;
+                    }
+                out.at(i, j, 0) = float(sum / n);
+            }
+    });
+    return out;
+}
+
+// The clear-sky fill (plan.h clear_fill): the ratio photo / cr0 over clear sky pixels,
+// pushed under the clouds and the foreground, times cr0.
+ImageF clear_sky_fill(const RelightPlan::Data& p, const ExecContext& ctx) {
+    const analysis::Scene& sc = *p.scene;
+    const ImageF& photo = *p.photo;
+    const int w = p.w, h = p.h, sw = p.cr0.width(), sh = p.cr0.height();
+    ImageF ratio = ImageF::uninitialized(sw, sh, 3), hole = ImageF::uninitialized(sw, sh, 1);
+    parallel_ranges(sh, ctx, [&](int j0, int j1) {
+        for (int j = j0; j < j1; ++j)
+            for (int i = 0; i < sw; ++i) {
+                double sum[3] = {0, 0, 0}, k = 0, n = 0;
+                for (int y = j * kSmall; y < std::min(h, (j + 1) * kSmall); ++y)
+                    for (int x = i * kSmall; x < std::min(w, (i + 1) * kSmall); ++x) {
+                        const double cloud = sc.cloud_mask.empty() ? 0.0 : sc.cloud_mask.at(x, y, 0);
+                        const double sun = sc.sun_mask.empty() ? 0.0 : sc.sun_mask.at(x, y, 0);
+                        // Clear sky only: no cloud, no sun disc (its glare is not sky colour).
+                        const double wk = sc.sky_alpha.at(x, y, 0) * (1.0 - cloud) * (1.0 - sun);
+                        for (int c = 0; c < 3; ++c) sum[c] += wk * photo.at(x, y, c);
+                        k += wk;
+                        n += 1;
+                    }
+                for (int c = 0; c < 3; ++c) {
+                    const double r0 = std::max(1e-6, double(p.cr0.at(i, j, c)));
+                    ratio.at(i, j, c) = k > 1e-9 ? float(sum[c] / k / r0) : 0.0f;
+                }
+                // Trust a block in proportion to its clear share (fully from half of it).
+                hole.at(i, j, 0) = float(std::clamp(1.0 - 2.0 * k / n, 0.0, 1.0));
+            }
+    });
+    ImageF fill = imaging::push_pull_fill(ratio, hole, ctx);
+    for (int j = 0; j < sh; ++j)
+        for (int i = 0; i < sw; ++i)
+            for (int c = 0; c < 3; ++c) fill.at(i, j, c) *= p.cr0.at(i, j, c);
+    return fill;
+}
+
+}  // namespace
+
+Status plan_clouds(RelightPlan::Data& p, const RelightSettings& s, const CloudResources* res, const ExecContext& ctx,
+                   StageTimings* timings) {
+    p.clouds_mode = s.clouds.mode;
+    if (p.clouds_mode == "off") return Status::ok();
+    const analysis::Scene& sc = *p.scene;
+    {
+        ScopedTimer tm(timings, "Plan: cloud noise");
+        if (res && res->noise) {
+            p.cloud_noise = res->noise;
+        } else {
+            clouds::NoiseTextures t;
+            SUNSHIFT_RETURN_IF_ERROR(clouds::generate_noise(t, clouds::NoiseSettings{}, ctx));
+            p.cloud_noise = std::make_shared<const clouds::CloudNoise>(t, ctx);
+        }
+    }
+    ScopedTimer tm(timings, "Plan: cloud coverage");
+    if (!sc.cloud_mask.empty()) {
+        // Light coverage: the mask's block means where the block is sky, the cover below.
+        ImageF cover = block_means(sc.cloud_mask, ctx);
+        if (!p.cloud_split.empty())
+            for (int j = 0; j < cover.height(); ++j)
+                for (int i = 0; i < cover.width(); ++i) {
+                    const float a = p.alpha_small.at(i, j, 0);
+                    cover.at(i, j, 0) = a * std::min(1.0f, cover.at(i, j, 0) / std::max(a, 1e-3f)) +
+                                        (1.0f - a) * p.cloud_split.at(i, j, 0);
+                }
+        p.cloud_light_cover = std::move(cover);
+    }
+    if (p.clouds_mode == "add" && res && !res->mask.empty()) {
+        const ImageF& m = res->mask;
+        if (m.channels() != 1) return Status::bad_input("--cloud-mask: the coverage mask must have one channel");
+        if (m.width() != p.w * p.scale || m.height() != p.h * p.scale)
+            return Status::bad_input("--cloud-mask is " + std::to_string(m.width()) + "x" + std::to_string(m.height()) +
+                                     ", the photo " + std::to_string(p.w * p.scale) + "x" + std::to_string(p.h * p.scale));
+        p.added_mask = p.scale > 1 ? imaging::downsample(m, p.scale, ctx) : m;
+        for (float& v : p.added_mask.data()) v = std::clamp(v, 0.0f, 1.0f);
+        p.added_light_cover = block_means(p.added_mask, ctx);
+    }
+    if (p.has_sky && (p.clouds_mode == "remove" || p.clouds_mode == "procedural" || p.clouds_mode == "paper"))
+        p.clear_fill = clear_sky_fill(p, ctx);
+    return Status::ok();
+}
+
+}  // namespace sunshift::render
