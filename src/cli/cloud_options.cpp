@@ -31,6 +31,11 @@ void add_cloud_options(CLI::App& cmd, CloudOptions& o, render::CloudSettings& s)
                    "View steps through the cloud layer overhead (twice as many toward the horizon)")
         ->capture_default_str()
         ->each([&s](const std::string&) { s.volume.steps_horizon = 2 * s.volume.steps; });
+    cmd.add_option("--cloud-scale", s.march_scale,
+                   "Cloud march resolution: one ray a pixel (1), or per 2 x 2 or 4 x 4 pixels with a "
+                   "mask-aware upsample (2, 4); 0: 2 for keep (its light ratio is smooth), else 1")
+        ->capture_default_str()
+        ->check(CLI::IsMember({0, 1, 2, 4}));
     cmd.add_option("--wind", o.wind, "Offset of the cloud field X,Y in metres (the wind, for sequences)");
     cmd.add_option("--cloud-frame", s.frame, "Frame number of the cloud jitter (sequences)")->capture_default_str();
 }

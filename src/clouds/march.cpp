@@ -155,6 +155,7 @@ void march(const MarchInput& in, const double dir_d[3], float view_coverage, flo
     const float gf = float(s.g_forward), gb = float(s.g_back), wf = float(s.forward_weight);
     const float amb = float(s.ambient) / kPi;
     const float ms_a = float(s.ms_a), ms_b = float(s.ms_b), ms_c = float(s.ms_c);
+    const float diffuse = float(s.diffuse), diffuse_k = 0.75f * (1.0f - gf);
     const int octaves = s.ms_octaves;
     // Per sun: cos theta and the phase of every octave (constant along the ray).
     float phase[2][8];
@@ -224,9 +225,9 @@ void march(const MarchInput& in, const double dir_d[3], float view_coverage, flo
                 const float fq = (vol.height(q) - base) * inv_thick;
                 if (fq <= 0.0f || fq >= 1.0f) continue;
                 od += vol.density_coarse(q, fq, in.light_coverage->at(q)) * ls;
-                if (sigma_t * od > kOpaque) break;  // even the last octave sees exp(-4.6)
+                if (sigma_t * od > kOpaque && diffuse <= 0.0f) break;  // even the last octave sees exp(-4.6)
             }
-            if (sigma_t * od <= kOpaque) {
+            if (sigma_t * od <= kOpaque || diffuse > 0.0f) {
                 const float a = 18.0f * ls;
                 const float q[3] = {p[0] + sd[0] * a, p[1] + sd[1] * a, p[2] + sd[2] * a};
                 const float fq = (vol.height(q) - base) * inv_thick;
@@ -239,6 +240,10 @@ void march(const MarchInput& in, const double dir_d[3], float view_coverage, flo
                 a_i *= ms_a;
                 b_i *= ms_b;
             }
+            // Two-stream diffuse light: through optical depth tau a conservative slab passes
+            // 1 / (1 + 3/4 (1 - g) tau) of the flux as diffuse light (Eddington), seen
+            // isotropically; (1 - exp(-tau)) keeps it off thin edges the octaves light.
+            scatter += diffuse * (1.0f - fexp(-tau)) / (1.0f + diffuse_k * tau) * (1.0f / (4.0f * kPi));
             float e_sun[3], e_sky[3];
             L.at(h, vol.mu_s(p, h, sd), e_sun, e_sky);
             const float ambient = amb * (0.5f + 0.5f * f);

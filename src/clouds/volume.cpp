@@ -30,6 +30,7 @@ Status validate(const CloudVolumeSettings& s) {
     if (!(s.ms_a > 0 && s.ms_a <= 1 && s.ms_b > 0 && s.ms_b <= 1 && s.ms_c > 0 && s.ms_c <= 1))
         return Status::invalid_argument("cloud multiple-scattering a, b, c must be in (0, 1]");
     if (!(s.ambient >= 0 && s.ambient <= 4)) return Status::invalid_argument("cloud ambient must be in [0, 4]");
+    if (!(s.diffuse >= 0 && s.diffuse <= 4)) return Status::invalid_argument("cloud diffuse light must be in [0, 4]");
     if (s.steps < 8 || s.steps > 512 || s.steps_horizon < s.steps || s.steps_horizon > 1024)
         return Status::invalid_argument("--cloud-steps must be in [8, 512] (horizon steps >= steps, <= 1024)");
     if (s.light_samples < 1 || s.light_samples > 16) return Status::invalid_argument("cloud light samples must be in [1, 16]");
@@ -59,6 +60,34 @@ CloudNoise::CloudNoise(const NoiseTextures& t, const ExecContext& ctx)
             }
         });
     });
+    // Calibration: b mapped linearly so that its 2nd and 98th percentiles (over the texture)
+    // go to 0 and 1 (clamped). Schneider's b lies in about [0.6, 1] (mean 0.83), so the
+    // coverage remap b - (1 - c) made a coverage of 0.5 cover nine tenths of the layer;
+    // calibrated, b is near uniform and coverage c clouds about c of it (at profile 1).
+    {
+        std::vector<std::uint32_t> hist(4096, 0);
+        for (int k = 0; k < n; ++k)
+            for (int j = 0; j < n; ++j)
+                for (int i = 0; i < n; ++i)
+                    ++hist[std::size_t(std::clamp(m_shape[(std::size_t(k) * np + std::size_t(j)) * np + std::size_t(i)], 0.0f, 1.0f) * 4095.0f)];
+        const double total = double(n) * n * n;
+        double acc = 0;
+        float lo = 0, hi = 1;
+        bool got_lo = false;
+        for (int b = 0; b < 4096; ++b) {
+            acc += hist[std::size_t(b)];
+            if (!got_lo && acc >= 0.02 * total) {
+                lo = float(b) / 4095.0f;
+                got_lo = true;
+            }
+            if (acc >= 0.98 * total) {
+                hi = float(b + 1) / 4095.0f;
+                break;
+            }
+        }
+        const float scale = 1.0f / std::max(1e-3f, hi - lo);
+        for (float& v : m_shape) v = std::clamp((v - lo) * scale, 0.0f, 1.0f);
+    }
     // Mip 1: 2 x 2 x 2 means of the level above (with wrap), padded likewise.
     const int n1 = n / 2, n1p = n1 + 1;
     m_shape1.resize(std::size_t(n1p) * n1p * n1p);

@@ -88,8 +88,8 @@ Status validate(const RelightSettings& s) {
         return Status::invalid_argument("--clouds must be keep, paper, remove, add, procedural or off");
     if (!(s.clouds.coverage >= 0.0 && s.clouds.coverage <= 1.0))
         return Status::invalid_argument("--coverage must be in [0, 1]");
-    if (s.clouds.march_scale != 1 && s.clouds.march_scale != 2 && s.clouds.march_scale != 4)
-        return Status::invalid_argument("--cloud-scale must be 1, 2 or 4");
+    if (s.clouds.march_scale != 0 && s.clouds.march_scale != 1 && s.clouds.march_scale != 2 && s.clouds.march_scale != 4)
+        return Status::invalid_argument("--cloud-scale must be 0 (auto), 1, 2 or 4");
     SUNSHIFT_RETURN_IF_ERROR(clouds::validate(s.clouds.volume));
     return Status::ok();
 }

@@ -17,7 +17,7 @@ struct CloudVolumeSettings {
 
     // Shape.
     double type = 0.75;              ///< T_w: 0 stratus, 0.5 stratocumulus, 1 cumulus
-    double shape_period_m = 16000;   ///< the 128^3 shape texture repeats every ... m
+    double shape_period_m = 10000;   ///< the 128^3 shape texture repeats every ... m (cells of 2.5 km)
     double detail_period_m = 2000;   ///< the 32^3 detail texture
     double curl_period_m = 12000;    ///< the 128^2 curl texture (and the weather noise)
     double curl_m = 300.0;           ///< how far the curl noise pushes the detail lookups, m
@@ -31,9 +31,12 @@ struct CloudVolumeSettings {
     double forward_weight = 0.5;     ///< of the forward lobe, [0, 1]
     /// Multiple scattering (Wrenninge et al. 2013): octave i scatters with b^i of the light,
     /// sees a^i of the optical depth and c^i of the eccentricity; 1 octave = single scattering.
-    int ms_octaves = 3;
+    int ms_octaves = 4;
     double ms_a = 0.5, ms_b = 0.5, ms_c = 0.5;
     double ambient = 1.0;            ///< scale of the sky's ambient light in the cloud, [0, 4]
+    /// Scale of the two-stream diffuse light deep in a cloud (march.h), [0, 4]: what the
+    /// octaves miss in thick cloud, where light arrives after tens of scatterings.
+    double diffuse = 1.0;
 
     // Sampling.
     int steps = 64;                  ///< view steps through the shell overhead, [8, 512]

@@ -9,7 +9,9 @@
 // Density at a point of height h in the shell, f = (h - base) / (top - base) in [0, 1]:
 //   b  = (R + 1 - F) / (2 - F)          Schneider's remap(R, F - 1, 1, 0, 1) of the shape's
 //                                        Perlin-Worley R by its Worley FBM F = .625 G + .25 B
-//                                        + .125 A (precombined at load: one channel to sample)
+//                                        + .125 A (precombined at load: one channel to sample),
+//                                        stretched so that its 2nd..98th percentiles span [0, 1]
+//                                        (then coverage c clouds about c of the layer)
 //   b *= G(f, T)                         height profile of type T (0 stratus, .5 stratocumulus,
 //                                        1 cumulus): smoothstep(0, r, f) (1 - smoothstep(f0, f1, f))
 //   b  = c max(0, b - (1 - c)) / c       coverage c: remap(b, 1 - c, 1, 0, 1) c

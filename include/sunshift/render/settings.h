@@ -95,9 +95,12 @@ struct CloudSettings {
     std::string mode = "keep";
     double coverage = 0.5;  ///< procedural coverage, [0, 1] (about the cloudy fraction)
     clouds::CloudVolumeSettings volume;
-    /// The march's resolution: every pixel (1), or every 2nd or 4th with a depth-aware
-    /// upsample (the preview). [1, 2, 4]
-    int march_scale = 1;
+    /// The march's resolution: one view ray a pixel (1), or a 2 x 2 or 4 x 4 block with a
+    /// mask-aware upsample (2, 4); 0 chooses: 2 for keep, whose ratio is smooth (one ray per
+    /// 2 x 2 pixels differs from one a pixel by 47 dB PSNR on the palm-island photo, at a
+    /// quarter of the cost), 1 for the modes that show rendered clouds (2 in a reduced-scale
+    /// frame, which also halves their view steps). [0, 1, 2, 4]
+    int march_scale = 0;
     std::uint32_t frame = 0;  ///< frame number: the jitter's stream (sequences)
 };
 

@@ -88,7 +88,17 @@ public:
         const CloudSettings& cs = f.settings.clouds;
         const analysis::Scene& sc = *p.scene;
         const double R = p.sky->luts().model.bottom_radius;
-        const clouds::CloudVolume vol(*p.cloud_noise, cs.volume, R, f.settings.sky.altitude_m);
+        // A reduced-resolution frame (the preview) of rendered clouds takes half the view steps
+        // (its pixels are 2-4 times wider, so are the features a step can resolve) and one ray
+        // per 2 x 2 pixels; keep's ratio is cheap there already and keeps its steps (halved,
+        // the quarter preview of palm island fell from 27 to 26 dB PSNR against the full frame).
+        const bool rendered = mode != "keep";
+        clouds::CloudVolumeSettings vs = cs.volume;
+        if (f.scale() > 1 && rendered) {
+            vs.steps = std::max(16, vs.steps / 2);
+            vs.steps_horizon = std::max(vs.steps, vs.steps_horizon / 2);
+        }
+        const clouds::CloudVolume vol(*p.cloud_noise, vs, R, f.settings.sky.altitude_m);
         std::optional<ScopedTimer> tables(std::in_place, f.timings, "light tables");
         const clouds::CloudLight light1(*p.sky, cs.volume, f.sun1, p.exposure, f.ctx);
         const bool has_mask = !sc.cloud_mask.empty() && !p.cloud_light_cover.empty();
@@ -130,83 +140,172 @@ public:
 
         if (f.cloud_keep || f.cloud_paper) imaging::ensure_size(f.buf.cloud_colour, f.w, f.h, 3);
         if (f.cloud_over) imaging::ensure_size(f.buf.cloud_over, f.w, f.h, 4);
-        ImageF layer, layer_t;
-        if (f.keep_aovs()) {
-            layer = ImageF(f.w, f.h, 3, 0.0f);
-            layer_t = ImageF(f.w, f.h, 1, 1.0f);
-        }
         const LabTransfer& tf = f.transfer1;
         const float t = float(f.t);
         const std::uint64_t seed = f.ctx.seed();
-        std::atomic<std::int64_t> rays{0}, samples{0};
         const ImageF& alpha = sc.sky_alpha;
-        parallel_tiles(Roi{0, 0, f.w, f.h}, f.ctx, [&](const Tile& tile) {
+        const int k = cs.march_scale > 0 ? cs.march_scale : (!rendered || f.scale() > 1 ? 2 : 1);
+        const int gw = (f.w + k - 1) / k, gh = (f.h + k - 1) / k;
+        // What a pixel needs marched.
+        auto wants = [&](int x, int y, bool& keep, bool& paper, bool& over) {
+            const float m = has_mask ? sc.cloud_mask.at(x, y, 0) : 0.0f;
+            const float sun = sc.sun_mask.empty() ? 0.0f : sc.sun_mask.at(x, y, 0);
+            keep = f.cloud_keep && FrameState::keep_marches(m, sun);
+            paper = f.cloud_paper && m >= FrameState::kCloudMin;
+            over = f.cloud_over && alpha.at(x, y, 0) > 0.02f && (!painted || p.added_mask.at(x, y, 0) >= FrameState::kCloudMin);
+        };
+        // One view ray through image point (px, py) (pixel (x, y) holds it): keep's ratio or
+        // paper's colour into c3 (3 floats), the added clouds' radiance and transmittance into
+        // o4 (4 floats). Returns the density samples taken.
+        auto shade = [&](double px, double py, int x, int y, bool keep, bool paper, bool over, float* c3, float* o4,
+                         std::int64_t& n_rays) {
+            const glm::dvec3 d = p.camera.direction(px, py);
+            const double dir[3] = {d.x, d.y, d.z};
+            const float jitter = rng_for(seed, StageId::clouds, x, y, std::uint32_t(k), cs.frame).uniform();
+            clouds::MarchResult r;
+            std::int64_t n = 0;
+            float s1[3];
+            if (keep || paper) quarter_sample(f.buf.sky_small, x, y, s1);
+            if (keep) {
+                clouds::march(keep_in, dir, 1.0f, jitter, r);
+                float s0[3];
+                quarter_sample(p.cr0, x, y, s0);
+                for (int c = 0; c < 3; ++c)
+                    c3[c] = (r.radiance[1][c] + r.transmittance * s1[c] + 1e-4f) /
+                            (r.radiance[0][c] + r.transmittance * s0[c] + 1e-4f);
+                ++n_rays;
+                n += r.samples;
+            } else if (paper) {
+                clouds::march(paper_in, dir, 1.0f, jitter, r);
+                float cc[3], fc[3];
+                for (int c = 0; c < 3; ++c) cc[c] = r.radiance[0][c] + r.transmittance * s1[c];
+                tf.apply(cc, fc);
+                for (int c = 0; c < 3; ++c) c3[c] = t * cc[c] + (1.0f - t) * fc[c];
+                ++n_rays;
+                n += r.samples;
+            }
+            if (over) {
+                clouds::march(over_in, dir, painted ? p.added_mask.at(x, y, 0) : -1.0f, jitter, r);
+                for (int c = 0; c < 3; ++c) o4[c] = r.radiance[0][c];
+                o4[3] = r.transmittance;
+                ++n_rays;
+                n += r.samples;
+            }
+            return n;
+        };
+        std::atomic<std::int64_t> rays{0}, samples{0};
+        // Nodes: every k-th pixel's block, marched through the block's centre when any of its
+        // pixels needs it (k = 1: every pixel). Channel 3 of `colour`, 4 of `over` mark the
+        // marched nodes.
+        ImageF node_colour(gw, gh, 4, 0.0f), node_over(gw, gh, 5, 0.0f);
+        parallel_tiles(Roi{0, 0, gw, gh}, f.ctx, [&](const Tile& tile) {
             std::int64_t n_rays = 0, n_samples = 0;
-            for (int y = tile.roi.y0; y < tile.roi.y1; ++y)
-                for (int x = tile.roi.x0; x < tile.roi.x1; ++x) {
-                    const float m = has_mask ? sc.cloud_mask.at(x, y, 0) : 0.0f;
-                    const float sun = sc.sun_mask.empty() ? 0.0f : sc.sun_mask.at(x, y, 0);
-                    const bool want_keep = f.cloud_keep && FrameState::keep_marches(m, sun);
-                    const bool want_paper = f.cloud_paper && m >= FrameState::kCloudMin;
-                    const float added = painted ? p.added_mask.at(x, y, 0) : -1.0f;
-                    const bool want_over =
-                        f.cloud_over && alpha.at(x, y, 0) > 0.02f && (!painted || added >= FrameState::kCloudMin);
-                    if (f.cloud_over) {
-                        float* o = f.buf.cloud_over.pixel(x, y);
-                        o[0] = o[1] = o[2] = 0.0f;
-                        o[3] = 1.0f;
-                    }
-                    if (!want_keep && !want_paper && !want_over) continue;
-                    const glm::dvec3 d = p.camera.direction(x + 0.5, y + 0.5);
-                    const double dir[3] = {d.x, d.y, d.z};
-                    const float jitter = rng_for(seed, StageId::clouds, x, y, 0, cs.frame).uniform();
-                    clouds::MarchResult r;
-                    float s1[3];
-                    if (want_keep || want_paper) quarter_sample(f.buf.sky_small, x, y, s1);
-                    if (want_keep) {
-                        clouds::march(keep_in, dir, 1.0f, jitter, r);
-                        float s0[3];
-                        quarter_sample(p.cr0, x, y, s0);
-                        float* o = f.buf.cloud_colour.pixel(x, y);
-                        for (int c = 0; c < 3; ++c)
-                            o[c] = (r.radiance[1][c] + r.transmittance * s1[c] + 1e-4f) /
-                                   (r.radiance[0][c] + r.transmittance * s0[c] + 1e-4f);
-                        ++n_rays;
-                        n_samples += r.samples;
-                        if (f.keep_aovs()) {
-                            for (int c = 0; c < 3; ++c) layer.at(x, y, c) = r.radiance[1][c];
-                            layer_t.at(x, y, 0) = r.transmittance;
+            for (int j = tile.roi.y0; j < tile.roi.y1; ++j)
+                for (int i = tile.roi.x0; i < tile.roi.x1; ++i) {
+                    bool keep = false, paper = false, over = false;
+                    for (int y = j * k; y < std::min(f.h, (j + 1) * k); ++y)
+                        for (int x = i * k; x < std::min(f.w, (i + 1) * k); ++x) {
+                            bool a, b, c;
+                            wants(x, y, a, b, c);
+                            keep |= a;
+                            paper |= b;
+                            over |= c;
                         }
-                    } else if (want_paper) {
-                        clouds::march(paper_in, dir, 1.0f, jitter, r);
-                        float cc[3], fc[3];
-                        for (int c = 0; c < 3; ++c) cc[c] = r.radiance[0][c] + r.transmittance * s1[c];
-                        tf.apply(cc, fc);
-                        float* o = f.buf.cloud_colour.pixel(x, y);
-                        for (int c = 0; c < 3; ++c) o[c] = t * cc[c] + (1.0f - t) * fc[c];
-                        ++n_rays;
-                        n_samples += r.samples;
-                        if (f.keep_aovs()) {
-                            for (int c = 0; c < 3; ++c) layer.at(x, y, c) = r.radiance[0][c];
-                            layer_t.at(x, y, 0) = r.transmittance;
-                        }
-                    }
-                    if (want_over) {
-                        clouds::march(over_in, dir, painted ? added : -1.0f, jitter, r);
-                        float* o = f.buf.cloud_over.pixel(x, y);
-                        for (int c = 0; c < 3; ++c) o[c] = r.radiance[0][c];
-                        o[3] = r.transmittance;
-                        ++n_rays;
-                        n_samples += r.samples;
-                        if (f.keep_aovs()) {
-                            for (int c = 0; c < 3; ++c) layer.at(x, y, c) += r.radiance[0][c];
-                            layer_t.at(x, y, 0) *= r.transmittance;
-                        }
-                    }
+                    if (!keep && !paper && !over) continue;
+                    const int x = std::min(f.w - 1, i * k + k / 2), y = std::min(f.h - 1, j * k + k / 2);
+                    const double px = std::min(double(f.w), (i + 0.5) * k), py = std::min(double(f.h), (j + 0.5) * k);
+                    float* c3 = node_colour.pixel(i, j);
+                    float* o4 = node_over.pixel(i, j);
+                    n_samples += shade(px, py, x, y, keep, paper, over, c3, o4, n_rays);
+                    c3[3] = (keep || paper) ? 1.0f : 0.0f;
+                    o4[4] = over ? 1.0f : 0.0f;
                 }
             rays += n_rays;
             samples += n_samples;
         });
+        // Pixels from the nodes: bilinear over the marched nodes around (node (i, j) sits at
+        // pixel ((i + 1/2) k - 1/2, ...)), each weighted down by how much the pixel's guide
+        // differs from the node's (the cloud mask for keep and paper, the sky alpha for the
+        // added clouds: the depth-aware upsample of the preview, so a cloud's ratio does not
+        // bleed across its edge); a pixel with no marched node around is marched itself.
+        parallel_tiles(Roi{0, 0, f.w, f.h}, f.ctx, [&](const Tile& tile) {
+            std::int64_t n_rays = 0, n_samples = 0;
+            for (int y = tile.roi.y0; y < tile.roi.y1; ++y)
+                for (int x = tile.roi.x0; x < tile.roi.x1; ++x) {
+                    bool keep = false, paper = false, over = false;
+                    wants(x, y, keep, paper, over);
+                    float* oc = (keep || paper) ? f.buf.cloud_colour.pixel(x, y) : nullptr;
+                    float* oo = f.cloud_over ? f.buf.cloud_over.pixel(x, y) : nullptr;
+                    if (oo) {
+                        oo[0] = oo[1] = oo[2] = 0.0f;
+                        oo[3] = 1.0f;
+                    }
+                    if (!keep && !paper && !over) continue;
+                    if (k == 1) {
+                        const float* c3 = node_colour.pixel(x, y);
+                        const float* o4 = node_over.pixel(x, y);
+                        if (oc) std::copy(c3, c3 + 3, oc);
+                        if (over) std::copy(o4, o4 + 4, oo);
+                        continue;
+                    }
+                    const float fx = (float(x) + 0.5f) / float(k) - 0.5f, fy = (float(y) + 0.5f) / float(k) - 0.5f;
+                    const int i0 = std::clamp(int(std::floor(fx)), 0, gw - 1), j0 = std::clamp(int(std::floor(fy)), 0, gh - 1);
+                    const int i1 = std::min(i0 + 1, gw - 1), j1 = std::min(j0 + 1, gh - 1);
+                    const float tx = std::clamp(fx - float(i0), 0.0f, 1.0f), ty = std::clamp(fy - float(j0), 0.0f, 1.0f);
+                    const float m_px = has_mask ? sc.cloud_mask.at(x, y, 0) : 0.0f, a_px = alpha.at(x, y, 0);
+                    float acc_c[3] = {0, 0, 0}, acc_o[4] = {0, 0, 0, 0}, wc = 0, wo = 0;
+                    const int ni[4] = {i0, i1, i0, i1}, nj[4] = {j0, j0, j1, j1};
+                    const float nw[4] = {(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty};
+                    for (int q = 0; q < 4; ++q) {
+                        const int cx = std::min(f.w - 1, ni[q] * k + k / 2), cy = std::min(f.h - 1, nj[q] * k + k / 2);
+                        const float* c3 = node_colour.pixel(ni[q], nj[q]);
+                        const float* o4 = node_over.pixel(ni[q], nj[q]);
+                        if ((keep || paper) && c3[3] > 0.0f) {
+                            const float dm = (has_mask ? sc.cloud_mask.at(cx, cy, 0) : 0.0f) - m_px;
+                            const float wq = nw[q] / (1.0f + 100.0f * dm * dm) + 1e-6f;
+                            for (int c = 0; c < 3; ++c) acc_c[c] += wq * c3[c];
+                            wc += wq;
+                        }
+                        if (over && o4[4] > 0.0f) {
+                            const float da = alpha.at(cx, cy, 0) - a_px;
+                            const float wq = nw[q] / (1.0f + 100.0f * da * da) + 1e-6f;
+                            for (int c = 0; c < 4; ++c) acc_o[c] += wq * o4[c];
+                            wo += wq;
+                        }
+                    }
+                    if (((keep || paper) && wc <= 0.0f) || (over && wo <= 0.0f)) {
+                        float c3[3] = {0, 0, 0}, o4[4] = {0, 0, 0, 1};
+                        n_samples += shade(x + 0.5, y + 0.5, x, y, keep && wc <= 0.0f, paper && wc <= 0.0f, over && wo <= 0.0f,
+                                           c3, o4, n_rays);
+                        if ((keep || paper) && wc <= 0.0f) {
+                            std::copy(c3, c3 + 3, acc_c);
+                            wc = 1.0f;
+                        }
+                        if (over && wo <= 0.0f) {
+                            std::copy(o4, o4 + 4, acc_o);
+                            wo = 1.0f;
+                        }
+                    }
+                    if (oc)
+                        for (int c = 0; c < 3; ++c) oc[c] = acc_c[c] / wc;
+                    if (over)
+                        for (int c = 0; c < 4; ++c) oo[c] = acc_o[c] / wo;
+                }
+            rays += n_rays;
+            samples += n_samples;
+        });
+        if (f.keep_aovs()) {
+            ImageF layer(f.w, f.h, 3, 0.0f), layer_t(f.w, f.h, 1, 1.0f);
+            if (f.cloud_over)
+                for (int y = 0; y < f.h; ++y)
+                    for (int x = 0; x < f.w; ++x) {
+                        const float* o = f.buf.cloud_over.pixel(x, y);
+                        for (int c = 0; c < 3; ++c) layer.at(x, y, c) = o[c];
+                        layer_t.at(x, y, 0) = o[3];
+                    }
+            f.publish("clouds", std::move(layer));
+            f.publish("cloud_transmittance", std::move(layer_t));
+        }
         f.frame.cloud_rays = rays.load();
         f.frame.cloud_samples = samples.load();
 
@@ -218,11 +317,8 @@ public:
             f.vis_ratio = p.vis0 > 0 ? std::clamp(f.vis1 / p.vis0, 0.0, 1.0) : (f.vis1 > 0 ? 1.0 : 0.0);
             f.frame.sun_visible = f.vis1;
         }
-        if (f.keep_aovs()) {
-            if (f.cloud_keep) f.publish("cloud_ratio", f.buf.cloud_colour);
-            f.publish("clouds", std::move(layer));
-            f.publish("cloud_transmittance", std::move(layer_t));
-        }
+        if (f.keep_aovs() && (f.cloud_keep || f.cloud_paper))
+            f.publish(f.cloud_keep ? "cloud_ratio" : "cloud_paper", f.buf.cloud_colour);
         return Status::ok();
     }
 

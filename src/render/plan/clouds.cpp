@@ -18,16 +18,16 @@ namespace {
 constexpr int kSmall = RelightPlan::Data::kSmallFactor;
 using imaging::parallel_ranges;
 
-// 4 x 4 means of a 1-channel map (the last block clipped).
-ImageF block_means(const ImageF& m, const ExecContext& ctx) {
-    const int w = m.width(), h = m.height(), qw = (w + kSmall - 1) / kSmall, qh = (h + kSmall - 1) / kSmall;
+// k x k means of a 1-channel map (the last block clipped).
+ImageF block_means(const ImageF& m, int k, const ExecContext& ctx) {
+    const int w = m.width(), h = m.height(), qw = (w + k - 1) / k, qh = (h + k - 1) / k;
     ImageF out = ImageF::uninitialized(qw, qh, 1);
     parallel_ranges(qh, ctx, [&](int j0, int j1) {
         for (int j = j0; j < j1; ++j)
             for (int i = 0; i < qw; ++i) {
                 double sum = 0, n = 0;
-                for (int y = j * kSmall; y < std::min(h, (j + 1) * kSmall); ++y)
-                    for (int x = i * kSmall; x < std::min(w, (i + 1) * kSmall); ++x) {
+                for (int y = j * k; y < std::min(h, (j + 1) * k); ++y)
+                    for (int x = i * k; x < std::min(w, (i + 1) * k); ++x) {
                         sum += m.at(x, y, 0);
                         n += 1;
                     }
@@ -91,15 +91,22 @@ Status plan_clouds(RelightPlan::Data& p, const RelightSettings& s, const CloudRe
         }
     }
     ScopedTimer tm(timings, "Plan: cloud coverage");
+    // The light coverage maps have the same resolution at every quality scale (blocks of
+    // 4 / scale frame pixels: 4 photo pixels): at a quarter-scale preview, 4 x 4 blocks of
+    // its pixels blurred the photo's cloud shadows and brightened the clouds near the sun.
+    const int block = std::max(1, kSmall / p.scale);
     if (!sc.cloud_mask.empty()) {
         // Light coverage: the mask's block means where the block is sky, the cover below.
-        ImageF cover = block_means(sc.cloud_mask, ctx);
+        ImageF cover = block_means(sc.cloud_mask, block, ctx);
+        const ImageF alpha = block_means(sc.sky_alpha, block, ctx);
         if (!p.cloud_split.empty())
             for (int j = 0; j < cover.height(); ++j)
                 for (int i = 0; i < cover.width(); ++i) {
-                    const float a = p.alpha_small.at(i, j, 0);
+                    const float a = alpha.at(i, j, 0);
+                    const int ci = std::min(p.cloud_split.width() - 1, i * block / kSmall);
+                    const int cj = std::min(p.cloud_split.height() - 1, j * block / kSmall);
                     cover.at(i, j, 0) = a * std::min(1.0f, cover.at(i, j, 0) / std::max(a, 1e-3f)) +
-                                        (1.0f - a) * p.cloud_split.at(i, j, 0);
+                                        (1.0f - a) * p.cloud_split.at(ci, cj, 0);
                 }
         p.cloud_light_cover = std::move(cover);
     }
@@ -111,7 +118,7 @@ Status plan_clouds(RelightPlan::Data& p, const RelightSettings& s, const CloudRe
                                      ", the photo " + std::to_string(p.w * p.scale) + "x" + std::to_string(p.h * p.scale));
         p.added_mask = p.scale > 1 ? imaging::downsample(m, p.scale, ctx) : m;
         for (float& v : p.added_mask.data()) v = std::clamp(v, 0.0f, 1.0f);
-        p.added_light_cover = block_means(p.added_mask, ctx);
+        p.added_light_cover = block_means(p.added_mask, block, ctx);
     }
     if (p.has_sky && (p.clouds_mode == "remove" || p.clouds_mode == "procedural" || p.clouds_mode == "paper"))
         p.clear_fill = clear_sky_fill(p, ctx);
