@@ -28,6 +28,8 @@ add_executable(sunshift_tests
     atmosphere/sky_view_test.cpp
     atmosphere/spectrum_test.cpp
     cli/cli_test.cpp
+    clouds/march_test.cpp
+    clouds/noise_test.cpp
     cli/sky_cli_test.cpp
     core/camera_test.cpp
     core/color_test.cpp
@@ -42,6 +44,7 @@ add_executable(sunshift_tests
     io/read_test.cpp
     io/write_test.cpp
     post/convert_test.cpp
+    render/clouds_test.cpp
     render/passes_test.cpp
     render/relight_test.cpp
     render/render_fixture.cpp

@@ -85,8 +85,11 @@ CloudNoise::CloudNoise(const NoiseTextures& t, const ExecContext& ctx)
                 break;
             }
         }
-        const float scale = 1.0f / std::max(1e-3f, hi - lo);
-        for (float& v : m_shape) v = std::clamp((v - lo) * scale, 0.0f, 1.0f);
+        // (A constant texture, as the tests make, stays as it is.)
+        if (hi - lo > 1e-2f) {
+            const float scale = 1.0f / (hi - lo);
+            for (float& v : m_shape) v = std::clamp((v - lo) * scale, 0.0f, 1.0f);
+        }
     }
     // Mip 1: 2 x 2 x 2 means of the level above (with wrap), padded likewise.
     const int n1 = n / 2, n1p = n1 + 1;

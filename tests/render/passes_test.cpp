@@ -132,7 +132,7 @@ TEST_CASE("a plan is made for one quality scale: other scales are refused", "[re
     CHECK(validate(s).code() == StatusCode::invalid_argument);
     s.quality.scale = 2;
     RelightPlan plan;
-    REQUIRE(make_plan(test::palm_island().img.rgb, test::palm_island().scene, sky, s, ExecContext(), plan).is_ok());
+    REQUIRE(make_plan(test::palm_island().img.rgb, test::palm_island().scene, sky, s, ExecContext(), plan, nullptr, &test::cloud_resources()).is_ok());
     Frame f;
     s.quality.scale = 1;
     CHECK(relight(plan, s, ExecContext(), f).code() == StatusCode::invalid_argument);

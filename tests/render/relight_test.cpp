@@ -329,7 +329,7 @@ TEST_CASE("golden: a small relit photo at noon, golden hour and sunset", "[rende
         s.sun.elevation_deg = el;
         s.sun.azimuth_deg = 5.0;
         Frame f;
-        REQUIRE(relight(small, sc, sky, s, ExecContext(ExecSettings{2, 64, 0}), f).is_ok());
+        REQUIRE(relight(small, sc, sky, s, ExecContext(ExecSettings{2, 64, 0}), f, nullptr, &test::cloud_resources()).is_ok());
         io::WriteSettings ws;
         ws.dither = false;
         const auto out = dir / name;
@@ -553,7 +553,7 @@ TEST_CASE("the photo's glare veil over the foreground: bounded, on the ground ne
     const Photo& p = example_sun();
     const atmosphere::Sky sky(test::default_luts());
     RelightPlan plan;
-    REQUIRE(make_plan(p.img.rgb, p.scene, sky, RelightSettings{}, ExecContext(), plan).is_ok());
+    REQUIRE(make_plan(p.img.rgb, p.scene, sky, RelightSettings{}, ExecContext(), plan, nullptr, &test::cloud_resources()).is_ok());
     const MapCrop& veil = plan.data().glare_foreground;
     REQUIRE(!veil.values.empty());
     const ImageF& alpha = p.scene.sky_alpha;
@@ -676,7 +676,7 @@ TEST_CASE("frames rendered into one Frame from one plan equal fresh ones", "[ren
     RelightSettings s;
     s.sun.placement = SunPlacement::angles;
     RelightPlan plan;
-    REQUIRE(make_plan(p.img.rgb, p.scene, sky, s, ExecContext(), plan).is_ok());
+    REQUIRE(make_plan(p.img.rgb, p.scene, sky, s, ExecContext(), plan, nullptr, &test::cloud_resources()).is_ok());
     Frame reused;
     for (double el : {30.0, 5.0, -2.0}) {
         s.sun.elevation_deg = el;

@@ -8,6 +8,7 @@
 
 #include <sunshift/analysis/analyze.h>
 #include <sunshift/atmosphere/sky.h>
+#include <sunshift/clouds/noise.h>
 #include <sunshift/core/color.h>
 
 #include "atmosphere/atmosphere_fixture.h"
@@ -37,11 +38,23 @@ Photo downsized_photo(const char* name, int factor) {
     return q;
 }
 
-render::Frame render_at(const Photo& p, render::RelightSettings s, const ExecContext& ctx) {
+const render::CloudResources& cloud_resources() {
+    static const render::CloudResources r = [] {
+        clouds::NoiseTextures t;
+        REQUIRE(clouds::generate_noise(t, clouds::NoiseSettings{}, ExecContext()).is_ok());
+        render::CloudResources q;
+        q.noise = std::make_shared<const clouds::CloudNoise>(t, ExecContext());
+        return q;
+    }();
+    return r;
+}
+
+render::Frame render_at(const Photo& p, render::RelightSettings s, const ExecContext& ctx,
+                        const render::CloudResources* clouds) {
     const atmosphere::Sky sky(default_luts());
     s.keep_aovs = true;
     render::Frame f;
-    REQUIRE(render::relight(p.img.rgb, p.scene, sky, s, ctx, f).is_ok());
+    REQUIRE(render::relight(p.img.rgb, p.scene, sky, s, ctx, f, nullptr, clouds ? clouds : &cloud_resources()).is_ok());
     return f;
 }
 

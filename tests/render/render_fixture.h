@@ -18,8 +18,13 @@ const Photo& palm_island();
 /// A shipped photo at 1/factor size per axis (1: as it is), analysed.
 Photo downsized_photo(const char* name, int factor = 4);
 
-/// One frame of `p` with the test atmosphere (default LUT sizes), keep_aovs on.
-render::Frame render_at(const Photo& p, render::RelightSettings s, const ExecContext& ctx = {});
+/// The cloud noise (default settings), generated once for the test process.
+const render::CloudResources& cloud_resources();
+
+/// One frame of `p` with the test atmosphere (default LUT sizes), keep_aovs on, the clouds
+/// from `clouds` (null: cloud_resources()).
+render::Frame render_at(const Photo& p, render::RelightSettings s, const ExecContext& ctx = {},
+                        const render::CloudResources* clouds = nullptr);
 
 /// PSNR in display (sRGB) values over the pixels where (alpha > 0.5) == sky.
 double psnr(const ImageF& a, const ImageF& b, const ImageF& alpha, bool sky);

@@ -13,7 +13,7 @@ struct CloudVolumeSettings {
     double max_distance_m = 150000;  ///< no cloud sample farther from the camera
     /// Horizon fade of added and procedural clouds: density x (1 - smoothstep(start, end, t)),
     /// t the distance; so clouds thin out toward the horizon instead of ending in a seam.
-    double fade_start_m = 60000.0, fade_end_m = 150000.0;
+    double fade_start_m = 25000.0, fade_end_m = 90000.0;
 
     // Shape.
     double type = 0.75;              ///< T_w: 0 stratus, 0.5 stratocumulus, 1 cumulus

@@ -37,7 +37,8 @@ ImageF block_means(const ImageF& m, int k, const ExecContext& ctx) {
     return out;
 }
 
-// The clear-sky fill (plan.h clear_fill): the ratio photo / cr0 over clear sky pixels,
+// The clear-sky fill (plan.h clear_fill): the ratio photo / cr0 over clear sky pixels
+// (cloud mask under 0.1),
 // pushed under the clouds and the foreground, times cr0.
 ImageF clear_sky_fill(const RelightPlan::Data& p, const ExecContext& ctx) {
     const analysis::Scene& sc = *p.scene;
@@ -52,8 +53,11 @@ ImageF clear_sky_fill(const RelightPlan::Data& p, const ExecContext& ctx) {
                     for (int x = i * kSmall; x < std::min(w, (i + 1) * kSmall); ++x) {
                         const double cloud = sc.cloud_mask.empty() ? 0.0 : sc.cloud_mask.at(x, y, 0);
                         const double sun = sc.sun_mask.empty() ? 0.0 : sc.sun_mask.at(x, y, 0);
-                        // Clear sky only: no cloud, no sun disc (its glare is not sky colour).
-                        const double wk = sc.sky_alpha.at(x, y, 0) * (1.0 - cloud) * (1.0 - sun);
+                        // Clear sky only: no cloud (a soft mask's edge of 0.1 is already half
+                        // cloud-white: the weight falls to 0 there), no sun disc (its glare
+                        // is not sky colour).
+                        const double clear = std::max(0.0, 1.0 - cloud / 0.1);
+                        const double wk = sc.sky_alpha.at(x, y, 0) * clear * clear * (1.0 - sun);
                         for (int c = 0; c < 3; ++c) sum[c] += wk * photo.at(x, y, c);
                         k += wk;
                         n += 1;

@@ -1,0 +1,220 @@
+// The clouds pass (src/render/passes/clouds.cpp) on a real photo: keep gives the photo back
+// at its own sun, remove leaves clear sky, a painted cloud over the sun dims the disc and
+// the foreground, the frame does not depend on threads or tiles, bad masks are refused, and
+// small goldens of each mode.
+#include <algorithm>
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include <sunshift/analysis/analyze.h>
+#include <sunshift/atmosphere/sky.h>
+#include <sunshift/core/color.h>
+#include <sunshift/io/image_io.h>
+
+#include "atmosphere/atmosphere_fixture.h"
+#include "imaging/filters.h"
+#include "render/render_fixture.h"
+#include "support/image_compare.h"
+#include "support/test_env.h"
+
+using namespace sunshift;
+using namespace sunshift::render;
+
+namespace {
+
+RelightSettings sun_at(double el, double az, const char* mode) {
+    RelightSettings s;
+    s.sun.placement = SunPlacement::angles;
+    s.sun.elevation_deg = el;
+    s.sun.azimuth_deg = az;
+    s.clouds.mode = mode;
+    return s;
+}
+
+double lum(const float* c) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
+
+bool same_bits(const ImageF& a, const ImageF& b) {
+    return a.data().size() == b.data().size() && std::equal(a.data().begin(), a.data().end(), b.data().begin());
+}
+
+}  // namespace
+
+TEST_CASE("clouds keep: at the photo's own sun the cloudy sky is the photo's", "[render][clouds]") {
+    // The volume's ratio is exactly 1 for an unmoved sun (both lights from one sun, the same
+    // renders behind the cloud): the photo's cloud pixels come back, PSNR >= 35 dB.
+    const test::Photo& p = test::palm_island();
+    RelightSettings s;
+    s.clouds.mode = "keep";
+    const Frame f = test::render_at(p, s);
+    REQUIRE(f.cloud_rays > 0);
+    ImageF cloudy(p.scene.width, p.scene.height, 1, 0.0f);
+    int n = 0;
+    for (int y = 0; y < p.scene.height; ++y)
+        for (int x = 0; x < p.scene.width; ++x)
+            if (p.scene.cloud_mask.at(x, y, 0) > 0.5f && p.scene.sky_alpha.at(x, y, 0) > 0.9f) {
+                cloudy.at(x, y, 0) = 1.0f;
+                ++n;
+            }
+    REQUIRE(n > 10000);
+    const double db = test::psnr(f.image, p.img.rgb, cloudy, true);
+    INFO("PSNR over the cloud pixels " << db << " dB");
+    CHECK(db >= 35.0);
+}
+
+TEST_CASE("clouds remove: the photo's clouds become clear sky", "[render][clouds]") {
+    // At the photo's own sun, band by band of 32 rows (the sky's colour changes with the
+    // elevation), the removed clouds' blue / red is close to the clear sky's beside them,
+    // where the kept clouds' near-white is far from it.
+    const test::Photo& p = test::palm_island();
+    RelightSettings s;
+    s.clouds.mode = "keep";
+    const Frame keep = test::render_at(p, s);
+    s.clouds.mode = "remove";
+    const Frame removed = test::render_at(p, s);
+    CHECK(removed.cloud_rays == 0);
+    auto distance = [&](const Frame& f) {
+        double sum = 0;
+        int bands = 0;
+        for (int y0 = 0; y0 + 32 <= p.scene.height; y0 += 32) {
+            double br[2][2] = {{0, 0}, {0, 0}}, n[2] = {0, 0};
+            for (int y = y0; y < y0 + 32; ++y)
+                for (int x = 0; x < p.scene.width; ++x) {
+                    const float m = p.scene.cloud_mask.at(x, y, 0);
+                    if (p.scene.sky_alpha.at(x, y, 0) < 0.95f || (m > 0.02f && m < 0.95f)) continue;
+                    const int k = m >= 0.95f;
+                    br[k][0] += f.hdr.at(x, y, 2);
+                    br[k][1] += f.hdr.at(x, y, 0);
+                    n[k] += 1;
+                }
+            if (n[0] < 200 || n[1] < 200) continue;
+            sum += std::fabs(br[1][0] / br[1][1] - br[0][0] / br[0][1]);
+            ++bands;
+        }
+        REQUIRE(bands >= 2);
+        return sum / bands;
+    };
+    const double d_removed = distance(removed), d_keep = distance(keep);
+    INFO("mean |blue/red of cloud pixels - of clear sky| per band: removed " << d_removed << ", kept " << d_keep);
+    // Measured: removed 0.24, kept 0.83 (the clear sky near the horizon is hazier than the
+    // fill pushed down from above it; the clear-sky weight taking half-cloud pixels made 0.52).
+    CHECK(d_removed < 0.35 * d_keep);
+    CHECK(d_removed < 0.3);
+}
+
+TEST_CASE("a painted cloud over the new sun dims its disc and the foreground's light", "[render][clouds]") {
+    const test::Photo& p = test::palm_island();
+    const int w = p.scene.width, h = p.scene.height;
+    RelightSettings s = sun_at(25.0, 10.0, "add");
+    // Where the new sun lands: found from a first frame's sun layer.
+    const Frame clear_frame = test::render_at(p, s);
+    double sx = 0, sy = 0, sw = 0;
+    const ImageF& disc = clear_frame.aovs.at("sun");
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double v = lum(disc.pixel(x, y));
+            sx += v * x;
+            sy += v * y;
+            sw += v;
+        }
+    REQUIRE(sw > 0);
+    sx /= sw;
+    sy /= sw;
+    CloudResources painted = test::cloud_resources();
+    painted.mask = ImageF(w, h, 1, 0.0f);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (std::hypot(x - sx, y - sy) < 60) painted.mask.at(x, y, 0) = 1.0f;
+    CloudResources unpainted = test::cloud_resources();
+    unpainted.mask = ImageF(w, h, 1, 0.0f);
+    const Frame open = test::render_at(p, s, ExecContext(), &unpainted);
+    const Frame covered = test::render_at(p, s, ExecContext(), &painted);
+    CHECK(open.sun_transmittance == 1.0);
+    INFO("sun transmittance " << covered.sun_transmittance << ", visible " << covered.sun_visible << " (open "
+                              << open.sun_visible << ")");
+    CHECK(covered.sun_transmittance < 0.05);
+    CHECK(covered.sun_visible < 0.05 * open.sun_visible);
+    double disc_open = 0, disc_covered = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            disc_open += lum(open.aovs.at("sun").pixel(x, y));
+            disc_covered += lum(covered.aovs.at("sun").pixel(x, y));
+        }
+    CHECK(disc_covered < 0.05 * disc_open);
+    // The foreground loses the sun's share of its light.
+    double fg_open = 0, fg_covered = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (p.scene.sky_alpha.at(x, y, 0) < 0.05f) {
+                fg_open += lum(open.hdr.pixel(x, y));
+                fg_covered += lum(covered.hdr.pixel(x, y));
+            }
+    CHECK(fg_covered < 0.9 * fg_open);
+}
+
+TEST_CASE("clouds: the same bits for any thread count and tile size", "[render][clouds][determinism]") {
+    const test::Photo p = test::downsized_photo("cumulus_sea_palm_island_01.png", 3);
+    for (const char* mode : {"keep", "procedural"}) {
+        INFO(mode);
+        const RelightSettings s = sun_at(8.0, -10.0, mode);
+        const Frame a = test::render_at(p, s, ExecContext(ExecSettings{1, 64, 3}));
+        const Frame b = test::render_at(p, s, ExecContext(ExecSettings{2, 16, 3}));
+        REQUIRE(a.cloud_rays > 0);
+        CHECK(a.cloud_rays == b.cloud_rays);
+        CHECK(same_bits(a.hdr, b.hdr));
+        // Another seed moves the jitter (rendered clouds only: keep's ratio barely).
+        if (std::string(mode) == "procedural") {
+            const Frame c = test::render_at(p, s, ExecContext(ExecSettings{2, 16, 4}));
+            CHECK(!same_bits(c.hdr, a.hdr));
+        }
+    }
+}
+
+TEST_CASE("clouds add: a painted mask of the wrong size or depth is refused", "[render][clouds][bad-input]") {
+    const test::Photo& p = test::palm_island();
+    const atmosphere::Sky sky(test::default_luts());
+    RelightSettings s = sun_at(20.0, 0.0, "add");
+    CloudResources r = test::cloud_resources();
+    r.mask = ImageF(100, 100, 1, 1.0f);
+    RelightPlan plan;
+    CHECK(make_plan(p.img.rgb, p.scene, sky, s, ExecContext(), plan, nullptr, &r).code() == StatusCode::bad_input);
+    r.mask = ImageF(p.scene.width, p.scene.height, 3, 1.0f);
+    CHECK(make_plan(p.img.rgb, p.scene, sky, s, ExecContext(), plan, nullptr, &r).code() == StatusCode::bad_input);
+    s.clouds.mode = "fluffy";
+    CHECK(make_plan(p.img.rgb, p.scene, sky, s, ExecContext(), plan, nullptr, &r).code() == StatusCode::invalid_argument);
+    // A plan made for one mode refuses frames of another.
+    s.clouds.mode = "keep";
+    REQUIRE(make_plan(p.img.rgb, p.scene, sky, s, ExecContext(), plan, nullptr, &test::cloud_resources()).is_ok());
+    s.clouds.mode = "remove";
+    Frame f;
+    CHECK(relight(plan, s, ExecContext(), f).code() == StatusCode::invalid_argument);
+}
+
+TEST_CASE("golden: the clouds of a small photo removed, added, procedural and as the paper renders them", "[render][golden][clouds]") {
+    // The palm-island photo at 1/3 size (256 x 171), the sun at 6 degrees: keep is the
+    // relit_small golden; here the other modes (add with the procedural coverage 0.4).
+    io::LoadedImage img;
+    REQUIRE(io::read_image(test::photo("cumulus_sea_palm_island_01.png").string(), img).is_ok());
+    const ImageF small = imaging::downsample(img.rgb, 3, ExecContext());
+    io::ImageInfo info = img.info;
+    info.path.clear();
+    analysis::Scene sc;
+    REQUIRE(analysis::analyze(small, info, analysis::AnalysisSettings{}, ExecContext(), sc).is_ok());
+    const atmosphere::Sky sky(test::default_luts());
+    const auto dir = test::output_dir("relit_clouds");
+    for (const char* mode : {"remove", "add", "procedural", "paper"}) {
+        INFO(mode);
+        RelightSettings s = sun_at(6.0, -20.0, mode);
+        s.clouds.coverage = 0.4;
+        Frame f;
+        REQUIRE(relight(small, sc, sky, s, ExecContext(ExecSettings{2, 64, 0}), f, nullptr, &test::cloud_resources()).is_ok());
+        io::WriteSettings ws;
+        ws.dither = false;
+        const std::string name = std::string(mode) + ".png";
+        const auto out = dir / name;
+        REQUIRE(io::write_image(out.string(), f.image, nullptr, ws).is_ok());
+        const auto outcome = test::compare_with_golden("relit_clouds", name, out);
+        INFO(outcome.report);
+        CHECK(outcome.passed);
+    }
+}
