@@ -13,6 +13,31 @@ inline float clamp01(float v) { return v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v); 
 inline float unorm(std::uint8_t v) { return float(v) * (1.0f / 255.0f); }
 
 
+// Map v linearly so that its 2nd and 98th percentiles go to 0 and 1 (clamped); a near
+// constant texture (as the tests make) stays as it is.
+void stretch_percentiles(std::vector<float, LargeAllocator<float>>& v) {
+    std::vector<std::uint32_t> hist(4096, 0);
+    for (float x : v) ++hist[std::size_t(std::clamp(x, 0.0f, 1.0f) * 4095.0f)];
+    const double total = double(v.size());
+    double acc = 0;
+    float lo = 0, hi = 1;
+    bool got_lo = false;
+    for (int b = 0; b < 4096; ++b) {
+        acc += hist[std::size_t(b)];
+        if (!got_lo && acc >= 0.02 * total) {
+            lo = float(b) / 4095.0f;
+            got_lo = true;
+        }
+        if (acc >= 0.98 * total) {
+            hi = float(b + 1) / 4095.0f;
+            break;
+        }
+    }
+    if (hi - lo <= 1e-2f) return;
+    const float scale = 1.0f / (hi - lo);
+    for (float& x : v) x = std::clamp((x - lo) * scale, 0.0f, 1.0f);
+}
+
 }  // namespace
 
 Status validate(const CloudVolumeSettings& s) {
@@ -64,33 +89,7 @@ CloudNoise::CloudNoise(const NoiseTextures& t, const ExecContext& ctx)
     // go to 0 and 1 (clamped). Schneider's b lies in about [0.6, 1] (mean 0.83), so the
     // coverage remap b - (1 - c) made a coverage of 0.5 cover nine tenths of the layer;
     // calibrated, b is near uniform and coverage c clouds about c of it (at profile 1).
-    {
-        std::vector<std::uint32_t> hist(4096, 0);
-        for (int k = 0; k < n; ++k)
-            for (int j = 0; j < n; ++j)
-                for (int i = 0; i < n; ++i)
-                    ++hist[std::size_t(std::clamp(m_shape[(std::size_t(k) * np + std::size_t(j)) * np + std::size_t(i)], 0.0f, 1.0f) * 4095.0f)];
-        const double total = double(n) * n * n;
-        double acc = 0;
-        float lo = 0, hi = 1;
-        bool got_lo = false;
-        for (int b = 0; b < 4096; ++b) {
-            acc += hist[std::size_t(b)];
-            if (!got_lo && acc >= 0.02 * total) {
-                lo = float(b) / 4095.0f;
-                got_lo = true;
-            }
-            if (acc >= 0.98 * total) {
-                hi = float(b + 1) / 4095.0f;
-                break;
-            }
-        }
-        // (A constant texture, as the tests make, stays as it is.)
-        if (hi - lo > 1e-2f) {
-            const float scale = 1.0f / (hi - lo);
-            for (float& v : m_shape) v = std::clamp((v - lo) * scale, 0.0f, 1.0f);
-        }
-    }
+    stretch_percentiles(m_shape);
     // Mip 1: 2 x 2 x 2 means of the level above (with wrap), padded likewise.
     const int n1 = n / 2, n1p = n1 + 1;
     m_shape1.resize(std::size_t(n1p) * n1p * n1p);
@@ -115,6 +114,9 @@ CloudNoise::CloudNoise(const NoiseTextures& t, const ExecContext& ctx)
                 m_detail[(std::size_t(k) * mp + std::size_t(j)) * mp + std::size_t(i)] =
                     0.625f * unorm(s[0]) + 0.25f * unorm(s[1]) + 0.125f * unorm(s[2]);
             }
+    // The detail FBM likewise (its raw spread is about 0.48 +- 0.1: an erosion by it was
+    // nearly uniform and left the clouds' edges smooth).
+    stretch_percentiles(m_detail);
     const int kk = m_k, kp = kk + 1;
     m_curl.resize(std::size_t(kp) * kp * 3);
     for (int j = 0; j < kp; ++j)

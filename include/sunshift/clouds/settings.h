@@ -17,8 +17,8 @@ struct CloudVolumeSettings {
 
     // Shape.
     double type = 0.75;              ///< T_w: 0 stratus, 0.5 stratocumulus, 1 cumulus
-    double shape_period_m = 10000;   ///< the 128^3 shape texture repeats every ... m (cells of 2.5 km)
-    double detail_period_m = 2000;   ///< the 32^3 detail texture
+    double shape_period_m = 6000;    ///< the 128^3 shape texture repeats every ... m (cells of 1.5 km)
+    double detail_period_m = 1500;   ///< the 32^3 detail texture (47 m a texel)
     double curl_period_m = 12000;    ///< the 128^2 curl texture (and the weather noise)
     double curl_m = 300.0;           ///< how far the curl noise pushes the detail lookups, m
     double detail_distance_m = 20000;  ///< detail erosion only for samples nearer than this

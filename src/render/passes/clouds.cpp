@@ -9,7 +9,8 @@
 //          neighbours as the photo has them. With the clear sky S_k behind the cloud:
 //              C_k = L_k + T S_k,   ratio = (C_1 + e) / (C_0 + e),  e = 1e-4,
 //          (S_k the 1/4-size renders of the sky_render pass and the plan, identical for an
-//          unmoved sun, so the ratio is exactly 1 there and the photo comes back). The sky
+//          unmoved sun, so the ratio is exactly 1 there and the photo comes back; L_k with
+//          the aerial perspective between the camera and the cloud, CloudAerial). The sky
 //          layer relights the photo's pixel by m ratio + (1 - m) R (R the clear sky's
 //          ratio): the photo's soft cloud edge is part cloud, part sky. The structure stays
 //          the photo's, the light (orange undersides, dark bases, a sun behind them) the
@@ -33,6 +34,8 @@
 #include <atomic>
 #include <cmath>
 #include <optional>
+
+#include <glm/geometric.hpp>
 
 #include <sunshift/clouds/march.h>
 #include <sunshift/core/parallel.h>
@@ -60,6 +63,70 @@ void quarter_sample(const ImageF& q, int x, int y, float out[3]) {
         out[c] = a + ty * (b - a);
     }
 }
+
+// Aerial perspective between the camera and the clouds: for a cloud at distance d along a
+// view ray the pixel is T_air(d) L + (1 - T_c) A(d) + T_c S, A(d) the atmosphere's
+// in-scattered radiance over the first d metres (blocked behind the cloud in proportion to
+// its opacity 1 - T_c), T_air(d) the air's transmittance (Sky::sky_radiance_to_point).
+// Tabulated per frame on image nodes every kStep pixels x kBins distances log-spaced over
+// [kNear, kFar]: haze is smooth in direction, so each pixel interpolates (bilinear, then in
+// log distance). A per sun, T_air shared.
+struct CloudAerial {
+    static constexpr int kStep = 64, kBins = 10;
+    static constexpr double kNear = 500.0, kFar = 150000.0;
+    int gw = 0, gh = 0, suns = 0;
+    ImageF values;  // gw x gh x (kBins x (3 T + 3 A per sun))
+
+    CloudAerial(const RelightPlan::Data& p, const glm::dvec3* sun, int n_suns, const ExecContext& ctx) : suns(n_suns) {
+        gw = (p.w + kStep - 1) / kStep + 1;
+        gh = (p.h + kStep - 1) / kStep + 1;
+        const int per_bin = 3 + 3 * suns;
+        values = ImageF(gw, gh, kBins * per_bin);
+        parallel_tiles(Roi{0, 0, gw, gh}, ctx, [&](const Tile& t) {
+            for (int j = t.roi.y0; j < t.roi.y1; ++j)
+                for (int i = t.roi.x0; i < t.roi.x1; ++i) {
+                    glm::dvec3 v = p.camera.direction(std::min<double>(p.w, i * kStep), std::min<double>(p.h, j * kStep));
+                    // Rays below the horizon: the cloud layer is met just above it.
+                    if (v.z < 0.01) v = glm::normalize(glm::dvec3(v.x, v.y, 0.0) * (1.0 / std::max(1e-9, std::hypot(v.x, v.y))) +
+                                                       glm::dvec3(0.0, 0.0, 0.01));
+                    float* o = values.pixel(i, j);
+                    for (int b = 0; b < kBins; ++b) {
+                        const double d = kNear * std::pow(kFar / kNear, double(b) / (kBins - 1));
+                        for (int k = 0; k < suns; ++k) {
+                            atmosphere::Rgb tr;
+                            const atmosphere::Rgb l = p.sky->sky_radiance_to_point(p.camera_pos, p.camera_pos + d * v, sun[k], &tr);
+                            for (int c = 0; c < 3; ++c) {
+                                if (k == 0) o[b * per_bin + c] = float(tr[c]);
+                                o[b * per_bin + 3 + 3 * k + c] = float(p.exposure * l[c]);
+                            }
+                        }
+                    }
+                }
+        });
+    }
+
+    /// At pixel (x, y), distance d: T_air (3) and A for each sun (3 each).
+    void sample(int x, int y, float depth_m, float* t_air, float* a) const {
+        const int per_bin = 3 + 3 * suns;
+        const float fx = std::min(float(x) / kStep, float(gw - 1)), fy = std::min(float(y) / kStep, float(gh - 1));
+        const int x0 = std::min(int(fx), std::max(0, gw - 2)), y0 = std::min(int(fy), std::max(0, gh - 2));
+        const int x1 = std::min(x0 + 1, gw - 1), y1 = std::min(y0 + 1, gh - 1);
+        const float tx = fx - float(x0), ty = fy - float(y0);
+        const float d = std::clamp(depth_m, float(kNear), float(kFar));
+        const float fb = float(std::log(d / kNear) / std::log(kFar / kNear) * (kBins - 1));
+        const int b0 = std::min(int(fb), kBins - 2);
+        const float tb = fb - float(b0);
+        for (int c = 0; c < per_bin; ++c) {
+            const auto at = [&](int i, int j) {
+                const float* v = values.pixel(i, j);
+                return v[b0 * per_bin + c] + tb * (v[(b0 + 1) * per_bin + c] - v[b0 * per_bin + c]);
+            };
+            const float top = at(x0, y0) + tx * (at(x1, y0) - at(x0, y0));
+            const float bot = at(x0, y1) + tx * (at(x1, y1) - at(x0, y1));
+            (c < 3 ? t_air[c] : a[c - 3]) = top + ty * (bot - top);
+        }
+    }
+};
 
 class CloudsPass final : public Pass {
 public:
@@ -108,6 +175,9 @@ public:
         f.cloud_fill = (mode == "remove" || mode == "procedural" || mode == "paper") && !p.clear_fill.empty();
         std::optional<clouds::CloudLight> light0;
         if (f.cloud_keep) light0.emplace(*p.sky, cs.volume, p.sun0, p.exposure, f.ctx);
+        // Aerial perspective: for keep the original and the new sun, else the new one.
+        const glm::dvec3 aerial_suns[2] = {f.cloud_keep ? p.sun0 : f.sun1, f.sun1};
+        const CloudAerial aerial(p, aerial_suns, f.cloud_keep ? 2 : 1, f.ctx);
         tables.reset();
         ScopedTimer marching(f.timings, "march");
 
@@ -166,19 +236,24 @@ public:
             std::int64_t n = 0;
             float s1[3];
             if (keep || paper) quarter_sample(f.buf.sky_small, x, y, s1);
+            float t_air[3], a[6];
             if (keep) {
                 clouds::march(keep_in, dir, 1.0f, jitter, r);
                 float s0[3];
                 quarter_sample(p.cr0, x, y, s0);
+                aerial.sample(x, y, r.depth_m, t_air, a);
+                const float o = 1.0f - r.transmittance;
                 for (int c = 0; c < 3; ++c)
-                    c3[c] = (r.radiance[1][c] + r.transmittance * s1[c] + 1e-4f) /
-                            (r.radiance[0][c] + r.transmittance * s0[c] + 1e-4f);
+                    c3[c] = (t_air[c] * r.radiance[1][c] + o * a[3 + c] + r.transmittance * s1[c] + 1e-4f) /
+                            (t_air[c] * r.radiance[0][c] + o * a[c] + r.transmittance * s0[c] + 1e-4f);
                 ++n_rays;
                 n += r.samples;
             } else if (paper) {
                 clouds::march(paper_in, dir, 1.0f, jitter, r);
+                aerial.sample(x, y, r.depth_m, t_air, a);
                 float cc[3], fc[3];
-                for (int c = 0; c < 3; ++c) cc[c] = r.radiance[0][c] + r.transmittance * s1[c];
+                for (int c = 0; c < 3; ++c)
+                    cc[c] = t_air[c] * r.radiance[0][c] + (1.0f - r.transmittance) * a[c] + r.transmittance * s1[c];
                 tf.apply(cc, fc);
                 for (int c = 0; c < 3; ++c) c3[c] = t * cc[c] + (1.0f - t) * fc[c];
                 ++n_rays;
@@ -186,7 +261,9 @@ public:
             }
             if (over) {
                 clouds::march(over_in, dir, painted ? p.added_mask.at(x, y, 0) : -1.0f, jitter, r);
-                for (int c = 0; c < 3; ++c) o4[c] = r.radiance[0][c];
+                aerial.sample(x, y, r.depth_m, t_air, a);
+                const float* a1 = f.cloud_keep ? a + 3 : a;
+                for (int c = 0; c < 3; ++c) o4[c] = t_air[c] * r.radiance[0][c] + (1.0f - r.transmittance) * a1[c];
                 o4[3] = r.transmittance;
                 ++n_rays;
                 n += r.samples;
