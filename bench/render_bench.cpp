@@ -112,6 +112,42 @@ void BM_CloudyFrame1210x907(benchmark::State& state) {
 }
 BENCHMARK(BM_CloudyFrame1210x907)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
+// The cloudy photo as the interactive preview renders it: quarter scale (302 x 227), the plan
+// made once; keep (arg 0) and procedural clouds of coverage 0.4 (arg 1). The "Clouds" counters
+// are the cloud pass's share (target: 20 ms on 2 cores).
+void BM_CloudyPreview302x227(benchmark::State& state) {
+    const Setup& s = setup();
+    const ExecContext ctx(ExecSettings{2, 64, 0});
+    const atmosphere::Sky sky(s.luts);
+    render::RelightSettings plan_settings;
+    plan_settings.sun.placement = render::SunPlacement::angles;
+    plan_settings.quality.scale = 4;
+    plan_settings.clouds.mode = state.range(0) == 0 ? "keep" : "procedural";
+    plan_settings.clouds.coverage = 0.4;
+    render::RelightPlan plan;
+    if (!render::make_plan(s.cloudy.photo, s.cloudy.scene, sky, plan_settings, ctx, plan, nullptr, &s.clouds).is_ok()) {
+        state.SkipWithError("plan failed");
+        return;
+    }
+    render::Frame f;
+    std::map<std::string, double> stage_ms;
+    int k = 0;
+    for (auto _ : state) {
+        render::RelightSettings rs = plan_settings;
+        rs.sun.azimuth_deg = -15.0;
+        rs.sun.elevation_deg = 12.0 - 0.1 * (k++ % 50);
+        StageTimings t;
+        if (!render::relight(plan, rs, ctx, f, &t).is_ok()) {
+            state.SkipWithError("relight failed");
+            return;
+        }
+        for (const auto& [name, ms] : t.entries()) stage_ms[name] += ms;
+    }
+    for (const auto& [name, ms] : stage_ms)
+        if (name.rfind("Clouds", 0) == 0) state.counters[name] = benchmark::Counter(ms / double(state.iterations()));
+}
+BENCHMARK(BM_CloudyPreview302x227)->ArgName("procedural")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 // Frames of a sequence or an editing session: the plan made once, every frame into the same
 // Frame (its buffers reused).
 void BM_RelightSequenceFrame1210x907(benchmark::State& state) {

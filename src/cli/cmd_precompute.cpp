@@ -1,8 +1,10 @@
-// `sunshift precompute`: fill the atmosphere LUT cache (e.g. once per render-farm job array,
-// before the frames start), with a progress bar, and print where the file is.
+// `sunshift precompute`: fill the atmosphere LUT cache and the cloud-noise cache beside it
+// (e.g. once per render-farm job array, before the frames start), with a progress bar, and
+// print where the files are.
 #include <cstdio>
 #include <memory>
 
+#include <sunshift/clouds/noise.h>
 #include <sunshift/core/timer.h>
 
 #include "args.h"
@@ -46,6 +48,19 @@ int run_precompute(PrecomputeOptions& o) {
         return report(Status::io_error(outcome.path + ": could not write the LUT cache"));
     std::printf("%s %s (%.0f ms)\n", outcome.loaded ? "up to date:" : "wrote", outcome.path.c_str(),
                 timings.total_ms());
+    // The cloud noise textures (clouds/noise.h), under the same rules.
+    StageTimings noise_timings;
+    clouds::NoiseTextures noise;
+    clouds::NoiseCacheOutcome noise_outcome;
+    {
+        ScopedTimer t(&noise_timings, "noise");
+        if (int rc = report(clouds::get_noise(noise, clouds::NoiseSettings{}, cache.dir, !o.force, true, ctx, &noise_outcome)))
+            return rc;
+    }
+    if (!noise_outcome.loaded && !noise_outcome.saved)
+        return report(Status::io_error(noise_outcome.path + ": could not write the cloud-noise cache"));
+    std::printf("%s %s (%.0f ms)\n", noise_outcome.loaded ? "up to date:" : "wrote", noise_outcome.path.c_str(),
+                noise_timings.total_ms());
     return kExitOk;
 }
 
@@ -54,7 +69,7 @@ int run_precompute(PrecomputeOptions& o) {
 RunFn add_precompute_command(CLI::App& app) {
     auto o = std::make_shared<PrecomputeOptions>();
     CLI::App* cmd = app.add_subcommand(
-        "precompute", "Precompute the atmosphere LUTs into the cache and print the file's path");
+        "precompute", "Precompute the atmosphere LUTs and the cloud noise into the cache and print the files' paths");
     cmd->add_flag("--force", o->force, "Recompute even when a valid cache file exists");
     cmd->add_flag("--dump-settings", o->dump_settings,
                   "Print the atmosphere settings as JSON (a template for --atmosphere) and exit");

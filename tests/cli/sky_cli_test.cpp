@@ -22,8 +22,10 @@ TEST_CASE("sky: equirect HDRI with the sun on the centre column, absolute units 
     RunResult r = run_cli("precompute -q" + common);
     REQUIRE(r.exit_code == 0);
     CHECK(r.out.find("atmosphere-") != std::string::npos);
+    CHECK(r.out.find("cloud-noise-") != std::string::npos);
     r = run_cli("precompute" + common);
     CHECK(r.out.find("up to date") != std::string::npos);
+    CHECK(r.out.find("up to date: " + (dir / "cache").string() + "/cloud-noise-") != std::string::npos);
 
     const std::string out = (dir / "sky.exr").string();
     // 512 x 256 pixels of 0.7 deg; the disc enlarged 4x (radius 1.07 deg) covers pixel centres.

@@ -18,6 +18,10 @@
 #include "support/image_compare.h"
 #include "support/test_env.h"
 
+#include <OpenImageIO/imageio.h>
+#include <filesystem>
+#include <memory>
+
 using namespace sunshift;
 using namespace sunshift::render;
 
@@ -217,4 +221,44 @@ TEST_CASE("golden: the clouds of a small photo removed, added, procedural and as
         INFO(outcome.report);
         CHECK(outcome.passed);
     }
+}
+
+TEST_CASE("sunshift render --clouds: modes, a painted mask, and bad cloud flags refused", "[render][clouds][cli][bad]") {
+    test::TempDir tmp;
+    const std::string photo = test::photo("cumulus_sea_palm_island_01.png").string();
+    auto r = test::run_cli("analyze '" + photo + "' -o '" + (tmp / "scene").string() + "' -q");
+    REQUIRE(r.exit_code == 0);
+    const std::string scene = " '" + (tmp / "scene").string() + "'";
+    // A painted mask: the top half of the frame cloud.
+    ImageF mask(768, 512, 3, 0.0f);
+    for (int y = 0; y < 256; ++y)
+        for (int x = 0; x < 768; ++x)
+            for (int c = 0; c < 3; ++c) mask.at(x, y, c) = 1.0f;
+    REQUIRE(io::write_image((tmp / "mask.png").string(), mask, nullptr, io::WriteSettings{}).is_ok());
+    r = test::run_cli("render" + scene + " --sun-elevation 10 --sun-azimuth 0 --clouds add --cloud-mask '" +
+                      (tmp / "mask.png").string() + "' --scale 4 --timings -o '" + (tmp / "add.exr").string() + "'");
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.find("Clouds: march") != std::string::npos);
+    CHECK(r.out.find("view rays marched") != std::string::npos);
+    std::unique_ptr<OIIO::ImageInput> in(OIIO::ImageInput::open((tmp / "add.exr").string()).release());
+    REQUIRE(in);
+    CHECK(in->spec().get_string_attribute("sunshift:clouds") == "add");
+    // Usage errors (exit 1): an unknown mode, a mask without add, a bad wind, steps out of range.
+    for (const std::string& flags : std::vector<std::string>{"--clouds fluffy", "--cloud-mask '" + (tmp / "mask.png").string() + "'",
+                                    "--clouds add --wind 3", "--cloud-steps 2", "--cloud-top 100"}) {
+        INFO(flags);
+        r = test::run_cli("render" + scene + " " + flags + " -o '" + (tmp / "x.png").string() + "'");
+        CHECK(r.exit_code == 1);
+    }
+    // Bad input (exit 2): a missing mask, a mask of another size; no output written.
+    r = test::run_cli("render" + scene + " --clouds add --cloud-mask '" + (tmp / "none.png").string() + "' -o '" +
+                      (tmp / "x.png").string() + "'");
+    CHECK(r.exit_code == 2);
+    REQUIRE(io::write_image((tmp / "small.png").string(), ImageF(100, 50, 3, 1.0f), nullptr, io::WriteSettings{}).is_ok());
+    r = test::run_cli("render" + scene + " --clouds add --cloud-mask '" + (tmp / "small.png").string() + "' -o '" +
+                      (tmp / "x.png").string() + "'");
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("cloud mask") != std::string::npos);
+    CHECK(!std::filesystem::exists(tmp / "x.png"));
 }
