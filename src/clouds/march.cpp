@@ -133,6 +133,38 @@ float CoverageField::at(const float p[3]) const {
     return a + ty * (b - a);
 }
 
+void CoverageField::at4(const float* x, const float* y, const float* z, float* out) const {
+    if (m_constant || m_noise) {
+        for (int l = 0; l < 4; ++l) {
+            const float p[3] = {x[l], y[l], z[l]};
+            out[l] = at(p);
+        }
+        return;
+    }
+    // The projection four lanes at a time, the bilinear taps per lane.
+    float px[4], py[4];
+    for (int l = 0; l < 4; ++l) {
+        const float zc = x[l] * m_fwd[0] + y[l] * m_fwd[1] + z[l] * m_fwd[2];
+        const float inv = 1.0f / (zc > 1e-3f ? zc : 1.0f);
+        px[l] = zc > 1e-3f ? m_sx + m_kx * (x[l] * m_right[0] + y[l] * m_right[1] + z[l] * m_right[2]) * inv
+                           : 0.5f * float(m_map->width());
+        py[l] = zc > 1e-3f ? m_sy + m_ky * (x[l] * m_up[0] + y[l] * m_up[1] + z[l] * m_up[2]) * inv : 0.0f;
+    }
+    const ImageF& m = *m_map;
+    const int w = m.width(), h = m.height();
+    const float* d = m.data().data();
+    for (int l = 0; l < 4; ++l) {
+        const float fx = std::clamp(px[l] - 0.5f, 0.0f, float(w - 1)), fy = std::clamp(py[l] - 0.5f, 0.0f, float(h - 1));
+        const int x0 = std::min(int(fx), std::max(0, w - 2)), y0 = std::min(int(fy), std::max(0, h - 2));
+        const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
+        const float tx = fx - float(x0), ty = fy - float(y0);
+        const float* r0 = d + std::size_t(y0) * std::size_t(w);
+        const float* r1 = d + std::size_t(y1) * std::size_t(w);
+        const float a = r0[x0] + tx * (r0[x1] - r0[x0]), b = r1[x0] + tx * (r1[x1] - r1[x0]);
+        out[l] = a + ty * (b - a);
+    }
+}
+
 void march(const MarchInput& in, const double dir_d[3], float view_coverage, float jitter, MarchResult& out) {
     out = MarchResult{};
     const CloudVolume& vol = *in.volume;
@@ -150,11 +182,10 @@ void march(const MarchInput& in, const double dir_d[3], float view_coverage, flo
     const float ls = float(s.light_step_m);
     const int nl = s.light_samples;
     const float base = float(s.base_m), inv_thick = float(1.0 / (s.top_m - s.base_m));
-    // Optical depth toward the sun past which no octave sees light: a^(octaves-1) tau > 4.6.
-    const float kOpaque = 4.6f / std::pow(float(s.ms_a), float(s.ms_octaves - 1));
     const float gf = float(s.g_forward), gb = float(s.g_back), wf = float(s.forward_weight);
     const float amb = float(s.ambient) / kPi;
     const float ms_a = float(s.ms_a), ms_b = float(s.ms_b), ms_c = float(s.ms_c);
+    const int n_light = (nl + 1 + 3) / 4 * 4;  // the cone and the far sample, in fours
     const float diffuse = float(s.diffuse), diffuse_k = 0.75f * (1.0f - gf);
     const int octaves = s.ms_octaves;
     // Per sun: cos theta and the phase of every octave (constant along the ray).
@@ -215,23 +246,32 @@ void march(const MarchInput& in, const double dir_d[3], float view_coverage, flo
         for (int k = 0; k < in.suns; ++k) {
             const CloudLight& L = *in.lights[k];
             const float* sd = L.sun_dir();
-            // Optical depth toward the sun through the cone.
+            // Optical depth toward the sun through the cone (and the far sample), four light
+            // samples at a time: lanes j < nl at (j + 1/2) l pushed off the axis, lane nl the
+            // far one at 18 l (weight 3 l), the rest padding (weight 0).
             float od = 0.0f;
-            for (int j = 0; j < nl; ++j) {
-                const float a = (float(j) + 0.5f) * ls;
-                const float* cv = kCone.v[j];
-                const float q[3] = {p[0] + sd[0] * a + 0.4f * a * cv[0], p[1] + sd[1] * a + 0.4f * a * cv[1],
-                                    p[2] + sd[2] * a + 0.4f * a * cv[2]};
-                const float fq = (vol.height(q) - base) * inv_thick;
-                if (fq <= 0.0f || fq >= 1.0f) continue;
-                od += vol.density_coarse(q, fq, in.light_coverage->at(q)) * ls;
-                if (sigma_t * od > kOpaque && diffuse <= 0.0f) break;  // even the last octave sees exp(-4.6)
-            }
-            if (sigma_t * od <= kOpaque || diffuse > 0.0f) {
-                const float a = 18.0f * ls;
-                const float q[3] = {p[0] + sd[0] * a, p[1] + sd[1] * a, p[2] + sd[2] * a};
-                const float fq = (vol.height(q) - base) * inv_thick;
-                if (fq > 0.0f && fq < 1.0f) od += vol.density_coarse(q, fq, in.light_coverage->at(q)) * 3.0f * ls;
+            for (int j0 = 0; j0 < n_light; j0 += 4) {
+                float qx[4], qy[4], qz[4], wt[4], cov[4], dens[4];
+                for (int l = 0; l < 4; ++l) {
+                    const int j = j0 + l;
+                    float a, push;
+                    if (j < nl) {
+                        a = (float(j) + 0.5f) * ls;
+                        push = 0.4f * a;
+                        wt[l] = ls;
+                    } else {
+                        a = 18.0f * ls;
+                        push = 0.0f;
+                        wt[l] = j == nl ? 3.0f * ls : 0.0f;
+                    }
+                    const float* cv = kCone.v[j & 15];
+                    qx[l] = p[0] + sd[0] * a + push * cv[0];
+                    qy[l] = p[1] + sd[1] * a + push * cv[1];
+                    qz[l] = p[2] + sd[2] * a + push * cv[2];
+                }
+                in.light_coverage->at4(qx, qy, qz, cov);
+                vol.density_coarse4(qx, qy, qz, cov, dens);
+                for (int l = 0; l < 4; ++l) od += dens[l] * wt[l];
             }
             const float tau = sigma_t * od;
             float scatter = 0.0f, a_i = 1.0f, b_i = 1.0f;

@@ -207,6 +207,89 @@ float CloudVolume::density(const float p[3], float f, float coverage, bool detai
 }
 
 
+namespace {
+typedef float v4f __attribute__((vector_size(16)));
+typedef int v4i __attribute__((vector_size(16)));
+inline v4f load4(const float* p) {
+    v4f v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+}
+inline v4f clamp01_4(v4f v) {
+    const v4f zero = {0, 0, 0, 0}, one = {1, 1, 1, 1};
+    v = v < zero ? zero : v;
+    return v > one ? one : v;
+}
+inline v4f sqrt4(v4f v) {
+    v4f r;
+    for (int l = 0; l < 4; ++l) r[l] = __builtin_sqrtf(v[l]);
+    return r;
+}
+}  // namespace
+
+void CloudVolume::shell_fraction4(const float* x, const float* y, const float* z, float* out) const {
+    const v4f px = load4(x), py = load4(y), zz = load4(z) + m_alt;
+    const v4f q = px * px + py * py + zz * (2.0f * m_Rf + zz);
+    const v4f h = q / (sqrt4(q + m_Rf * m_Rf) + m_Rf);
+    const v4f f = (h - m_base) * m_inv_thickness;
+    __builtin_memcpy(out, &f, sizeof f);
+}
+
+void CloudVolume::density_coarse4(const float* x, const float* y, const float* z, const float* coverage,
+                                  float* out) const {
+    v4f f;
+    shell_fraction4(x, y, z, reinterpret_cast<float*>(&f));
+    const v4f cov = load4(coverage);
+    // The profile (zero outside (0, 1)).
+    const v4f a = clamp01_4(f * m_inv_rise), b = clamp01_4((f - m_fall0) * m_inv_fall);
+    v4f g = a * a * (3.0f - 2.0f * a) * (1.0f - b * b * (3.0f - 2.0f * b));
+    const v4f zero = {0, 0, 0, 0}, one = {1, 1, 1, 1};
+    g = (f <= zero) | (f >= one) | (cov <= zero) ? zero : g;
+    // Texel coordinates of the coarse shape: u - floor(u) in periods, times n.
+    const int n = m_noise.coarse_size();
+    const v4f h = f * (m_top - m_base) + m_base;
+    const v4f u = (load4(x) + float(m_s.wind_x_m)) * m_inv_shape, v = (load4(y) + float(m_s.wind_y_m)) * m_inv_shape,
+              w = h * m_inv_shape;
+    auto frac_n = [n](v4f c) {
+        const v4i ci = __builtin_convertvector(c, v4i);
+        v4f fl = __builtin_convertvector(ci, v4f);
+        fl = fl > c ? fl - 1.0f : fl;
+        return (c - fl) * float(n);
+    };
+    const v4f su = frac_n(u), sv = frac_n(v), sw = frac_n(w);
+    v4i iu = __builtin_convertvector(su, v4i), iv = __builtin_convertvector(sv, v4i), iw = __builtin_convertvector(sw, v4i);
+    const v4i nm1 = {n - 1, n - 1, n - 1, n - 1};
+    iu = iu > nm1 ? nm1 : iu;
+    iv = iv > nm1 ? nm1 : iv;
+    iw = iw > nm1 ? nm1 : iw;
+    const v4f fx = su - __builtin_convertvector(iu, v4f), fy = sv - __builtin_convertvector(iv, v4f),
+              fz = sw - __builtin_convertvector(iw, v4f);
+    const int np = n + 1;
+    const v4i base = (iw * np + iv) * np + iu;
+    const float* t = m_noise.coarse_data();
+    const std::size_t row = std::size_t(np), plane = std::size_t(np) * std::size_t(np);
+    v4f c00, c10, c01, c11, c00b, c10b, c01b, c11b;
+    for (int l = 0; l < 4; ++l) {
+        const float* p = t + std::size_t(base[l]);
+        c00[l] = p[0];
+        c00b[l] = p[1];
+        c10[l] = p[row];
+        c10b[l] = p[row + 1];
+        c01[l] = p[plane];
+        c01b[l] = p[plane + 1];
+        c11[l] = p[plane + row];
+        c11b[l] = p[plane + row + 1];
+    }
+    const v4f e00 = c00 + fx * (c00b - c00), e10 = c10 + fx * (c10b - c10), e01 = c01 + fx * (c01b - c01),
+              e11 = c11 + fx * (c11b - c11);
+    const v4f e0 = e00 + fy * (e10 - e00), e1 = e01 + fy * (e11 - e01);
+    const v4f shape = e0 + fz * (e1 - e0);
+    v4f d = shape * g - (1.0f - cov);
+    d = clamp01_4(d);
+    d = g <= zero ? zero : d;
+    __builtin_memcpy(out, &d, sizeof d);
+}
+
 bool CloudVolume::shell_span(const double d[3], double& t0, double& t1) const {
     // Spheres about the centre C; the camera at distance r from C along +z: |O - C| = r,
     // b = (O - C).d = r d_z. A ray hits the ground sphere if b < 0 and b^2 - (r^2 - R^2) >= 0.

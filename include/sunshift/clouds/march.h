@@ -78,6 +78,8 @@ public:
     /// The same coverage everywhere (the paper's C_w = 1).
     explicit CoverageField(float constant) : m_coverage(constant), m_constant(true) {}
     float at(const float p[3]) const;
+    /// at() at four points (x, y, z each 4 floats).
+    void at4(const float* x, const float* y, const float* z, float* out) const;
 
 private:
     const ImageF* m_map = nullptr;

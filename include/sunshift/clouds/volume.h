@@ -44,6 +44,8 @@ public:
     /// The shape's next mip level (2 x 2 x 2 means, (n/2 + 1)^3 floats: a fifth of the
     /// memory traffic): what the light samples read, where only the shadow's size matters.
     float shape_coarse(float u, float v, float w) const { return sample3(m_shape1, m_n / 2, u, v, w); }
+    int coarse_size() const { return m_n / 2; }
+    const float* coarse_data() const { return m_shape1.data(); }
     float detail(float u, float v, float w) const { return sample3(m_detail, m_m, u, v, w); }
     /// Bilinear curl vector in [-1, 1]^2.
     void curl(float u, float v, float out[2]) const;
@@ -81,6 +83,12 @@ public:
     float density(const float p[3], float f, float coverage, bool detail) const;
     /// The light samples' density: the coarse shape, no erosion.
     float density_coarse(const float p[3], float f, float coverage) const;
+    /// density_coarse at four points (x, y, z each 4 floats) with their coverages, the
+    /// height, profile and texel arithmetic four lanes at a time (the same values as four
+    /// calls, to float rounding: the lanes follow the scalar operations).
+    void density_coarse4(const float* x, const float* y, const float* z, const float* coverage, float* out) const;
+    /// Height fractions of four points.
+    void shell_fraction4(const float* x, const float* y, const float* z, float* out) const;
 
     /// The part [t0, t1] (m) of the ray from the camera along unit `dir` inside the shell,
     /// capped at settings.max_distance_m; false if it misses (a ray into the ground).
