@@ -88,7 +88,9 @@ struct FrameState {
     //   buf.cloud_colour (3 ch): keep, add: the volume's ratio new / original sun of the
     //     clouds and the sky behind them; paper: the transferred rendered cloud colour;
     //   buf.cloud_over (4 ch): add, procedural: rendered clouds (photo units, aerial
-    //     perspective in) and their transmittance, composited over the sky layer.
+    //     perspective in) and their transmittance, composited over the sky layer;
+    //   buf.cloud_depth (2 ch, every pixel): the transmittance of all clouds in front of the
+    //     sky and their distance in metres (0: none), for shadows and light shafts.
     // cloud_fill: the photo's clouds are taken out (remove, procedural, paper): the sky
     // layer puts the plan's clear_fill under them.
     static constexpr float kCloudMin = 0.004f;

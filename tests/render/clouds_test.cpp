@@ -64,6 +64,21 @@ TEST_CASE("clouds keep: at the photo's own sun the cloudy sky is the photo's", "
     const double db = test::psnr(f.image, p.img.rgb, cloudy, true);
     INFO("PSNR over the cloud pixels " << db << " dB");
     CHECK(db >= 35.0);
+    // The cloud depth layer (for shadows and shafts): the photo's opacity (1 - mask) and a
+    // distance inside the cloud shell's reach from the camera, on every cloud pixel.
+    const ImageF& depth = f.aovs.at("cloud_depth");
+    // (Marched one ray per 2 x 2 pixels: a pixel takes its nodes' opacity, so the mean.)
+    int inside = 0;
+    double err = 0;
+    for (int y = 0; y < p.scene.height; ++y)
+        for (int x = 0; x < p.scene.width; ++x) {
+            if (cloudy.at(x, y, 0) == 0.0f) continue;
+            err += std::fabs(depth.at(x, y, 0) - (1.0f - p.scene.cloud_mask.at(x, y, 0)));
+            inside += depth.at(x, y, 1) > 1400.0f && depth.at(x, y, 1) < 150000.0f;
+        }
+    INFO("mean |T - (1 - mask)| " << err / n << "; distances in the shell's reach " << inside << " of " << n);
+    CHECK(err / n < 0.05);
+    CHECK(inside > 0.95 * n);
 }
 
 TEST_CASE("clouds remove: the photo's clouds become clear sky", "[render][clouds]") {

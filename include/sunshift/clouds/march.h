@@ -22,6 +22,11 @@
 //          multiple-scattering approximation, and P = 1 - exp(-2 sigma_t d l) the "powder"
 //          term on the multiple-scattering octaves only: thin wisps and edges gather less
 //          multiply scattered light than the cloud's core (Schneider's dark edges);
+//          plus the two-stream diffuse light of thick cloud, E_sun diffuse (1 - exp(-tau_L))
+//          / (1 + 3/4 (1 - g_f) tau_L) / (4 pi): Eddington's diffuse transmission of a
+//          conservative slab, which the octaves (exp(-a^i tau) with a^i >= 1/8) leave near 0
+//          under tens of optical depths, where real cloud bases stay grey, not black;
+//          the light samples are taken four at a time (SIMD lanes);
 //   S_amb  = ambient E_sky(h, mu_s) / pi x (0.5 + 0.5 f): the sky's irradiance as an
 //          isotropic radiance, less of it low in the shell (the cloud above shades it);
 //   and the step adds T (1 - exp(-sigma ds)) albedo (S_sun + S_amb) to the radiance, the

@@ -32,7 +32,7 @@ double guess_sun_elevation(const std::array<double, 3>& sky_mean);
 /// same Frame (a sequence, a strip, an editing session) reuses their memory instead of
 /// faulting in fresh pages. Not part of the result.
 struct FrameBuffers {
-    ImageF sky_half, sky_small, layer_b, reduce_tmp, cloud_colour, cloud_over;
+    ImageF sky_half, sky_small, layer_b, reduce_tmp, cloud_colour, cloud_over, cloud_depth;
     std::vector<ImageF> pyramid, collapse;
 };
 

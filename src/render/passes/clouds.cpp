@@ -27,9 +27,13 @@
 // transmittance toward the sun (the march of the view ray through the sun's pixel).
 //   reads  plan: cloud_noise, cloud_light_cover, added_mask, added_light_cover, cr0, camera,
 //          exposure; scene cloud_mask, sky_alpha; sun1, sun0, t, transfer1, buf.sky_small
-//   writes buf.cloud_colour, buf.cloud_over, the cloud_* flags, sun_transmittance, vis1,
-//          vis_ratio
-//   layers clouds (rendered cloud radiance), cloud_transmittance
+//   writes buf.cloud_colour, buf.cloud_over, buf.cloud_depth (per pixel the transmittance of
+//          all the clouds in front of the sky: 1 - the soft mask for the photo's clouds,
+//          the volume's for rendered ones; and their opacity-weighted distance in metres, 0
+//          without cloud: for the shadows and light shafts), the cloud_* flags,
+//          sun_transmittance, vis1, vis_ratio
+//   layers clouds (rendered cloud radiance), cloud_transmittance, cloud_depth (T, metres),
+//          cloud_ratio (keep) or cloud_paper
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -143,8 +147,9 @@ public:
                                  {"t", Varies::sun},
                                  {"transfer1", Varies::sun},
                                  {"settings.clouds", Varies::settings}},
-                                {"buf.cloud_colour", "buf.cloud_over", "sun_transmittance", "vis1", "vis_ratio"},
-                                {"clouds", "cloud_transmittance", "cloud_ratio"}};
+                                {"buf.cloud_colour", "buf.cloud_over", "buf.cloud_depth", "sun_transmittance", "vis1",
+                                 "vis_ratio"},
+                                {"clouds", "cloud_transmittance", "cloud_ratio", "cloud_depth"}};
         return k;
     }
 
@@ -228,7 +233,9 @@ public:
         // paper's colour into c3 (3 floats), the added clouds' radiance and transmittance into
         // o4 (4 floats). Returns the density samples taken.
         auto shade = [&](double px, double py, int x, int y, bool keep, bool paper, bool over, float* c3, float* o4,
-                         std::int64_t& n_rays) {
+                         float* td, std::int64_t& n_rays) {
+            td[0] = 1.0f;
+            td[1] = 0.0f;
             const glm::dvec3 d = p.camera.direction(px, py);
             const double dir[3] = {d.x, d.y, d.z};
             const float jitter = rng_for(seed, StageId::clouds, x, y, std::uint32_t(k), cs.frame).uniform();
@@ -246,6 +253,9 @@ public:
                 for (int c = 0; c < 3; ++c)
                     c3[c] = (t_air[c] * r.radiance[1][c] + o * a[3 + c] + r.transmittance * s1[c] + 1e-4f) /
                             (t_air[c] * r.radiance[0][c] + o * a[c] + r.transmittance * s0[c] + 1e-4f);
+                // The photo says how opaque its cloud is (the mask), the volume how far.
+                td[0] = 1.0f - (has_mask ? sc.cloud_mask.at(x, y, 0) : 0.0f);
+                td[1] = r.depth_m;
                 ++n_rays;
                 n += r.samples;
             } else if (paper) {
@@ -256,6 +266,8 @@ public:
                     cc[c] = t_air[c] * r.radiance[0][c] + (1.0f - r.transmittance) * a[c] + r.transmittance * s1[c];
                 tf.apply(cc, fc);
                 for (int c = 0; c < 3; ++c) c3[c] = t * cc[c] + (1.0f - t) * fc[c];
+                td[0] = 1.0f - sc.cloud_mask.at(x, y, 0) * (1.0f - r.transmittance);
+                td[1] = r.depth_m;
                 ++n_rays;
                 n += r.samples;
             }
@@ -265,6 +277,8 @@ public:
                 const float* a1 = f.cloud_keep ? a + 3 : a;
                 for (int c = 0; c < 3; ++c) o4[c] = t_air[c] * r.radiance[0][c] + (1.0f - r.transmittance) * a1[c];
                 o4[3] = r.transmittance;
+                if (td[1] <= 0.0f) td[1] = r.depth_m;  // the nearer layer: the photo's cloud, when there is one
+                td[0] *= r.transmittance;
                 ++n_rays;
                 n += r.samples;
             }
@@ -274,7 +288,8 @@ public:
         // Nodes: every k-th pixel's block, marched through the block's centre when any of its
         // pixels needs it (k = 1: every pixel). Channel 3 of `colour`, 4 of `over` mark the
         // marched nodes.
-        ImageF node_colour(gw, gh, 4, 0.0f), node_over(gw, gh, 5, 0.0f);
+        ImageF node_colour(gw, gh, 4, 0.0f), node_over(gw, gh, 5, 0.0f), node_td(gw, gh, 3, 0.0f);
+        imaging::ensure_size(f.buf.cloud_depth, f.w, f.h, 2);
         parallel_tiles(Roi{0, 0, gw, gh}, f.ctx, [&](const Tile& tile) {
             std::int64_t n_rays = 0, n_samples = 0;
             for (int j = tile.roi.y0; j < tile.roi.y1; ++j)
@@ -293,7 +308,9 @@ public:
                     const double px = std::min(double(f.w), (i + 0.5) * k), py = std::min(double(f.h), (j + 0.5) * k);
                     float* c3 = node_colour.pixel(i, j);
                     float* o4 = node_over.pixel(i, j);
-                    n_samples += shade(px, py, x, y, keep, paper, over, c3, o4, n_rays);
+                    float* td = node_td.pixel(i, j);
+                    n_samples += shade(px, py, x, y, keep, paper, over, c3, o4, td, n_rays);
+                    td[2] = 1.0f;
                     c3[3] = (keep || paper) ? 1.0f : 0.0f;
                     o4[4] = over ? 1.0f : 0.0f;
                 }
@@ -317,12 +334,18 @@ public:
                         oo[0] = oo[1] = oo[2] = 0.0f;
                         oo[3] = 1.0f;
                     }
+                    float* od = f.buf.cloud_depth.pixel(x, y);
+                    od[0] = 1.0f;
+                    od[1] = 0.0f;
                     if (!keep && !paper && !over) continue;
                     if (k == 1) {
                         const float* c3 = node_colour.pixel(x, y);
                         const float* o4 = node_over.pixel(x, y);
+                        const float* td = node_td.pixel(x, y);
                         if (oc) std::copy(c3, c3 + 3, oc);
                         if (over) std::copy(o4, o4 + 4, oo);
+                        od[0] = td[0];
+                        od[1] = td[1];
                         continue;
                     }
                     const float fx = (float(x) + 0.5f) / float(k) - 0.5f, fy = (float(y) + 0.5f) / float(k) - 0.5f;
@@ -330,13 +353,19 @@ public:
                     const int i1 = std::min(i0 + 1, gw - 1), j1 = std::min(j0 + 1, gh - 1);
                     const float tx = std::clamp(fx - float(i0), 0.0f, 1.0f), ty = std::clamp(fy - float(j0), 0.0f, 1.0f);
                     const float m_px = has_mask ? sc.cloud_mask.at(x, y, 0) : 0.0f, a_px = alpha.at(x, y, 0);
-                    float acc_c[3] = {0, 0, 0}, acc_o[4] = {0, 0, 0, 0}, wc = 0, wo = 0;
+                    float acc_c[3] = {0, 0, 0}, acc_o[4] = {0, 0, 0, 0}, acc_t[2] = {0, 0}, wc = 0, wo = 0, wt = 0;
                     const int ni[4] = {i0, i1, i0, i1}, nj[4] = {j0, j0, j1, j1};
                     const float nw[4] = {(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty};
                     for (int q = 0; q < 4; ++q) {
                         const int cx = std::min(f.w - 1, ni[q] * k + k / 2), cy = std::min(f.h - 1, nj[q] * k + k / 2);
                         const float* c3 = node_colour.pixel(ni[q], nj[q]);
                         const float* o4 = node_over.pixel(ni[q], nj[q]);
+                        const float* td = node_td.pixel(ni[q], nj[q]);
+                        if (td[2] > 0.0f) {
+                            acc_t[0] += nw[q] * td[0];
+                            acc_t[1] += nw[q] * td[1];
+                            wt += nw[q];
+                        }
                         if ((keep || paper) && c3[3] > 0.0f) {
                             const float dm = (has_mask ? sc.cloud_mask.at(cx, cy, 0) : 0.0f) - m_px;
                             const float wq = nw[q] / (1.0f + 100.0f * dm * dm) + 1e-6f;
@@ -351,9 +380,14 @@ public:
                         }
                     }
                     if (((keep || paper) && wc <= 0.0f) || (over && wo <= 0.0f)) {
-                        float c3[3] = {0, 0, 0}, o4[4] = {0, 0, 0, 1};
+                        float c3[3] = {0, 0, 0}, o4[4] = {0, 0, 0, 1}, td[2];
                         n_samples += shade(x + 0.5, y + 0.5, x, y, keep && wc <= 0.0f, paper && wc <= 0.0f, over && wo <= 0.0f,
-                                           c3, o4, n_rays);
+                                           c3, o4, td, n_rays);
+                        if (wt <= 0.0f) {
+                            acc_t[0] = td[0];
+                            acc_t[1] = td[1];
+                            wt = 1.0f;
+                        }
                         if ((keep || paper) && wc <= 0.0f) {
                             std::copy(c3, c3 + 3, acc_c);
                             wc = 1.0f;
@@ -367,6 +401,10 @@ public:
                         for (int c = 0; c < 3; ++c) oc[c] = acc_c[c] / wc;
                     if (over)
                         for (int c = 0; c < 4; ++c) oo[c] = acc_o[c] / wo;
+                    if (wt > 0.0f) {
+                        od[0] = acc_t[0] / wt;
+                        od[1] = acc_t[1] / wt;
+                    }
                 }
             rays += n_rays;
             samples += n_samples;
@@ -394,6 +432,7 @@ public:
             f.vis_ratio = p.vis0 > 0 ? std::clamp(f.vis1 / p.vis0, 0.0, 1.0) : (f.vis1 > 0 ? 1.0 : 0.0);
             f.frame.sun_visible = f.vis1;
         }
+        if (f.keep_aovs()) f.publish("cloud_depth", f.buf.cloud_depth);
         if (f.keep_aovs() && (f.cloud_keep || f.cloud_paper))
             f.publish(f.cloud_keep ? "cloud_ratio" : "cloud_paper", f.buf.cloud_colour);
         return Status::ok();
