@@ -35,14 +35,19 @@ struct RenderOptions {
     render::RelightSettings relight;
 };
 
+// A layer as linear EXR: 3 channels as they are; 1 channel as grey; 2 channels (the cloud
+// depth: transmittance, metres) into R and G, B zero.
 Status write_linear(const std::string& path, const ImageF& img, const std::string& cmd, const ExecContext& ctx) {
     io::WriteSettings ws;
     ws.exr_type = io::ExrType::float32;
     ws.command_line = cmd;
     if (img.channels() == 3) return io::write_image(path, img, nullptr, ws, ctx);
-    ImageF rgb(img.width(), img.height(), 3);
-    for (std::size_t i = 0; i < img.size(); ++i)
-        for (int c = 0; c < 3; ++c) rgb.data()[3 * i + std::size_t(c)] = img.data()[i];
+    const int n = img.channels();
+    ImageF rgb(img.width(), img.height(), 3, 0.0f);
+    for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x)
+            for (int c = 0; c < 3; ++c)
+                if (n == 1 || c < n) rgb.at(x, y, c) = img.at(x, y, n == 1 ? 0 : c);
     return io::write_image(path, rgb, nullptr, ws, ctx);
 }
 
