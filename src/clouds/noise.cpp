@@ -12,9 +12,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include <tbb/parallel_for.h>
 
 #include <sunshift/core/rng.h>
+
+#include "imaging/filters.h"
 
 #include "clouds/noise_kernels.h"
 
@@ -187,8 +188,9 @@ void make_shape(const NoiseSettings& s, const ExecContext& ctx, NoiseTextures& o
     std::vector<Perlin3> perlin;
     for (int o = 0; o < 4; ++o) perlin.emplace_back(n, std::min(n / 2, base << o), s.seed, std::uint32_t(10 + o));
     out.shape.resize(std::size_t(n) * n * n * 4);
-    ctx.run([&] {
-        tbb::parallel_for(0, n * n, [&](int yz) {
+    // Rows in parallel (imaging::parallel_ranges: one thread when ctx has one).
+    imaging::parallel_ranges(n * n, ctx, [&](int r0, int r1) {
+        for (int yz = r0; yz < r1; ++yz) {
             const int y = yz % n, z = yz / n;
             const std::size_t un = static_cast<std::size_t>(n);
             std::vector<float> wr(5 * un), pr(un), fbm(un, 0.0f);
@@ -211,7 +213,7 @@ void make_shape(const NoiseSettings& s, const ExecContext& ctx, NoiseTextures& o
                 o[4 * x + 2] = unorm8(fbm3(w16, w32, w64));
                 o[4 * x + 3] = unorm8(fbm2(w32, w64));
             }
-        });
+        }
     });
 }
 
@@ -222,8 +224,9 @@ void make_detail(const NoiseSettings& s, const ExecContext& ctx, NoiseTextures& 
     std::vector<Worley3> worley;
     for (int o = 0; o < 4; ++o) worley.emplace_back(n, std::min(n / 2, base << o), s.seed, std::uint32_t(20 + o));
     out.detail.resize(std::size_t(n) * n * n * 3);
-    ctx.run([&] {
-        tbb::parallel_for(0, n * n, [&](int yz) {
+    // Rows in parallel (imaging::parallel_ranges: one thread when ctx has one).
+    imaging::parallel_ranges(n * n, ctx, [&](int r0, int r1) {
+        for (int yz = r0; yz < r1; ++yz) {
             const int y = yz % n, z = yz / n;
             std::vector<float> wr(std::size_t(4 * n));
             for (int o = 0; o < 4; ++o) worley[std::size_t(o)].row(y, z, &wr[std::size_t(o * n)]);
@@ -234,7 +237,7 @@ void make_detail(const NoiseSettings& s, const ExecContext& ctx, NoiseTextures& 
                 o[3 * x + 1] = unorm8(fbm3(w[n + x], w[2 * n + x], w[3 * n + x]));
                 o[3 * x + 2] = unorm8(fbm2(w[2 * n + x], w[3 * n + x]));
             }
-        });
+        }
     });
 }
 

@@ -4,7 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <tbb/parallel_for.h>
+#include "imaging/filters.h"
+
 
 namespace sunshift::clouds {
 namespace {
@@ -72,8 +73,9 @@ CloudNoise::CloudNoise(const NoiseTextures& t, const ExecContext& ctx)
     // Padded copies: texel (i, j, k) of the (n + 1)^3 grid is texel (i mod n, ...) of the texture.
     const int n = m_n, np = n + 1;
     m_shape.resize(std::size_t(np) * np * np);
-    ctx.run([&] {
-        tbb::parallel_for(0, np * np, [&](int jk) {
+    // Rows in parallel (imaging::parallel_ranges: one thread when ctx has one).
+    imaging::parallel_ranges(np * np, ctx, [&](int r0, int r1) {
+        for (int jk = r0; jk < r1; ++jk) {
             const int j = jk % np, k = jk / np;
             const std::uint8_t* src = &t.shape[(std::size_t(k % n) * n + std::size_t(j % n)) * std::size_t(n) * 4];
             float* dst = &m_shape[std::size_t(jk) * std::size_t(np)];
@@ -83,7 +85,7 @@ CloudNoise::CloudNoise(const NoiseTextures& t, const ExecContext& ctx)
                 const float fbm = 0.625f * unorm(s[1]) + 0.25f * unorm(s[2]) + 0.125f * unorm(s[3]);
                 dst[i] = (r + 1.0f - fbm) / (2.0f - fbm);  // remap(R, F - 1, 1, 0, 1)
             }
-        });
+        }
     });
     // Calibration: b mapped linearly so that its 2nd and 98th percentiles (over the texture)
     // go to 0 and 1 (clamped). Schneider's b lies in about [0.6, 1] (mean 0.83), so the
