@@ -183,11 +183,15 @@ int run_render(RenderOptions& o, const std::string& command_line) {
         for (const auto& [name, img] : frame.aovs)
             if (!img.empty()) layers.emplace_back((fs::path(o.aovs) / (name + ".exr")).string(), &img);
         std::vector<Status> written(layers.size(), Status::ok());
-        ctx.run([&] {
-            tbb::parallel_for(std::size_t(0), layers.size(), [&](std::size_t i) {
-                written[i] = write_linear(layers[i].first, *layers[i].second, command_line, ctx);
-            });
-        });
+        const auto write_one = [&](std::size_t i) {
+            written[i] = write_linear(layers[i].first, *layers[i].second, command_line, ctx);
+        };
+        if (ctx.threads() == 1) {
+            // (One thread has no arena: a bare parallel_for would take every core.)
+            for (std::size_t i = 0; i < layers.size(); ++i) write_one(i);
+        } else {
+            ctx.run([&] { tbb::parallel_for(std::size_t(0), layers.size(), write_one); });
+        }
         for (const Status& st : written)
             if (int rc = report(st)) return rc;
     }
