@@ -14,8 +14,16 @@
 // drops by the plan's halo part of the cover. The photo's sun and glare (the plan's glare
 // layer G) are taken out of Cs once the sun has moved: Cs - m G; the glare pass draws them
 // again around the new sun.
+// With the volumetric clouds (clouds pass), k the pixel's soft cloud mask: keep relights
+// the cloud part by the volume's ratio Rc in proportion to k,
+//     Cs (c (R + k (Rc - R)) + (1 - c)(1 - t) R) + (1 - c) t (t Cr1 + P);
+// remove, procedural and paper first replace Cs by the plan's clear sky E0 in proportion to
+// k (Cs + k (E0 - Cs)) and keep no cloud (c = 0); paper then blends its transferred rendered
+// cloud P_c in by k; add and procedural composite the rendered clouds over the result,
+// L + T C's.
 //   reads  rp (transfer), buf.sky_half and half_x/half_y (sky_render), t, moved; plan:
-//          cloud_split, has_cloud_halo, glare; the photo
+//          cloud_split, has_cloud_halo, glare, clear_fill; buf.cloud_colour, buf.cloud_over
+//          (clouds); the photo
 //   writes sky (a RowLayer), quarter_x/quarter_y (taps of the 1/4-size maps)
 //   layers sky (through the blend), cloud_mask (the scene's)
 #include <algorithm>
@@ -202,7 +210,10 @@ public:
                                 {{"photo", Varies::photo},
                                  {"plan.cloud_split", Varies::photo},
                                  {"plan.glare", Varies::photo},
+                                 {"plan.clear_fill", Varies::photo},
                                  {"rp", Varies::sun},
+                                 {"buf.cloud_colour", Varies::sun},
+                                 {"buf.cloud_over", Varies::sun},
                                  {"buf.sky_half", Varies::sun},
                                  {"t", Varies::sun},
                                  {"moved", Varies::sun}},
