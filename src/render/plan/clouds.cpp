@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 #include <sunshift/clouds/noise.h>
 #include <sunshift/core/parallel.h>
 
@@ -77,6 +79,27 @@ ImageF clear_sky_fill(const RelightPlan::Data& p, const ExecContext& ctx) {
     return fill;
 }
 
+// The photo shows its clouds' outline, not their depth; a cloud is thin near its outline
+// and thick inside. Light coverage falls toward the outline: x (0.2 + 0.8 smoothstep(0, D, d)),
+// d the distance (map pixels) to the nearest clear pixel (cover < 0.5), D 3 % of the map's
+// height. Without it the volume filled the outline as a uniform slab, and a cumulus top with
+// a low sun in front sat in the shadow of the cloud below it (a blue-grey rim where a thin
+// backlit edge glows).
+void thin_toward_edges(ImageF& cover) {
+    const int w = cover.width(), h = cover.height();
+    cv::Mat cloud(h, w, CV_8U);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) cloud.at<std::uint8_t>(y, x) = cover.at(x, y, 0) >= 0.5f ? 255 : 0;
+    cv::Mat dist;
+    cv::distanceTransform(cloud, dist, cv::DIST_L2, 3);
+    const float inv_d = 1.0f / std::max(1.0f, 0.03f * float(h));
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float t = std::min(1.0f, dist.at<float>(y, x) * inv_d);
+            cover.at(x, y, 0) *= 0.2f + 0.8f * t * t * (3.0f - 2.0f * t);
+        }
+}
+
 }  // namespace
 
 Status plan_clouds(RelightPlan::Data& p, const RelightSettings& s, const CloudResources* res, const ExecContext& ctx,
@@ -112,6 +135,7 @@ Status plan_clouds(RelightPlan::Data& p, const RelightSettings& s, const CloudRe
                     cover.at(i, j, 0) = a * std::min(1.0f, cover.at(i, j, 0) / std::max(a, 1e-3f)) +
                                         (1.0f - a) * p.cloud_split.at(ci, cj, 0);
                 }
+        thin_toward_edges(cover);
         p.cloud_light_cover = std::move(cover);
     }
     if (p.clouds_mode == "add" && res && !res->mask.empty()) {
