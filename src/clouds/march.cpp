@@ -15,7 +15,7 @@ constexpr float kPi = 3.14159265358979f;
 constexpr float kLog2e = 1.44269504f;
 
 inline float fexp(float x) { return fast_exp2(x * kLog2e); }
-inline float clamp01(float v) { return v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v); }
+using detail::clamp01;
 
 // Fixed off-axis pushes of the light cone: unit vectors spread over the sphere (a spherical
 // Fibonacci set), the same for every sample so that the shadow is smooth, not noisy.
@@ -33,6 +33,19 @@ struct Cone {
     }
 };
 const Cone kCone;
+
+// Bilinear lookup of a 1-channel map at continuous pixel coordinates, clamped to its edge.
+inline float bilinear_clamped(const ImageF& m, float px, float py) {
+    const int w = m.width(), h = m.height();
+    const float fx = std::clamp(px - 0.5f, 0.0f, float(w - 1)), fy = std::clamp(py - 0.5f, 0.0f, float(h - 1));
+    const int x0 = std::min(int(fx), std::max(0, w - 2)), y0 = std::min(int(fy), std::max(0, h - 2));
+    const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
+    const float tx = fx - float(x0), ty = fy - float(y0);
+    const float* r0 = m.row(y0);
+    const float* r1 = m.row(y1);
+    const float a = r0[x0] + tx * (r0[x1] - r0[x0]), b = r1[x0] + tx * (r1[x1] - r1[x0]);
+    return a + ty * (b - a);
+}
 
 }  // namespace
 
@@ -122,15 +135,7 @@ float CoverageField::at(const float p[3]) const {
         px = m_sx + m_kx * (p[0] * m_right[0] + p[1] * m_right[1] + p[2] * m_right[2]) * inv;
         py = m_sy + m_ky * (p[0] * m_up[0] + p[1] * m_up[1] + p[2] * m_up[2]) * inv;
     }
-    // Bilinear, clamped to the edge.
-    const float fx = std::clamp(px - 0.5f, 0.0f, float(m.width() - 1)), fy = std::clamp(py - 0.5f, 0.0f, float(m.height() - 1));
-    const int x0 = std::min(int(fx), m.width() - 2 < 0 ? 0 : m.width() - 2);
-    const int y0 = std::min(int(fy), m.height() - 2 < 0 ? 0 : m.height() - 2);
-    const int x1 = std::min(x0 + 1, m.width() - 1), y1 = std::min(y0 + 1, m.height() - 1);
-    const float tx = fx - float(x0), ty = fy - float(y0);
-    const float a = m.at(x0, y0, 0) + tx * (m.at(x1, y0, 0) - m.at(x0, y0, 0));
-    const float b = m.at(x0, y1, 0) + tx * (m.at(x1, y1, 0) - m.at(x0, y1, 0));
-    return a + ty * (b - a);
+    return bilinear_clamped(m, px, py);
 }
 
 void CoverageField::at4(const float* x, const float* y, const float* z, float* out) const {
@@ -150,19 +155,7 @@ void CoverageField::at4(const float* x, const float* y, const float* z, float* o
                            : 0.5f * float(m_map->width());
         py[l] = zc > 1e-3f ? m_sy + m_ky * (x[l] * m_up[0] + y[l] * m_up[1] + z[l] * m_up[2]) * inv : 0.0f;
     }
-    const ImageF& m = *m_map;
-    const int w = m.width(), h = m.height();
-    const float* d = m.data().data();
-    for (int l = 0; l < 4; ++l) {
-        const float fx = std::clamp(px[l] - 0.5f, 0.0f, float(w - 1)), fy = std::clamp(py[l] - 0.5f, 0.0f, float(h - 1));
-        const int x0 = std::min(int(fx), std::max(0, w - 2)), y0 = std::min(int(fy), std::max(0, h - 2));
-        const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
-        const float tx = fx - float(x0), ty = fy - float(y0);
-        const float* r0 = d + std::size_t(y0) * std::size_t(w);
-        const float* r1 = d + std::size_t(y1) * std::size_t(w);
-        const float a = r0[x0] + tx * (r0[x1] - r0[x0]), b = r1[x0] + tx * (r1[x1] - r1[x0]);
-        out[l] = a + ty * (b - a);
-    }
+    for (int l = 0; l < 4; ++l) out[l] = bilinear_clamped(*m_map, px[l], py[l]);
 }
 
 void march(const MarchInput& in, const double dir_d[3], float view_coverage, float jitter, MarchResult& out) {

@@ -10,7 +10,7 @@
 namespace sunshift::clouds {
 namespace {
 
-inline float clamp01(float v) { return v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v); }
+using detail::clamp01;
 inline float unorm(std::uint8_t v) { return float(v) * (1.0f / 255.0f); }
 
 

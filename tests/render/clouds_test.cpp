@@ -212,13 +212,9 @@ TEST_CASE("clouds add: a painted mask of the wrong size or depth is refused", "[
 TEST_CASE("golden: the clouds of a small photo removed, added, procedural and as the paper renders them", "[render][golden][clouds]") {
     // The palm-island photo at 1/3 size (256 x 171), the sun at 6 degrees: keep is the
     // relit_small golden; here the other modes (add with the procedural coverage 0.4).
-    io::LoadedImage img;
-    REQUIRE(io::read_image(test::photo("cumulus_sea_palm_island_01.png").string(), img).is_ok());
-    const ImageF small = imaging::downsample(img.rgb, 3, ExecContext());
-    io::ImageInfo info = img.info;
-    info.path.clear();
-    analysis::Scene sc;
-    REQUIRE(analysis::analyze(small, info, analysis::AnalysisSettings{}, ExecContext(), sc).is_ok());
+    const test::Photo small_photo = test::downsized_photo("cumulus_sea_palm_island_01.png", 3);
+    const ImageF& small = small_photo.img.rgb;
+    const analysis::Scene& sc = small_photo.scene;
     const atmosphere::Sky sky(test::default_luts());
     const auto dir = test::output_dir("relit_clouds");
     for (const char* mode : {"remove", "add", "procedural", "paper"}) {

@@ -313,13 +313,9 @@ TEST_CASE("relight is bit-identical for 1 and 2 threads", "[render][determinism]
 
 TEST_CASE("golden: a small relit photo at noon, golden hour and sunset", "[render][golden]") {
     // The palm-island photo at 1/3 size (256 x 171), analysed, relit at 45, 10 and 1 degrees.
-    io::LoadedImage img;
-    REQUIRE(io::read_image(test::photo("cumulus_sea_palm_island_01.png").string(), img).is_ok());
-    const ImageF small = imaging::downsample(img.rgb, 3, ExecContext());
-    io::ImageInfo info = img.info;
-    info.path.clear();
-    analysis::Scene sc;
-    REQUIRE(analysis::analyze(small, info, analysis::AnalysisSettings{}, ExecContext(), sc).is_ok());
+    const test::Photo small_photo = test::downsized_photo("cumulus_sea_palm_island_01.png", 3);
+    const ImageF& small = small_photo.img.rgb;
+    const analysis::Scene& sc = small_photo.scene;
     const atmosphere::Sky sky(test::default_luts());
     const auto dir = test::output_dir("relit_small");
     for (const auto& [el, name] : {std::pair{45.0, "noon.png"}, {10.0, "golden.png"}, {1.0, "sunset.png"}}) {

@@ -111,24 +111,11 @@ struct CloudAerial {
 
     /// At pixel (x, y), distance d: T_air (3) and A for each sun (3 each).
     void sample(int x, int y, float depth_m, float* t_air, float* a) const {
+        float v[9];
         const int per_bin = 3 + 3 * suns;
-        const float fx = std::min(float(x) / kStep, float(gw - 1)), fy = std::min(float(y) / kStep, float(gh - 1));
-        const int x0 = std::min(int(fx), std::max(0, gw - 2)), y0 = std::min(int(fy), std::max(0, gh - 2));
-        const int x1 = std::min(x0 + 1, gw - 1), y1 = std::min(y0 + 1, gh - 1);
-        const float tx = fx - float(x0), ty = fy - float(y0);
-        const float d = std::clamp(depth_m, float(kNear), float(kFar));
-        const float fb = float(std::log(d / kNear) / std::log(kFar / kNear) * (kBins - 1));
-        const int b0 = std::min(int(fb), kBins - 2);
-        const float tb = fb - float(b0);
-        for (int c = 0; c < per_bin; ++c) {
-            const auto at = [&](int i, int j) {
-                const float* v = values.pixel(i, j);
-                return v[b0 * per_bin + c] + tb * (v[(b0 + 1) * per_bin + c] - v[b0 * per_bin + c]);
-            };
-            const float top = at(x0, y0) + tx * (at(x1, y0) - at(x0, y0));
-            const float bot = at(x0, y1) + tx * (at(x1, y1) - at(x0, y1));
-            (c < 3 ? t_air[c] : a[c - 3]) = top + ty * (bot - top);
-        }
+        sample_log_distance_grid(values, kStep, kNear, kFar, kBins, per_bin, x, y, depth_m, v);
+        std::copy(v, v + 3, t_air);
+        std::copy(v + 3, v + per_bin, a);
     }
 };
 

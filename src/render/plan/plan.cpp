@@ -148,24 +148,30 @@ double direct_illuminance(const RelightPlan::Data& p, const glm::dvec3& sun) {
     return std::max(0.0, 0.2126 * direct.x + 0.7152 * direct.y + 0.0722 * direct.z);
 }
 
-void AerialGrid::sample(int x, int y, float depth_m, float out[3]) const {
-    const float fx = std::min(float(x) / kStep, float(gw - 1)), fy = std::min(float(y) / kStep, float(gh - 1));
+void sample_log_distance_grid(const ImageF& values, int step, double near, double far, int bins, int per_bin, int x,
+                              int y, float depth_m, float* out) {
+    const int gw = values.width(), gh = values.height();
+    const float fx = std::min(float(x) / float(step), float(gw - 1)), fy = std::min(float(y) / float(step), float(gh - 1));
     const int x0 = std::min(int(fx), std::max(0, gw - 2)), y0 = std::min(int(fy), std::max(0, gh - 2));
     const int x1 = std::min(x0 + 1, gw - 1), y1 = std::min(y0 + 1, gh - 1);
     const float tx = fx - float(x0), ty = fy - float(y0);
-    const float d = std::clamp(depth_m, float(kNear), float(kFar));
-    const float fb = float(std::log(d / kNear) / std::log(kFar / kNear) * (kBins - 1));
-    const int b0 = std::min(int(fb), kBins - 2);
+    const float d = std::clamp(depth_m, float(near), float(far));
+    const float fb = float(std::log(d / near) / std::log(far / near) * (bins - 1));
+    const int b0 = std::min(int(fb), bins - 2);
     const float tb = fb - float(b0);
-    for (int c = 0; c < 3; ++c) {
+    for (int c = 0; c < per_bin; ++c) {
         const auto at = [&](int i, int j) {
             const float* v = values.pixel(i, j);
-            return v[b0 * 3 + c] + tb * (v[(b0 + 1) * 3 + c] - v[b0 * 3 + c]);
+            return v[b0 * per_bin + c] + tb * (v[(b0 + 1) * per_bin + c] - v[b0 * per_bin + c]);
         };
         const float top = at(x0, y0) + tx * (at(x1, y0) - at(x0, y0));
         const float bot = at(x0, y1) + tx * (at(x1, y1) - at(x0, y1));
         out[c] = top + ty * (bot - top);
     }
+}
+
+void AerialGrid::sample(int x, int y, float depth_m, float out[3]) const {
+    sample_log_distance_grid(values, kStep, kNear, kFar, kBins, 3, x, y, depth_m, out);
 }
 
 AerialGrid aerial_grid(const RelightPlan::Data& p, const glm::dvec3& sun, const ExecContext& ctx) {

@@ -36,6 +36,12 @@ struct CoarseGrid {
 /// w x h frame.
 CoarseGrid transfer_grid(const ImageF& small_render, const LabTransfer& f, int w, int h, const ExecContext& ctx);
 
+/// Sample a grid of image nodes every `step` pixels, each holding `bins` distance bins
+/// log-spaced over [near, far] of `per_bin` floats: bilinear in the image, linear in log
+/// distance, at pixel (x, y) and `depth_m` (clamped to the range); `per_bin` floats to `out`.
+void sample_log_distance_grid(const ImageF& values, int step, double near, double far, int bins, int per_bin, int x,
+                              int y, float depth_m, float* out);
+
 /// In-scattered radiance between the camera and a point (aerial perspective), tabulated on
 /// image nodes every kStep pixels x kBins distances log-spaced over [kNear, kFar] metres,
 /// in photo units. Haze varies smoothly with the view direction; depth varies sharply, so
