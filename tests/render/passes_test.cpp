@@ -93,14 +93,14 @@ TEST_CASE("half and quarter scale: the frame at that size, close to the full fra
         // quarter 29.1 / 24.3 dB (the quarter frame is 192 x 128: the blend has fewer levels
         // and the 1/4-size maps are 48 x 32). A quarter frame whose sun disc covered no pixel
         // centre counted it as unoccluded: 21.4 / 17.8 dB. With the photo's clouds relit by
-        // the volume (keep): half 32.4 / 29.5, quarter 26.4 / 23.4 dB, the quarter's clouds
-        // brighter by a few per cent where the analysis cut grey blocks out of the tall cloud
-        // (their edges move at each scale and the volume's shadows follow them).
+        // the volume (keep, a structureless slab lit through the mask's shape): half 30.4 /
+        // 28.5, quarter 26.8 / 22.8 dB (the light follows the mask's outline, whose edges move
+        // at each scale, most where the analysis cut grey blocks out of the tall cloud).
         const ImageF ref = imaging::downsample(full.image, scale, ExecContext());
         const ImageF alpha = imaging::downsample(p.scene.sky_alpha, scale, ExecContext());
         const double sky_db = test::psnr(f.image, ref, alpha, true), ground_db = test::psnr(f.image, ref, alpha, false);
         INFO("PSNR sky " << sky_db << " dB, ground " << ground_db << " dB");
-        CHECK(sky_db >= (scale == 2 ? 31.5 : 25.5));
+        CHECK(sky_db >= (scale == 2 ? 29.5 : 25.5));
         CHECK(ground_db >= (scale == 2 ? 28.0 : 22.0));
         // The HDR frame keeps its brightness off the sun disc (values clamped at 1, the
         // disc's pixels are 10^5 times the sky): mean within 7 % (quarter: 3.4 % measured,

@@ -185,7 +185,13 @@ public:
         }
 
         clouds::MarchInput keep_in, paper_in, over_in;
-        keep_in.volume = paper_in.volume = over_in.volume = &vol;
+        // The photo's clouds are lit in a structureless slab (plan slab_noise), without detail.
+        clouds::CloudVolumeSettings slab_settings = vs;
+        slab_settings.detail_distance_m = 0;
+        std::optional<clouds::CloudVolume> slab;
+        if (p.slab_noise) slab.emplace(*p.slab_noise, slab_settings, R, f.settings.sky.altitude_m);
+        paper_in.volume = over_in.volume = &vol;
+        keep_in.volume = slab ? &*slab : &vol;
         if (f.cloud_keep) {
             keep_in.lights[0] = &*light0;
             keep_in.lights[1] = &light1;

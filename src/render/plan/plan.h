@@ -145,6 +145,10 @@ struct RelightPlan::Data {
     // depends on it) unless that is "off".
     std::string clouds_mode = "off";
     std::shared_ptr<const clouds::CloudNoise> cloud_noise;  ///< the sampling noise
+    /// keep and add: a structureless volume (shape 1 everywhere) for the photo's own clouds:
+    /// their structure is the photo's; the volume's noise, imprinted through the ratio, drew
+    /// swirls on smooth skies the cloud mask took for cloud (a dark dawn, a haze band).
+    std::shared_ptr<const clouds::CloudNoise> slab_noise;
     /// Coverage of the light samples of the photo's clouds, 1/4 size: the soft cloud mask's
     /// 4 x 4 means over the sky, the cloud cover (cloud_split) under the foreground (the
     /// light rays pass above it), so that cloud near the skyline still shades.
