@@ -48,6 +48,10 @@ add_library(sunshift_lib STATIC
     core/timer.cpp
     imaging/filters.cpp
     imaging/pyramid.cpp
+    lighting/cloud_shadow.cpp
+    lighting/flare.cpp
+    lighting/settings.cpp
+    lighting/shadow_map.cpp
     io/atomic_file.cpp
     io/image_info.cpp
     io/image_read.cpp
@@ -59,6 +63,7 @@ add_library(sunshift_lib STATIC
     post/tonemap.cpp
     # The relit frame: the per-photo plan, then the passes in the order relight() runs them.
     render/plan/clouds.cpp
+    render/plan/lighting.cpp
     render/plan/plan.cpp
     render/plan/sun_guess.cpp
     render/plan/transfer.cpp
@@ -67,14 +72,17 @@ add_library(sunshift_lib STATIC
     render/passes/sky_render.cpp
     render/passes/transfer.cpp
     render/passes/clouds.cpp
+    render/passes/shadows.cpp
     render/passes/sun_disc.cpp
     render/passes/sky_layer.cpp
+    render/passes/shafts.cpp
     render/passes/aerial.cpp
     render/passes/foreground.cpp
     render/passes/blend.cpp
     render/passes/composite.cpp
     render/passes/tone_map.cpp
     render/passes/glare.cpp
+    render/passes/flare.cpp
     render/passes/monochrome.cpp
 )
 add_library(sunshift::sunshift ALIAS sunshift_lib)
@@ -97,6 +105,7 @@ add_executable(sunshift
     cli/analysis_options.cpp
     cli/atmosphere_options.cpp
     cli/cloud_options.cpp
+    cli/lighting_options.cpp
     cli/cmd_precompute.cpp
     cli/cmd_render.cpp
     cli/cmd_sky.cpp

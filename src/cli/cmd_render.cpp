@@ -16,6 +16,7 @@
 #include "args.h"
 #include "atmosphere_options.h"
 #include "cloud_options.h"
+#include "lighting_options.h"
 #include "commands.h"
 
 namespace sunshift::cli {
@@ -25,6 +26,7 @@ struct RenderOptions {
     CommonOptions common;
     AtmosphereOptions atmosphere;
     CloudOptions clouds;
+    LightingOptions lighting;
     std::string input, output, aovs, strip;
     AnalysisOptions analysis;  ///< photo input: analysed inline with these
     bool analysis_given = false;
@@ -91,6 +93,7 @@ int run_render(RenderOptions& o, const std::string& command_line) {
     rs.foreground.hunt = !o.no_hunt;
     rs.sun.disc = !o.no_sun_disc;
     rs.glare.enabled = !o.no_glare;
+    if (int rc = report(resolve_lighting(o.lighting, rs.lighting))) return rc;
     if (int rc = report(render::validate(rs))) return rc;
 
     StageTimings timings;
@@ -235,6 +238,9 @@ int run_render(RenderOptions& o, const std::string& command_line) {
             std::printf("clouds: %lld view rays marched, %.1f density samples a ray; sun transmittance %.3f\n",
                         static_cast<long long>(frame.cloud_rays), double(frame.cloud_samples) / double(frame.cloud_rays),
                         frame.sun_transmittance);
+        if (frame.shadow_triangles > 0)
+            std::printf("shadows: %lld triangles in the shadow map\n", static_cast<long long>(frame.shadow_triangles));
+        if (rs.lighting.flare) std::printf("flare: weight %.3f\n", frame.flare_weight);
     }
     return kExitOk;
 }
@@ -297,6 +303,7 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line) {
                     "Tone map re-exposure for the brightness change, 0 (none) to 1 (full)")
         ->capture_default_str();
     add_cloud_options(*cmd, o->clouds, o->relight.clouds);
+    add_lighting_options(*cmd, o->lighting, o->relight.lighting);
     cmd->add_flag("--aerial-perspective", o->relight.aerial.enabled,
                   "Relight the haze between the camera and the foreground (from the depth map)");
     cmd->add_flag("--hdr", o->hdr, "Write the linear frame before tone mapping (use an .exr output)");

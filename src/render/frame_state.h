@@ -17,6 +17,9 @@
 #include <sunshift/core/timer.h>
 #include <sunshift/render/relight.h>
 
+#include <sunshift/lighting/cloud_shadow.h>
+#include <sunshift/lighting/shadow_map.h>
+
 #include "imaging/pyramid.h"
 #include "render/plan/plan.h"
 
@@ -101,12 +104,23 @@ struct FrameState {
     bool cloud_keep = false, cloud_paper = false, cloud_over = false, cloud_fill = false;
     double sun_transmittance = 1.0;  ///< of the clouds toward the new sun
 
+    // shadows (passes/shadows.cpp): the shadow maps at the new sun (made for shadows or
+    // shafts) and, with shadows, buf.visibility: the sun's visibility per frame pixel
+    // (terrain x cloud transmittance, 1 channel).
+    std::optional<lighting::ShadowMap> shadow1;
+    std::optional<lighting::CloudShadowMap> cloud_shadow1;
+    bool shadows = false;
+
     // sun_disc: the new disc (limb-darkened, behind clouds), photo units, on its box.
     MapCrop sun_disc;
 
     // sky_layer: C's row by row; the quarter-size maps' taps (shared with the foreground).
     std::unique_ptr<RowLayer> sky;
     std::optional<imaging::ExpandTaps> quarter_x, quarter_y;
+
+    // shafts: buf.shaft (3 channels, frame pixels): the factor on the sky layer's rows,
+    // in-scatter kept at the new sun / at the original (the sky RowLayer is wrapped).
+    bool shafts = false;
 
     // aerial: in-scatter at the new sun (empty without aerial perspective).
     AerialGrid aerial1;

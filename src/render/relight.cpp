@@ -39,14 +39,17 @@ const Pass* const* pass_list(std::size_t& n) {
         &passes::sky_render(),     // 5.1   clear sky for the new sun
         &passes::transfer(),       // 6.1   colour transfer onto it
         &passes::clouds(),         // 5.2   volumetric clouds, the photo's relit
+        &passes::shadows(),        // 5.3   shadow maps at the new sun
         &passes::sun_disc(),       // 5.1   the new disc
         &passes::sky_layer(),      // 6.1   relit sky C's (rows)
+        &passes::shafts(),         // 5.3   light shafts (wraps the sky rows)
         &passes::aerial(),         //       haze at the new sun
         &passes::foreground(),     // 6.2   recoloured foreground C''f (rows)
         &passes::blend(),          // 6.3   Laplacian blend (pulls the rows)
         &passes::composite(),      // 6.3   HDR frame: disc, exposure
         &passes::tone_map(),       // 6.3   Reinhard 2002
         &passes::glare(),          //       the photo's glare at the new sun
+        &passes::flare(),          // 7.4   lens flare
         &passes::monochrome(),     //       grey photos stay grey
     };
     n = std::size(kPasses);
@@ -91,6 +94,7 @@ Status validate(const RelightSettings& s) {
     if (s.clouds.march_scale != 0 && s.clouds.march_scale != 1 && s.clouds.march_scale != 2 && s.clouds.march_scale != 4)
         return Status::invalid_argument("--cloud-scale must be 0 (auto), 1, 2 or 4");
     SUNSHIFT_RETURN_IF_ERROR(clouds::validate(s.clouds.volume));
+    SUNSHIFT_RETURN_IF_ERROR(lighting::validate(s.lighting));
     return Status::ok();
 }
 

@@ -54,6 +54,7 @@ TEST_CASE("the pass list: unique names, each layer published by the pass that na
     const atmosphere::Sky sky(test::default_luts());
     RelightSettings s = sun_at(10.0, 5.0);
     s.keep_aovs = true;
+    s.lighting.shadows = s.lighting.shafts = s.lighting.flare = true;  // every pass publishes
     Frame f;
     StageTimings t;
     REQUIRE(relight(test::palm_island().img.rgb, test::palm_island().scene, sky, s, ExecContext(), f, &t).is_ok());

@@ -32,7 +32,7 @@ double guess_sun_elevation(const std::array<double, 3>& sky_mean);
 /// same Frame (a sequence, a strip, an editing session) reuses their memory instead of
 /// faulting in fresh pages. Not part of the result.
 struct FrameBuffers {
-    ImageF sky_half, sky_small, layer_b, reduce_tmp, cloud_colour, cloud_over, cloud_depth;
+    ImageF sky_half, sky_small, layer_b, reduce_tmp, cloud_colour, cloud_over, cloud_depth, visibility, shaft;
     std::vector<ImageF> pyramid, collapse;
 };
 
@@ -49,6 +49,8 @@ struct Frame {
     double edge_fill = 0.0;    ///< beta: how much of the foreground fill replaced the photo under the sky edge
     double sun_transmittance = 1.0;  ///< of the clouds toward the new sun (1 without the volume)
     std::int64_t cloud_rays = 0, cloud_samples = 0;  ///< view rays marched, density samples taken
+    std::int64_t shadow_triangles = 0;  ///< triangles rasterised into the new sun's shadow map
+    double flare_weight = 0.0;          ///< the lens flare's overall weight (0: none drawn)
     double original_elevation_deg = 0.0, original_azimuth_deg = 0.0;  ///< the photo's sun
     std::string original_sun;  ///< where it comes from: photo | guessed | default
     FrameBuffers buffers;      ///< reused by the next relight() into this Frame

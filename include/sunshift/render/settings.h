@@ -8,6 +8,7 @@
 
 #include <sunshift/clouds/settings.h>
 #include <sunshift/core/status.h>
+#include <sunshift/lighting/settings.h>
 
 namespace sunshift::render {
 
@@ -134,6 +135,9 @@ struct RelightSettings {
     GlareSettings glare;
     CloudSettings clouds;
     ToneMapSettings tone_map;
+    /// Shadows, light shafts, lens flare (passes shadows, shafts, flare; lighting/settings.h).
+    /// The plan depends on lighting.shadows and lighting.shafts.
+    lighting::LightingSettings lighting;
     QualitySettings quality;
     bool keep_aovs = false;  ///< fill Frame::aovs with the layers the passes publish
 };

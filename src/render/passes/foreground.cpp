@@ -74,11 +74,30 @@ public:
         m_beta = f.beta;
         m_aerial = f.plan.aerial_perspective;
         m_moved = float(f.moved);
+        m_shadow = f.shadows && !f.plan.visibility0.empty();
+        if (m_shadow) {
+            m_v0 = &f.plan.visibility0;
+            m_v1 = &f.buf.visibility;
+            glm::dvec3 d0, k0, d1, k1;
+            surface_light(f.plan, f.plan.sun0, d0, k0);
+            surface_light(f.plan, f.sun1, d1, k1);
+            for (int c = 0; c < 3; ++c) {
+                m_d0[c] = float(d0[c]);
+                m_k0[c] = float(k0[c]);
+                m_d1[c] = float(d1[c]);
+                m_k1[c] = float(k1[c]);
+                // The global gain's model: every pixel lit by the visible fraction of the disc.
+                const double den = d0[c] * f.plan.vis0 + k0[c], num = d1[c] * f.vis1 + k1[c];
+                m_inv_global[c] = num > 0 && den > 0 ? float(den / num) : 1.0f;
+            }
+            m_max_k = float(f.settings.lighting.shadow.max_gain);
+        }
     }
 
     const char* name() const override { return "foreground"; }
     // planes (r, g, b, luminance: 4 n), the aerial haze (3 n), the edge-filled photo (3 n).
-    std::size_t scratch_floats() const override { return std::size_t(10 * m_photo.width()); }
+    // ... and the per-pixel gains with shadows (3 n).
+    std::size_t scratch_floats() const override { return std::size_t(13 * m_photo.width()); }
 
     void row(int y, int x0, int x1, float* scratch, float* out) const override {
         // Locals, not members, in the loops: a store through a float* may alias a float
@@ -92,6 +111,7 @@ public:
         float* pl = pbl + n;
         float* haze = pl + n;
         float* mixed = haze + 3 * n;
+        float* gpx = mixed + 3 * n;
         const float* ph = m_photo.row(y) + 3 * x0;  // indexed by x - x0
         // The photo's glare veil comes off once the sun has moved (plan glare_foreground).
         const MapCrop& veil = m_plan.glare_foreground;
@@ -135,6 +155,19 @@ public:
             }
             ph = mixed;
         }
+        // Shadows: each pixel's gain is the global one times its own sun and sky light against
+        // the global model's (shadows.cpp): k = ((D1 V1 + K1) / (D0 V0 + K0)) / ((D1 v1 + K1) /
+        // (D0 v0 + K0)), v the disc's visible fractions, in [0, max_gain].
+        if (m_shadow) {
+            const float* v0 = m_v0->row(y) + x0;
+            const float* v1 = m_v1->row(y) + x0;
+            for (int i = 0; i < n; ++i)
+                for (int c = 0; c < 3; ++c) {
+                    const float num = m_d1[c] * v1[i] + m_k1[c], den = m_d0[c] * v0[i] + m_k0[c];
+                    const float kk = den > 0.0f ? std::clamp(num / den * m_inv_global[c], 0.0f, m_max_k) : 1.0f;
+                    gpx[3 * i + c] = g[c] * kk;
+                }
+        }
         // Foreground in planes (r, g, b rows) so the Hunt powers vectorise.
         if (m_aerial) {
             const float* dep = m_plan.scene->depth.row(y);
@@ -147,9 +180,15 @@ public:
                 float* plane[3] = {pr, pg, pbl};
                 for (int c = 0; c < 3; ++c) {
                     const float hz = std::min(h0[c], 0.8f * std::max(q[c], 0.0f));
-                    plane[c][i] = (q[c] - hz) * g[c];
+                    plane[c][i] = (q[c] - hz) * (m_shadow ? gpx[3 * i + c] : g[c]);
                     haze[std::size_t(3 * i + c)] = h0[c] > 1e-12f ? hz * (h1[c] / h0[c]) : 0.0f;
                 }
+            }
+        } else if (m_shadow) {
+            for (int i = 0; i < n; ++i) {
+                pr[i] = ph[3 * i] * gpx[3 * i];
+                pg[i] = ph[3 * i + 1] * gpx[3 * i + 1];
+                pbl[i] = ph[3 * i + 2] * gpx[3 * i + 2];
             }
         } else {
             for (int i = 0; i < n; ++i) {
@@ -178,7 +217,9 @@ private:
     const RelightPlan::Data& m_plan;
     const AerialGrid& m_aerial1;
     float m_g[3] = {1, 1, 1}, m_hs = 1, m_beta = 0, m_moved = 0;
-    bool m_hunt = false, m_aerial = false;
+    bool m_hunt = false, m_aerial = false, m_shadow = false;
+    const ImageF *m_v0 = nullptr, *m_v1 = nullptr;
+    float m_d0[3] = {}, m_k0[3] = {}, m_d1[3] = {}, m_k1[3] = {}, m_inv_global[3] = {1, 1, 1}, m_max_k = 1;
 };
 
 class ForegroundPass final : public Pass {
@@ -194,6 +235,8 @@ public:
                                  {"moved", Varies::sun},
                                  {"vis1", Varies::sun},
                                  {"aerial1", Varies::sun},
+                                 {"plan.visibility0", Varies::photo},
+                                 {"buf.visibility", Varies::sun},
                                  {"sky", Varies::sun},
                                  {"settings.foreground", Varies::settings}},
                                 {"gain", "hunt_s", "beta", "foreground"},

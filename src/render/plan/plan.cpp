@@ -1,5 +1,6 @@
 // make_plan(): the scene-dependent part of relight() (see relight.cpp for the method).
 #include "render/plan/plan.h"
+#include "render/plan/lighting.h"
 
 #include <algorithm>
 #include <cmath>
@@ -117,7 +118,6 @@ double disc_visibility_alpha(const RelightPlan::Data& p, const glm::dvec3& sun, 
 // the mean of the sky's view factor (1 + n.up) / 2 is 3/4. So a low sun loses its light far
 // more slowly than on a horizontal plane, and the scene keeps the sun's (reddened) colour
 // rather than the sky's blue; the change stays monotonic in the elevation.
-namespace {
 void surface_light(const RelightPlan::Data& p, const glm::dvec3& sun, glm::dvec3& direct, glm::dvec3& diffuse) {
     const glm::dvec3 up = glm::normalize(p.camera_pos);
     atmosphere::Rgb e_normal, e_sky;
@@ -134,7 +134,6 @@ void surface_light(const RelightPlan::Data& p, const glm::dvec3& sun, glm::dvec3
         diffuse = e_sky_up;
     }
 }
-}  // namespace
 
 glm::dvec3 ground_irradiance(const RelightPlan::Data& p, const glm::dvec3& sun, double vis) {
     glm::dvec3 direct, diffuse;
@@ -243,10 +242,19 @@ Status check_plan_settings(const RelightPlan::Data& p, const RelightSettings& s)
         s.sun.default_elevation_deg != p.default_elevation_deg || s.sun.default_azimuth_deg != p.default_azimuth_deg ||
         s.sun.guess_original != p.guess_original_sun || s.aerial.enabled != p.aerial_requested ||
         (s.foreground.normals == "hemisphere") != p.hemisphere_normals || s.quality.scale != p.scale ||
-        s.clouds.mode != p.clouds_mode)
+        s.clouds.mode != p.clouds_mode || s.lighting.shadows != p.lighting_shadows ||
+        s.lighting.shafts != p.lighting_shafts)
         return Status::invalid_argument(
-            "relight: altitude, sun size, default sun, aerial perspective, foreground normals, quality scale or cloud "
-            "mode differ from the plan's; make a new plan");
+            "relight: altitude, sun size, default sun, aerial perspective, foreground normals, quality scale, cloud "
+            "mode, shadows or shafts differ from the plan's; make a new plan");
+    // Shadows and shafts at the original sun were made through the plan's cloud layer.
+    const clouds::CloudVolumeSettings &a = s.clouds.volume, &b = p.lighting_volume;
+    if ((p.lighting_shadows || p.lighting_shafts) &&
+        (a.base_m != b.base_m || a.top_m != b.top_m || a.type != b.type || a.extinction != b.extinction ||
+         a.wind_x_m != b.wind_x_m || a.wind_y_m != b.wind_y_m || s.clouds.coverage != p.lighting_coverage))
+        return Status::invalid_argument(
+            "relight: with shadows or shafts the cloud layer (base, top, type, density, wind, coverage) must be the "
+            "plan's; make a new plan");
     return Status::ok();
 }
 
@@ -421,6 +429,7 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
         p.aerial0 = aerial_grid(p, p.sun0, ctx);
     }
     SUNSHIFT_RETURN_IF_ERROR(plan_clouds(p, s, clouds, ctx, timings));
+    SUNSHIFT_RETURN_IF_ERROR(plan_lighting(p, s, ctx, timings));
     p.vis0 = disc_visibility(p, p.sun0, p.el0);
     p.irradiance0 = ground_irradiance(p, p.sun0, p.vis0);
     p.sun_power0 = p.vis0 * direct_illuminance(p, p.sun0);

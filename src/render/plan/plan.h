@@ -10,6 +10,7 @@
 
 #include <sunshift/clouds/volume.h>
 #include <sunshift/core/camera.h>
+#include <sunshift/lighting/shadow_map.h>
 #include <sunshift/render/relight.h>
 
 namespace sunshift::render {
@@ -162,6 +163,18 @@ struct RelightPlan::Data {
     /// colour at the cloud's edges.
     ImageF clear_fill;
 
+    // Lighting (plan/lighting.cpp; passes shadows and shafts), made when the settings ask for
+    // shadows or shafts (the plan depends on both flags).
+    bool lighting_shadows = false, lighting_shafts = false;
+    lighting::SceneGeometry geometry;  ///< the foreground's surface points
+    ImageF visibility0;                ///< sun visibility per pixel at the original sun (shadows)
+    int shaft_step = 4;                ///< frame pixels per shaft node
+    double shaft_far_m = 0;            ///< the shafts' reach along a view ray
+    ImageF shaft_keep0;                ///< shaft nodes at the original sun (3 channels)
+    /// The cloud volume's settings the plan's shadows and shafts were made with.
+    clouds::CloudVolumeSettings lighting_volume;
+    double lighting_coverage = 0;
+
     bool aerial_requested = false;         ///< the setting
     bool hemisphere_normals = true;        ///< foreground_normals == "hemisphere"
     bool aerial_perspective = false;       ///< ... and a depth map to apply it with
@@ -179,6 +192,8 @@ double disc_visibility(const RelightPlan::Data& p, const glm::dvec3& sun, double
 /// units), and the direct part's luminance.
 glm::dvec3 ground_irradiance(const RelightPlan::Data& p, const glm::dvec3& sun, double vis);
 double direct_illuminance(const RelightPlan::Data& p, const glm::dvec3& sun);
+/// The two parts of ground_irradiance: the direct sun (unoccluded) and the sky.
+void surface_light(const RelightPlan::Data& p, const glm::dvec3& sun, glm::dvec3& direct, glm::dvec3& diffuse);
 
 /// The aerial-perspective grid of the plan's camera for a sun direction.
 AerialGrid aerial_grid(const RelightPlan::Data& p, const glm::dvec3& sun, const ExecContext& ctx);

@@ -1,0 +1,244 @@
+// The lighting effects' per-photo part and the pieces the shadows and shafts passes share with
+// it (plan/lighting.h). The method of each piece is in include/sunshift/lighting/ and in the
+// comments of lighting.h; what is here is the wiring and the light shafts' march.
+#include "render/plan/lighting.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include <sunshift/core/parallel.h>
+#include <sunshift/core/rng.h>
+#include <sunshift/core/timer.h>
+
+#include "imaging/filters.h"
+
+namespace sunshift::render {
+
+CloudCasters::CloudCasters(const RelightPlan::Data& p, const RelightSettings& s) {
+    const std::string& mode = p.clouds_mode;
+    if (mode == "off" || mode == "remove" || !p.cloud_noise) return;
+    const double R = p.sky->luts().model.bottom_radius, alt = s.sky.altitude_m;
+    const CloudSettings& cs = s.clouds;
+    const bool has_mask = !p.scene->cloud_mask.empty() && !p.cloud_light_cover.empty();
+    if ((mode == "keep" || mode == "add" || mode == "paper") && has_mask) {
+        photo.emplace(p.cloud_light_cover, p.camera_settings, p.w, p.h);
+        if (mode != "paper" && p.slab_noise) {
+            clouds::CloudVolumeSettings vs = cs.volume;
+            vs.detail_distance_m = 0;
+            slab.emplace(*p.slab_noise, vs, R, alt);
+        } else {
+            volume.emplace(*p.cloud_noise, cs.volume, R, alt);
+        }
+        list.push_back({slab ? &*slab : &*volume, &*photo});
+    }
+    if (mode == "add" || mode == "procedural") {
+        if (!volume) volume.emplace(*p.cloud_noise, cs.volume, R, alt);
+        if (mode == "add" && !p.added_mask.empty())
+            added.emplace(p.added_light_cover, p.camera_settings, p.w, p.h);
+        else
+            added.emplace(*p.cloud_noise, cs.volume, cs.coverage);
+        list.push_back({&*volume, &*added});
+    }
+}
+
+std::vector<glm::vec3> cloud_fit_points(const RelightPlan::Data& p) {
+    std::vector<glm::vec3> pts;
+    const lighting::SceneGeometry& g = p.geometry;
+    for (int y = 0; y < g.h; y += 8)
+        for (int x = 0; x < g.w; x += 8)
+            if (g.valid[std::size_t(y) * std::size_t(g.w) + std::size_t(x)]) {
+                const float* q = g.position.pixel(x, y);
+                pts.emplace_back(q[0], q[1], q[2]);
+            }
+    pts.emplace_back(0.0f, 0.0f, 0.0f);
+    for (int j = 0; j <= 8; ++j)
+        for (int i = 0; i <= 8; ++i) {
+            const glm::dvec3 v = p.camera.direction(p.w * i / 8.0, p.h * j / 8.0);
+            pts.emplace_back(glm::vec3(v * p.shaft_far_m));
+        }
+    return pts;
+}
+
+ImageF sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* terrain,
+                      const lighting::CloudShadowMap* clouds, const ExecContext& ctx) {
+    const lighting::SceneGeometry& g = p.geometry;
+    ImageF vis(p.w, p.h, 1, 1.0f);
+    if (g.w != p.w || g.h != p.h) return vis;
+    constexpr float kNone = -1.0f;
+    parallel_tiles(Roi{0, 0, p.w, p.h}, ctx, [&](const Tile& t) {
+        for (int y = t.roi.y0; y < t.roi.y1; ++y)
+            for (int x = t.roi.x0; x < t.roi.x1; ++x) {
+                if (!g.valid[std::size_t(y) * std::size_t(g.w) + std::size_t(x)]) {
+                    vis.at(x, y, 0) = kNone;
+                    continue;
+                }
+                const float* q = g.position.pixel(x, y);
+                float n[3];
+                const bool has_n = lighting::surface_normal(g, x, y, 2, n);
+                float v = terrain ? terrain->visibility(q, has_n ? n : nullptr) : 1.0f;
+                if (clouds && v > 0.0f) v *= clouds->transmittance(q);
+                vis.at(x, y, 0) = v;
+            }
+    });
+    // Pixels without a surface: the nearest surface pixel below (the foreground lies under
+    // the sky), else above, else 1. Column by column: exact in any order.
+    imaging::parallel_ranges(p.w, ctx, [&](int x0, int x1) {
+        for (int x = x0; x < x1; ++x) {
+            float carry = kNone;
+            for (int y = p.h - 1; y >= 0; --y) {
+                float& v = vis.at(x, y, 0);
+                if (v != kNone) carry = v;
+                else if (carry != kNone) v = carry;
+            }
+            carry = kNone;
+            for (int y = 0; y < p.h; ++y) {
+                float& v = vis.at(x, y, 0);
+                if (v != kNone) carry = v;
+                else v = carry != kNone ? carry : 1.0f;
+            }
+        }
+    });
+    return vis;
+}
+
+namespace {
+
+// In-scatter from the camera to distance t along the view rays of image nodes every kStep
+// pixels, at kBins distances log-spaced over [near, far], plus the whole ray (the sky's
+// radiance) in the last slot: (kBins + 1) x 3 floats a node, render units.
+struct InScatterTable {
+    static constexpr int kStep = 48, kBins = 17;
+    int gw = 0, gh = 0;
+    double near = 1, far = 1;
+    ImageF values;
+
+    InScatterTable(const RelightPlan::Data& p, const glm::dvec3& sun, double near_m, double far_m, const ExecContext& ctx)
+        : near(near_m), far(far_m) {
+        gw = (p.w + kStep - 1) / kStep + 1;
+        gh = (p.h + kStep - 1) / kStep + 1;
+        values = ImageF(gw, gh, (kBins + 1) * 3);
+        parallel_tiles(Roi{0, 0, gw, gh}, ctx, [&](const Tile& t) {
+            for (int j = t.roi.y0; j < t.roi.y1; ++j)
+                for (int i = t.roi.x0; i < t.roi.x1; ++i) {
+                    const glm::dvec3 v = p.camera.direction(std::min<double>(p.w, i * kStep), std::min<double>(p.h, j * kStep));
+                    float* o = values.pixel(i, j);
+                    for (int b = 0; b < kBins; ++b) {
+                        const double d = near * std::pow(far / near, double(b) / (kBins - 1));
+                        atmosphere::Rgb tr;
+                        const atmosphere::Rgb l = p.sky->sky_radiance_to_point(p.camera_pos, p.camera_pos + d * v, sun, &tr);
+                        for (int c = 0; c < 3; ++c) o[3 * b + c] = float(l[c]);
+                    }
+                    const atmosphere::Rgb total = p.sky->sky_radiance(p.camera_pos, v, sun);
+                    for (int c = 0; c < 3; ++c) o[3 * kBins + c] = float(std::max(total[c], double(o[3 * (kBins - 1) + c])));
+                }
+        });
+    }
+
+    // The node values bilinear at pixel (x, y): (kBins + 1) x 3 floats into out.
+    void at(int x, int y, float* out) const {
+        const float fx = std::min(float(x) / kStep, float(gw - 1)), fy = std::min(float(y) / kStep, float(gh - 1));
+        const int x0 = std::min(int(fx), gw - 2), y0 = std::min(int(fy), gh - 2);
+        const float tx = fx - float(x0), ty = fy - float(y0);
+        const float *a = values.pixel(x0, y0), *b = values.pixel(x0 + 1, y0), *c = values.pixel(x0, y0 + 1),
+                    *d = values.pixel(x0 + 1, y0 + 1);
+        for (int k = 0; k < (kBins + 1) * 3; ++k) {
+            const float top = a[k] + tx * (b[k] - a[k]), bot = c[k] + tx * (d[k] - c[k]);
+            out[k] = top + ty * (bot - top);
+        }
+    }
+};
+
+}  // namespace
+
+ImageF shaft_keep(const RelightPlan::Data& p, const glm::dvec3& sun, const lighting::ShadowMap* terrain,
+                  const lighting::CloudShadowMap* clouds, const lighting::ShaftSettings& st, std::uint64_t seed,
+                  std::uint32_t frame, const ExecContext& ctx) {
+    const int k = p.shaft_step;
+    const int gw = (p.w + k - 1) / k, gh = (p.h + k - 1) / k;
+    ImageF keep(gw, gh, 3, 1.0f);
+    if (p.shaft_far_m <= st.near_m || (!terrain && !clouds)) return keep;
+    const double near = st.near_m, far = p.shaft_far_m;
+    const InScatterTable table(p, sun, near, far, ctx);
+    const ImageF& alpha = p.scene->sky_alpha;
+    const ImageF& depth = p.scene->depth;
+    const int n = st.steps;
+    const double log_ratio = std::log(far / near);
+    const float max_loss = float(st.max_loss);
+    const double eye_m = p.scene->settings.depth.camera_height_m;
+    parallel_tiles(Roi{0, 0, gw, gh}, ctx, [&](const Tile& t) {
+        float s_node[(InScatterTable::kBins + 1) * 3];
+        for (int j = t.roi.y0; j < t.roi.y1; ++j)
+            for (int i = t.roi.x0; i < t.roi.x1; ++i) {
+                const int x = std::min(p.w - 1, i * k + k / 2), y = std::min(p.h - 1, j * k + k / 2);
+                if (alpha.at(x, y, 0) <= 0.02f) continue;  // foreground: no shafts drawn
+                table.at(x, y, s_node);
+                const glm::dvec3 v = p.camera.direction(x + 0.5, y + 0.5);
+                // The ray ends at the pixel's cloud (the scene's metric depth there), at the reach,
+                // or, looking down (haze over a valley the sky mask holds), where it meets the
+                // depth prior's ground plane: no air below it to scatter.
+                double t_end = std::clamp(double(depth.at(x, y, 0)), near, far);
+                if (v.z < 0.0) t_end = std::min(t_end, std::max(near, eye_m / -v.z));
+                const float jitter = rng_for(seed, StageId::shafts, x, y, 0, frame).uniform();
+                // S at boundary b of n segments (log-spaced), from the table's bins.
+                auto s_at = [&](double tb, float out[3]) {
+                    const double fb = std::log(tb / near) / log_ratio * (InScatterTable::kBins - 1);
+                    const int b0 = std::clamp(int(fb), 0, InScatterTable::kBins - 2);
+                    const float w = float(std::clamp(fb - b0, 0.0, 1.0));
+                    for (int c = 0; c < 3; ++c) out[c] = s_node[3 * b0 + c] + w * (s_node[3 * (b0 + 1) + c] - s_node[3 * b0 + c]);
+                };
+                float loss[3] = {0, 0, 0}, s_prev[3];
+                s_at(near, s_prev);
+                for (int s = 0; s < n; ++s) {
+                    const double ta = near * std::exp(log_ratio * s / n);
+                    if (ta >= t_end) break;
+                    const double tb = std::min(t_end, near * std::exp(log_ratio * (s + 1) / n));
+                    const double tm = ta * std::pow(tb / ta, double(jitter));
+                    const float q[3] = {float(v.x * tm), float(v.y * tm), float(v.z * tm)};
+                    float vis = terrain ? terrain->visibility_point(q) : 1.0f;
+                    if (clouds && vis > 0.0f) vis *= clouds->transmittance(q);
+                    float s_next[3];
+                    s_at(tb, s_next);
+                    for (int c = 0; c < 3; ++c) {
+                        loss[c] += (1.0f - vis) * std::max(0.0f, s_next[c] - s_prev[c]);
+                        s_prev[c] = s_next[c];
+                    }
+                }
+                float* o = keep.pixel(i, j);
+                for (int c = 0; c < 3; ++c) {
+                    const float total = s_node[3 * InScatterTable::kBins + c];
+                    o[c] = total > 0.0f ? 1.0f - std::min(max_loss, loss[c] / total) : 1.0f;
+                }
+            }
+    });
+    return keep;
+}
+
+Status plan_lighting(RelightPlan::Data& p, const RelightSettings& s, const ExecContext& ctx, StageTimings* timings) {
+    const lighting::LightingSettings& ls = s.lighting;
+    p.lighting_shadows = ls.shadows;
+    p.lighting_shafts = ls.shafts;
+    p.lighting_volume = s.clouds.volume;
+    p.lighting_coverage = s.clouds.coverage;
+    if (!ls.shadows && !ls.shafts) return Status::ok();
+    ScopedTimer tm(timings, "Plan: lighting (original sun)");
+    p.geometry = lighting::reconstruct(p.scene->depth, p.scene->sky_alpha, p.camera, ctx);
+    p.shaft_step = ls.shaft.scale > 0 ? ls.shaft.scale : std::max(1, 4 / p.scale);
+    // The shafts' reach: past the farthest surface (terrain shadows end there), and through
+    // the air under the clouds when they cast shadows.
+    const CloudCasters casters(p, s);
+    p.shaft_far_m = std::max(1000.0, 1.05 * p.geometry.far_m);
+    if (!casters.list.empty()) p.shaft_far_m = std::max(p.shaft_far_m, 30000.0);
+    const double R = p.sky->luts().model.bottom_radius;
+    const lighting::ShadowMap terrain(p.geometry, p.sun0, ls.shadow, ctx);
+    std::optional<lighting::CloudShadowMap> cloud_map;
+    if (!casters.list.empty())
+        cloud_map.emplace(casters.list, p.sun0, cloud_fit_points(p), R, s.sky.altitude_m, ls.shadow, ctx);
+    const lighting::CloudShadowMap* cm = cloud_map ? &*cloud_map : nullptr;
+    if (ls.shadows) p.visibility0 = sun_visibility(p, &terrain, cm, ctx);
+    if (ls.shafts) p.shaft_keep0 = shaft_keep(p, p.sun0, &terrain, cm, ls.shaft, ctx.seed(), 0, ctx);
+    return Status::ok();
+}
+
+}  // namespace sunshift::render

@@ -1,0 +1,56 @@
+// Internal: the lighting effects' per-photo part (plan) and the pieces the shadows and shafts
+// passes share with it, so that the original and the new sun go through the same code (an
+// unmoved sun then changes nothing, bit for bit).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <sunshift/clouds/march.h>
+#include <sunshift/lighting/cloud_shadow.h>
+#include <sunshift/lighting/shadow_map.h>
+
+#include "render/plan/plan.h"
+
+namespace sunshift::render {
+
+/// The clouds of the frame as the light sees them (what casts cloud shadows), by cloud mode:
+/// keep, paper: the photo's clouds (the structureless slab, or the volume for paper, where
+/// the light coverage says: the soft mask projected along the view rays); add: those and the
+/// added clouds (painted or procedural); procedural: the procedural clouds; remove, off: none.
+struct CloudCasters {
+    std::optional<clouds::CloudVolume> slab, volume;
+    std::optional<clouds::CoverageField> photo, added;
+    std::vector<lighting::CloudCaster> list;
+    CloudCasters(const RelightPlan::Data& p, const RelightSettings& s);
+    CloudCasters(const CloudCasters&) = delete;
+    CloudCasters& operator=(const CloudCasters&) = delete;
+};
+
+/// The points the clouds' shadow map must cover: every 8th surface point each way, the
+/// camera, and the ends of the view rays of a 9 x 9 grid over the frame at the shafts' reach.
+std::vector<glm::vec3> cloud_fit_points(const RelightPlan::Data& p);
+
+/// Sun visibility per frame pixel: terrain shadow (PCF) x cloud transmittance at the pixel's
+/// surface point; pixels without a surface (sky, the soft edge) take the value of the
+/// nearest surface pixel below them in their column (above, if none is below), or 1.
+ImageF sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* terrain,
+                      const lighting::CloudShadowMap* clouds, const ExecContext& ctx);
+
+/// Light shafts at the nodes of the plan's shaft grid (one per shaft_step x shaft_step frame
+/// pixels, at the block's centre), 3 channels: the fraction of the sky's in-scatter that
+/// stays, 1 - min(max_loss, L / S), L = sum_i (1 - V(t_i)) (S(t_{i+1}) - S(t_i)) over
+/// `steps` log-spaced segments of the view ray from near_m to the shafts' reach (or the
+/// pixel's cloud, nearer), S(t) the atmosphere's in-scatter from the camera to distance t for
+/// `sun`, V the visibility of the segment's jittered point (terrain map, unfiltered, x cloud
+/// transmittance); 1 for foreground nodes. Bruneton's light shafts drop the in-scatter of the
+/// shadowed segment the same way (single and multiple scattering together).
+ImageF shaft_keep(const RelightPlan::Data& p, const glm::dvec3& sun, const lighting::ShadowMap* terrain,
+                  const lighting::CloudShadowMap* clouds, const lighting::ShaftSettings& settings,
+                  std::uint64_t seed, std::uint32_t frame, const ExecContext& ctx);
+
+/// The lighting part of the plan (shadows, shafts at the original sun), when enabled.
+Status plan_lighting(RelightPlan::Data& p, const RelightSettings& settings, const ExecContext& ctx,
+                     StageTimings* timings);
+
+}  // namespace sunshift::render
