@@ -7,6 +7,7 @@ add_executable(sunshift_bench
     clouds_bench.cpp
     core_bench.cpp
     io_bench.cpp
+    lighting_bench.cpp
     render_bench.cpp
 )
 target_link_libraries(sunshift_bench PRIVATE sunshift::sunshift benchmark::benchmark)

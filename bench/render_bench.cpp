@@ -112,6 +112,48 @@ void BM_CloudyFrame1210x907(benchmark::State& state) {
 }
 BENCHMARK(BM_CloudyFrame1210x907)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
+// The lighting effects (issue 17) on the cloudy photo, clouds kept: shadows (terrain shadow
+// map + cloud shadows), light shafts and the lens flare, a frame as `sunshift render --effects
+// all` makes it (plan included: the original sun's shadows and shafts are the plan's) and a
+// frame with the plan reused (arg 1: what a sequence or a sun drag pays). The counters are
+// every stage's mean (ms): "Shadows: shadow map", "Shadows: lookups", "Light shafts: ...",
+// "Lens flare", "Plan: lighting (original sun)".
+void BM_EffectsFrame1210x907(benchmark::State& state) {
+    const Setup& s = setup();
+    const ExecContext ctx(ExecSettings{2, 64, 0});
+    const atmosphere::Sky sky(s.luts);
+    render::RelightSettings plan_settings;
+    plan_settings.sun.placement = render::SunPlacement::angles;
+    plan_settings.lighting.shadows = plan_settings.lighting.shafts = plan_settings.lighting.flare = true;
+    const bool reuse = state.range(0) == 1;
+    render::RelightPlan plan;
+    if (reuse && !render::make_plan(s.cloudy.photo, s.cloudy.scene, sky, plan_settings, ctx, plan, nullptr, &s.clouds).is_ok()) {
+        state.SkipWithError("plan failed");
+        return;
+    }
+    render::Frame reused;
+    std::map<std::string, double> stage_ms;
+    int k = 0;
+    for (auto _ : state) {
+        render::RelightSettings rs = plan_settings;
+        rs.sun.azimuth_deg = -15.0;
+        rs.sun.elevation_deg = 12.0 - 0.1 * (k++ % 50);
+        StageTimings t;
+        render::Frame fresh;
+        const bool ok = reuse ? render::relight(plan, rs, ctx, reused, &t).is_ok()
+                              : render::relight(s.cloudy.photo, s.cloudy.scene, sky, rs, ctx, fresh, &t, &s.clouds).is_ok();
+        if (!ok) {
+            state.SkipWithError("relight failed");
+            return;
+        }
+        for (const auto& [name, ms] : t.entries()) stage_ms[name] += ms;
+    }
+    for (const auto& [name, ms] : stage_ms)
+        state.counters[name] = benchmark::Counter(ms / double(state.iterations()));
+    state.SetItemsProcessed(state.iterations() * 1210 * 907);
+}
+BENCHMARK(BM_EffectsFrame1210x907)->ArgName("plan_reused")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 // The cloudy photo as the interactive preview renders it: quarter scale (302 x 227), the plan
 // made once; keep (arg 0) and procedural clouds of coverage 0.4 (arg 1). The "Clouds" counters
 // are the cloud pass's share (target: 20 ms on 2 cores).

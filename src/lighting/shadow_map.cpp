@@ -83,6 +83,11 @@ SceneGeometry reconstruct(const ImageF& depth, const ImageF& sky_alpha, const Pi
         }
     });
     for (float f : row_far) g.far_m = std::max(g.far_m, double(f));
+    g.normal = ImageF(g.w, g.h, 3, 0.0f);
+    imaging::parallel_ranges(g.h, ctx, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y)
+            for (int x = 0; x < g.w; ++x) (void)surface_normal(g, x, y, 2, g.normal.pixel(x, y));
+    });
     return g;
 }
 
@@ -130,9 +135,9 @@ SunFrame::SunFrame(const glm::dvec3& sun) : s(glm::normalize(sun)) {
     b = glm::cross(s, a);
 }
 
-ShadowMap::ShadowMap(const SceneGeometry& g, const glm::dvec3& sun,
-                     const ShadowSettings& st, const ExecContext& ctx)
-    : m_frame(sun), m_pcf(st.pcf_radius) {
+ShadowMap::ShadowMap(const SceneGeometry& g, const glm::dvec3& sun, const ShadowSettings& st, const ExecContext& ctx,
+                     std::vector<float> storage)
+    : m_frame(sun), m_pcf(st.pcf_radius), m_depth(std::move(storage)) {
     for (int c = 0; c < 3; ++c) {
         m_a[c] = float(m_frame.a[c]);
         m_b[c] = float(m_frame.b[c]);
@@ -188,7 +193,11 @@ ShadowMap::ShadowMap(const SceneGeometry& g, const glm::dvec3& sun,
         vx.u = (vx.u - m_u0) * m_inv_texel;
         vx.v = (vx.v - m_v0) * m_inv_texel;
     }
-    m_depth.assign(std::size_t(m_w) * std::size_t(m_h), kInf);
+    // Cleared in parallel bands (first touch spread over the threads).
+    m_depth.resize(std::size_t(m_w) * std::size_t(m_h));
+    imaging::parallel_ranges(m_h, ctx, [&](int y0, int y1) {
+        std::fill(m_depth.begin() + std::ptrdiff_t(y0) * m_w, m_depth.begin() + std::ptrdiff_t(y1) * m_w, kInf);
+    });
 
     // Triangles: id = 2 (cell index) + half. A triangle is kept when its three vertices have
     // a surface and the camera does not see it edge-on; its bias comes from its depth slope.
@@ -207,7 +216,7 @@ ShadowMap::ShadowMap(const SceneGeometry& g, const glm::dvec3& sun,
     };
     std::vector<float> tri_bias(std::size_t(cw) * std::size_t(ch) * 2, -1.0f);  // < 0: not drawn
     std::vector<std::vector<std::vector<std::uint32_t>>> bins(static_cast<std::size_t>(kChunks));
-    const float edge_cos = float(st.edge_cos);
+    const float edge_cos2 = float(st.edge_cos * st.edge_cos);
     imaging::parallel_ranges(kChunks, ctx, [&](int k0, int k1) {
         for (int k = k0; k < k1; ++k) {
             auto& chunk = bins[std::size_t(k)];
@@ -222,9 +231,10 @@ ShadowMap::ShadowMap(const SceneGeometry& g, const glm::dvec3& sun,
                         const Vertex &a = vert[std::size_t(i0)], &b = vert[std::size_t(i1)], &c = vert[std::size_t(i2)];
                         if (!a.ok || !b.ok || !c.ok) continue;
                         const glm::vec3 pa = world[std::size_t(i0)], pb = world[std::size_t(i1)], pc = world[std::size_t(i2)];
+                        // Edge-on test, squared: (n.v)^2 < cos^2 |n|^2 |v|^2.
                         const glm::vec3 n = glm::cross(pb - pa, pc - pa), view = pa + pb + pc;
-                        const float nl = glm::length(n) * glm::length(view);
-                        if (!(nl > 0.0f) || std::fabs(glm::dot(n, view)) < edge_cos * nl) continue;
+                        const float nv = glm::dot(n, view), nl2 = glm::dot(n, n) * glm::dot(view, view);
+                        if (!(nl2 > 0.0f) || nv * nv < edge_cos2 * nl2) continue;
                         // Depth slope per texel: the plane z(u, v) through the three vertices.
                         const float area = (b.u - a.u) * (c.v - a.v) - (b.v - a.v) * (c.u - a.u);
                         if (std::fabs(area) < 1e-9f) continue;  // edge-on from the sun: covers nothing
@@ -278,28 +288,73 @@ float ShadowMap::compare_bilinear(float u, float v, float z, float dzdu, float d
     return top + tv * (bot - top);
 }
 
+// Depth slope of the receiver's plane, metres of depth per texel: n.(du a + dv b - dz s) = 0.
+void ShadowMap::plane_slope(const float* n, float& dzdu, float& dzdv) const {
+    dzdu = dzdv = 0.0f;
+    if (!n) return;
+    const float na = n[0] * m_a[0] + n[1] * m_a[1] + n[2] * m_a[2];
+    const float nb = n[0] * m_b[0] + n[1] * m_b[1] + n[2] * m_b[2];
+    const float ns = n[0] * m_s[0] + n[1] * m_s[1] + n[2] * m_s[2];
+    const float texel = float(m_texel), limit = 20.0f * texel;
+    if (std::fabs(ns) > 1e-6f) {
+        dzdu = std::clamp(na / ns * texel, -limit, limit);
+        dzdv = std::clamp(nb / ns * texel, -limit, limit);
+    }
+}
+
+float ShadowMap::visibility_taps(const float p[3], const float* n) const {
+    if (m_depth.empty()) return 1.0f;
+    float u, v, z;
+    to_map(p, u, v, z);
+    float dzdu, dzdv;
+    plane_slope(n, dzdu, dzdv);
+    const int r = m_pcf;
+    float sum = 0.0f;
+    for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx)
+            sum += compare_bilinear(u + float(dx), v + float(dy), z + dzdu * float(dx) + dzdv * float(dy), dzdu, dzdv);
+    return sum / float((2 * r + 1) * (2 * r + 1));
+}
+
 float ShadowMap::visibility(const float p[3], const float* n) const {
     if (m_depth.empty()) return 1.0f;
     float u, v, z;
     to_map(p, u, v, z);
     const int r = m_pcf;
     if (u < -float(r) - 1.0f || v < -float(r) - 1.0f || u > float(m_w + r + 1) || v > float(m_h + r + 1)) return 1.0f;
-    // Depth slope of the receiver's plane, metres of depth per texel: n.(du a + dv b - dz s) = 0.
-    float dzdu = 0.0f, dzdv = 0.0f;
-    if (n) {
-        const float na = n[0] * m_a[0] + n[1] * m_a[1] + n[2] * m_a[2];
-        const float nb = n[0] * m_b[0] + n[1] * m_b[1] + n[2] * m_b[2];
-        const float ns = n[0] * m_s[0] + n[1] * m_s[1] + n[2] * m_s[2];
-        const float texel = float(m_texel), limit = 20.0f * texel;
-        if (std::fabs(ns) > 1e-6f) {
-            dzdu = std::clamp(na / ns * texel, -limit, limit);
-            dzdv = std::clamp(nb / ns * texel, -limit, limit);
-        }
+    float dzdu, dzdv;
+    plane_slope(n, dzdu, dzdv);
+    // The (2 r + 1)^2 bilinear taps one texel apart read the (2 r + 2)^2 texels around the
+    // point; each texel's comparison (against the receiver plane at its centre) is the same in
+    // every tap that reads it, so the sum is those comparisons with separable tent weights:
+    // column x0 - r + i gets (1 - tu) from the tap whose left texel it is and tu from the one
+    // whose right texel it is.
+    const float fu = u - 0.5f, fv = v - 0.5f;
+    const float iu = std::floor(fu), iv = std::floor(fv);
+    const float tu = fu - iu, tv = fv - iv;
+    const int x0 = int(iu) - r, y0 = int(iv) - r, taps = 2 * r + 2;
+    float wx[8], wy[8];
+    for (int i = 0; i < taps; ++i) {
+        wx[i] = (i < taps - 1 ? 1.0f - tu : 0.0f) + (i > 0 ? tu : 0.0f);
+        wy[i] = (i < taps - 1 ? 1.0f - tv : 0.0f) + (i > 0 ? tv : 0.0f);
     }
     float sum = 0.0f;
-    for (int dy = -r; dy <= r; ++dy)
-        for (int dx = -r; dx <= r; ++dx)
-            sum += compare_bilinear(u + float(dx), v + float(dy), z + dzdu * float(dx) + dzdv * float(dy), dzdu, dzdv);
+    for (int j = 0; j < taps; ++j) {
+        const int y = y0 + j;
+        float row = 0.0f;
+        const float zrow = z + dzdv * (float(y) + 0.5f - v);
+        if (y < 0 || y >= m_h) {
+            for (int i = 0; i < taps; ++i) row += wx[i];
+        } else {
+            const float* d = &m_depth[std::size_t(y) * std::size_t(m_w)];
+            for (int i = 0; i < taps; ++i) {
+                const int x = x0 + i;
+                const float zt = zrow + dzdu * (float(x) + 0.5f - u);
+                row += (x < 0 || x >= m_w || zt <= d[x]) ? wx[i] : 0.0f;
+            }
+        }
+        sum += wy[j] * row;
+    }
     return sum / float((2 * r + 1) * (2 * r + 1));
 }
 

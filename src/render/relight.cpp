@@ -164,6 +164,7 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
         }
         if (!st.is_ok()) return st;
     }
+    if (f.shadow1) buf.shadow_storage = f.shadow1->release_storage();  // the next frame's map
     frame.buffers = std::move(buf);
     return Status::ok();
 }

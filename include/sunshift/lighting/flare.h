@@ -7,9 +7,11 @@
 //              for 0) with a soft edge and a brighter rim, tinted by the coatings (a fixed
 //              table of warm and cool tints);
 //   halo       a thin ring of radius 0.4 h around the sun, its red edge outside its blue one
-//              (the dispersion of the ring's reflection);
+//              (the dispersion of the ring's reflection), profile (1 - t^2 / 9)^4 (t the
+//              distance from the ring in widths of 0.012 h: a Gaussian's shape, no exp);
 //   starburst  diffraction at the aperture's blades: 2 k spikes from the sun (k = blades for
-//              odd blades, blades / 2 for even ones), |cos(k phi)|^48 e^(-r / 0.18 h).
+//              odd blades, blades / 2 for even ones), |cos(k phi)|^48 e^(-r / L) min(1, 0.02 h / r) (1 - (r / 1.5 L)^2)^2,
+//              L = 0.18 h, out to 1.5 L.
 // Everything is scaled by strength x the visible fraction of the sun's disc (0 behind the
 // foreground, a cloud or the horizon) x a brightness b = clamp(log10(L_sun / L_sky) / 5, 0, 1)
 // (the disc's luminance over the mean sky's: about 1e5 from noon to a sun a degree up, less as

@@ -11,8 +11,9 @@ namespace sunshift::lighting {
 struct ShadowSettings {
     int map_size = 2048;  ///< texels along the map's long side, [64, 8192]
     /// The depth grid is rasterised as a mesh of one vertex every `grid_step` frame pixels
-    /// (2: a quarter of the vertices of a per-pixel mesh, triangles of 2 x 2 pixels), [1, 8].
-    int grid_step = 2;
+    /// (3: a ninth of the vertices of a per-pixel mesh, 245 K triangles at 1210 x 907; the
+    /// classical depth is smooth at that scale), [1, 8].
+    int grid_step = 3;
     /// Triangles seen edge-on by the camera, |n . view| below this, are depth
     /// discontinuities (the "curtain" between a ridge and what is behind it, or flat ground
     /// at grazing view, which casts nothing) and are not rasterised, [0, 0.5].

@@ -53,6 +53,7 @@ namespace sunshift::lighting {
 struct SceneGeometry {
     int w = 0, h = 0;
     ImageF position;        ///< 3 channels
+    ImageF normal;          ///< 3 channels: surface_normal(.., 2, ..), (0, 0, 0) where it has none
     std::vector<std::uint8_t> valid;  ///< w x h
     double far_m = 0;       ///< farthest surface point from the camera
     bool empty() const { return far_m <= 0; }
@@ -79,8 +80,14 @@ public:
     /// Build for the scene and the sun direction (camera frame, unit). An empty geometry or a
     /// sun below the ground plane's horizon still builds (everything visible, or nothing
     /// rasterised).
+    /// `storage`: memory to reuse for the texels (a previous map's, release_storage()).
     ShadowMap(const SceneGeometry& geometry, const glm::dvec3& sun, const ShadowSettings& settings,
-              const ExecContext& ctx);
+              const ExecContext& ctx, std::vector<float> storage = {});
+    /// Give the texels' memory away (the map is empty after).
+    std::vector<float> release_storage() {
+        m_w = m_h = 0;
+        return std::move(m_depth);
+    }
 
     bool empty() const { return m_depth.empty(); }
     /// Visibility toward the sun in [0, 1] of a point (camera frame, metres), PCF filtered.
@@ -88,6 +95,9 @@ public:
     /// receiver's plane at the tap instead of the point's (receiver-plane depth bias,
     /// Isidoro 2006): a surface the sun grazes then does not shadow itself across the filter.
     float visibility(const float p[3], const float* n = nullptr) const;
+    /// The same PCF tap by tap ((2 r + 1)^2 bilinear comparisons: 4 (2 r + 1)^2 texel reads
+    /// for visibility()'s (2 r + 2)^2): the reference the fast path is tested against.
+    float visibility_taps(const float p[3], const float* n = nullptr) const;
     /// Unfiltered: 1 if the point's depth is at most the map's at its texel (or outside).
     float visibility_point(const float p[3]) const;
 
@@ -102,6 +112,7 @@ public:
 private:
     void to_map(const float p[3], float& u, float& v, float& z) const;
     float compare_bilinear(float u, float v, float z, float dzdu, float dzdv) const;
+    void plane_slope(const float* n, float& dzdu, float& dzdv) const;
 
     SunFrame m_frame;
     float m_a[3] = {}, m_b[3] = {}, m_s[3] = {};

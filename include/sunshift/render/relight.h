@@ -34,6 +34,7 @@ double guess_sun_elevation(const std::array<double, 3>& sky_mean);
 struct FrameBuffers {
     ImageF sky_half, sky_small, layer_b, reduce_tmp, cloud_colour, cloud_over, cloud_depth, visibility, shaft;
     std::vector<ImageF> pyramid, collapse;
+    std::vector<float> shadow_storage;  ///< the shadow map's texels
 };
 
 /// One relit frame and its layers (all linear, photo-relative units).

@@ -52,7 +52,7 @@ public:
         const lighting::LightingSettings& ls = f.settings.lighting;
         {
             ScopedTimer tm(f.timings, "shadow map");
-            f.shadow1.emplace(p.geometry, f.sun1, ls.shadow, f.ctx);
+            f.shadow1.emplace(p.geometry, f.sun1, ls.shadow, f.ctx, std::move(f.buf.shadow_storage));
         }
         const CloudCasters casters(p, f.settings);
         if (!casters.list.empty()) {
@@ -63,7 +63,7 @@ public:
         if (!p.lighting_shadows) return Status::ok();
         {
             ScopedTimer tm(f.timings, "lookups");
-            f.buf.visibility = sun_visibility(p, &*f.shadow1, f.cloud_shadow1 ? &*f.cloud_shadow1 : nullptr, f.ctx);
+            sun_visibility(p, &*f.shadow1, f.cloud_shadow1 ? &*f.cloud_shadow1 : nullptr, f.ctx, f.buf.visibility);
         }
         f.shadows = true;
         f.frame.shadow_triangles = f.shadow1->triangles();

@@ -13,6 +13,7 @@
 #include <sunshift/core/timer.h>
 
 #include "imaging/filters.h"
+#include "imaging/pyramid.h"
 
 namespace sunshift::render {
 
@@ -61,11 +62,14 @@ std::vector<glm::vec3> cloud_fit_points(const RelightPlan::Data& p) {
     return pts;
 }
 
-ImageF sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* terrain,
-                      const lighting::CloudShadowMap* clouds, const ExecContext& ctx) {
+void sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* terrain,
+                    const lighting::CloudShadowMap* clouds, const ExecContext& ctx, ImageF& vis) {
     const lighting::SceneGeometry& g = p.geometry;
-    ImageF vis(p.w, p.h, 1, 1.0f);
-    if (g.w != p.w || g.h != p.h) return vis;
+    imaging::ensure_size(vis, p.w, p.h, 1);
+    if (g.w != p.w || g.h != p.h) {
+        std::fill(vis.data().begin(), vis.data().end(), 1.0f);
+        return;
+    }
     constexpr float kNone = -1.0f;
     parallel_tiles(Roi{0, 0, p.w, p.h}, ctx, [&](const Tile& t) {
         for (int y = t.roi.y0; y < t.roi.y1; ++y)
@@ -75,32 +79,38 @@ ImageF sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* ter
                     continue;
                 }
                 const float* q = g.position.pixel(x, y);
-                float n[3];
-                const bool has_n = lighting::surface_normal(g, x, y, 2, n);
+                const float* n = g.normal.pixel(x, y);
+                const bool has_n = n[0] != 0.0f || n[1] != 0.0f || n[2] != 0.0f;
                 float v = terrain ? terrain->visibility(q, has_n ? n : nullptr) : 1.0f;
                 if (clouds && v > 0.0f) v *= clouds->transmittance(q);
                 vis.at(x, y, 0) = v;
             }
     });
     // Pixels without a surface: the nearest surface pixel below (the foreground lies under
-    // the sky), else above, else 1. Column by column: exact in any order.
-    imaging::parallel_ranges(p.w, ctx, [&](int x0, int x1) {
-        for (int x = x0; x < x1; ++x) {
-            float carry = kNone;
-            for (int y = p.h - 1; y >= 0; --y) {
-                float& v = vis.at(x, y, 0);
-                if (v != kNone) carry = v;
-                else if (carry != kNone) v = carry;
+    // the sky), else above, else 1. Row sweeps over blocks of columns, a carry per column
+    // (cache-friendly; exact in any order).
+    constexpr int kCols = 128;
+    imaging::parallel_ranges((p.w + kCols - 1) / kCols, ctx, [&](int b0, int b1) {
+        const int xa = b0 * kCols, xb = std::min(p.w, b1 * kCols);
+        std::vector<float> carry(std::size_t(xb - xa), kNone);
+        for (int y = p.h - 1; y >= 0; --y) {
+            float* v = vis.row(y);
+            for (int x = xa; x < xb; ++x) {
+                float& c = carry[std::size_t(x - xa)];
+                if (v[x] != kNone) c = v[x];
+                else v[x] = c;
             }
-            carry = kNone;
-            for (int y = 0; y < p.h; ++y) {
-                float& v = vis.at(x, y, 0);
-                if (v != kNone) carry = v;
-                else v = carry != kNone ? carry : 1.0f;
+        }
+        std::fill(carry.begin(), carry.end(), kNone);
+        for (int y = 0; y < p.h; ++y) {
+            float* v = vis.row(y);
+            for (int x = xa; x < xb; ++x) {
+                float& c = carry[std::size_t(x - xa)];
+                if (v[x] != kNone) c = v[x];
+                else v[x] = c != kNone ? c : 1.0f;
             }
         }
     });
-    return vis;
 }
 
 namespace {
@@ -167,6 +177,16 @@ ImageF shaft_keep(const RelightPlan::Data& p, const glm::dvec3& sun, const light
     const double log_ratio = std::log(far / near);
     const float max_loss = float(st.max_loss);
     const double eye_m = p.scene->settings.depth.camera_height_m;
+    // The segments' boundaries, log-spaced over [near, far], and their table bins.
+    std::vector<float> bound_t(std::size_t(n) + 1), bound_w(std::size_t(n) + 1);
+    std::vector<int> bound_bin(std::size_t(n) + 1);
+    for (int b = 0; b <= n; ++b) {
+        bound_t[std::size_t(b)] = float(near * std::exp(log_ratio * b / n));
+        const double fb = double(b) / n * (InScatterTable::kBins - 1);
+        bound_bin[std::size_t(b)] = std::min(int(fb), InScatterTable::kBins - 2);
+        bound_w[std::size_t(b)] = float(fb - bound_bin[std::size_t(b)]);
+    }
+    const double step_ratio = std::exp(log_ratio / n);
     parallel_tiles(Roi{0, 0, gw, gh}, ctx, [&](const Tile& t) {
         float s_node[(InScatterTable::kBins + 1) * 3];
         for (int j = t.roi.y0; j < t.roi.y1; ++j)
@@ -181,25 +201,32 @@ ImageF shaft_keep(const RelightPlan::Data& p, const glm::dvec3& sun, const light
                 double t_end = std::clamp(double(depth.at(x, y, 0)), near, far);
                 if (v.z < 0.0) t_end = std::min(t_end, std::max(near, eye_m / -v.z));
                 const float jitter = rng_for(seed, StageId::shafts, x, y, 0, frame).uniform();
-                // S at boundary b of n segments (log-spaced), from the table's bins.
+                // S at distance t from the table's bins (linear in log t); the segment
+                // boundaries' bins are precomputed, only a segment cut by t_end needs the log.
+                auto s_bin = [&](int b0, float w, float out[3]) {
+                    for (int c = 0; c < 3; ++c) out[c] = s_node[3 * b0 + c] + w * (s_node[3 * (b0 + 1) + c] - s_node[3 * b0 + c]);
+                };
                 auto s_at = [&](double tb, float out[3]) {
                     const double fb = std::log(tb / near) / log_ratio * (InScatterTable::kBins - 1);
                     const int b0 = std::clamp(int(fb), 0, InScatterTable::kBins - 2);
-                    const float w = float(std::clamp(fb - b0, 0.0, 1.0));
-                    for (int c = 0; c < 3; ++c) out[c] = s_node[3 * b0 + c] + w * (s_node[3 * (b0 + 1) + c] - s_node[3 * b0 + c]);
+                    s_bin(b0, float(std::clamp(fb - b0, 0.0, 1.0)), out);
                 };
+                const float rj = float(std::pow(step_ratio, double(jitter)));  // the jittered point: ta rj
                 float loss[3] = {0, 0, 0}, s_prev[3];
-                s_at(near, s_prev);
-                for (int s = 0; s < n; ++s) {
-                    const double ta = near * std::exp(log_ratio * s / n);
-                    if (ta >= t_end) break;
-                    const double tb = std::min(t_end, near * std::exp(log_ratio * (s + 1) / n));
-                    const double tm = ta * std::pow(tb / ta, double(jitter));
-                    const float q[3] = {float(v.x * tm), float(v.y * tm), float(v.z * tm)};
+                s_bin(bound_bin[0], bound_w[0], s_prev);
+                for (int st_i = 0; st_i < n; ++st_i) {
+                    const float ta = bound_t[std::size_t(st_i)];
+                    if (double(ta) >= t_end) break;
+                    const bool cut = double(bound_t[std::size_t(st_i) + 1]) > t_end;
+                    const float tm = std::min(ta * rj, float(t_end));
+                    const float q[3] = {float(v.x) * tm, float(v.y) * tm, float(v.z) * tm};
                     float vis = terrain ? terrain->visibility_point(q) : 1.0f;
                     if (clouds && vis > 0.0f) vis *= clouds->transmittance(q);
                     float s_next[3];
-                    s_at(tb, s_next);
+                    if (cut)
+                        s_at(t_end, s_next);
+                    else
+                        s_bin(bound_bin[std::size_t(st_i) + 1], bound_w[std::size_t(st_i) + 1], s_next);
                     for (int c = 0; c < 3; ++c) {
                         loss[c] += (1.0f - vis) * std::max(0.0f, s_next[c] - s_prev[c]);
                         s_prev[c] = s_next[c];
@@ -236,7 +263,7 @@ Status plan_lighting(RelightPlan::Data& p, const RelightSettings& s, const ExecC
     if (!casters.list.empty())
         cloud_map.emplace(casters.list, p.sun0, cloud_fit_points(p), R, s.sky.altitude_m, ls.shadow, ctx);
     const lighting::CloudShadowMap* cm = cloud_map ? &*cloud_map : nullptr;
-    if (ls.shadows) p.visibility0 = sun_visibility(p, &terrain, cm, ctx);
+    if (ls.shadows) sun_visibility(p, &terrain, cm, ctx, p.visibility0);
     if (ls.shafts) p.shaft_keep0 = shaft_keep(p, p.sun0, &terrain, cm, ls.shaft, ctx.seed(), 0, ctx);
     return Status::ok();
 }

@@ -34,8 +34,9 @@ std::vector<glm::vec3> cloud_fit_points(const RelightPlan::Data& p);
 /// Sun visibility per frame pixel: terrain shadow (PCF) x cloud transmittance at the pixel's
 /// surface point; pixels without a surface (sky, the soft edge) take the value of the
 /// nearest surface pixel below them in their column (above, if none is below), or 1.
-ImageF sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* terrain,
-                      const lighting::CloudShadowMap* clouds, const ExecContext& ctx);
+/// Into `out` (resized to the frame, its memory reused).
+void sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* terrain,
+                    const lighting::CloudShadowMap* clouds, const ExecContext& ctx, ImageF& out);
 
 /// Light shafts at the nodes of the plan's shaft grid (one per shaft_step x shaft_step frame
 /// pixels, at the block's centre), 3 channels: the fraction of the sky's in-scatter that
