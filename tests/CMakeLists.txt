@@ -43,8 +43,12 @@ add_executable(sunshift_tests
     io/info_test.cpp
     io/read_test.cpp
     io/write_test.cpp
+    lighting/flare_test.cpp
+    lighting/lighting_fixture.cpp
+    lighting/shadow_map_test.cpp
     post/convert_test.cpp
     render/clouds_test.cpp
+    render/lighting_test.cpp
     render/passes_test.cpp
     render/relight_test.cpp
     render/render_fixture.cpp

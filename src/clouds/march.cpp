@@ -128,18 +128,21 @@ float CoverageField::at(const float p[3]) const {
     const ImageF& m = *m_map;
     float px, py;
     if (z <= 1e-3f) {
+        if (m_outside >= 0.0f) return m_outside;
         px = 0.5f * float(m.width());
         py = 0.0f;  // behind the camera: the top of the frame's sky
     } else {
         const float inv = 1.0f / z;
         px = m_sx + m_kx * (p[0] * m_right[0] + p[1] * m_right[1] + p[2] * m_right[2]) * inv;
         py = m_sy + m_ky * (p[0] * m_up[0] + p[1] * m_up[1] + p[2] * m_up[2]) * inv;
+        if (m_outside >= 0.0f && (px < 0.0f || py < 0.0f || px > float(m.width()) || py > float(m.height())))
+            return m_outside;
     }
     return bilinear_clamped(m, px, py);
 }
 
 void CoverageField::at4(const float* x, const float* y, const float* z, float* out) const {
-    if (m_constant || m_noise) {
+    if (m_constant || m_noise || m_outside >= 0.0f) {
         for (int l = 0; l < 4; ++l) {
             const float p[3] = {x[l], y[l], z[l]};
             out[l] = at(p);

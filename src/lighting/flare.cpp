@@ -93,7 +93,7 @@ double add_flare(ImageF& image, const FlareInput& in, const FlareSettings& s, co
             };
             auto screen = [&](int x, const float add[3]) {
                 float* o = row + 3 * x;
-                for (int c = 0; c < 3; ++c) o[c] += add[c] * col[c] * (1.0f - std::clamp(o[c], 0.0f, 1.0f));
+                for (int c = 0; c < 3; ++c) o[c] += std::min(add[c] * col[c], 1.0f) * (1.0f - std::clamp(o[c], 0.0f, 1.0f));
             };
             // Ghosts.
             for (int i = 0; i < ghosts && ghost_gain > 0.0f; ++i) {

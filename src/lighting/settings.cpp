@@ -26,7 +26,7 @@ Status validate(const LightingSettings& l) {
     if (t.steps < 4 || t.steps > 256) return Status::invalid_argument("--shaft-steps must be in [4, 256]");
     if (t.scale < 0 || t.scale > 8) return Status::invalid_argument("--shaft-scale must be in [0, 8]");
     if (!in(t.near_m, 1, 1000)) return Status::invalid_argument("shaft near distance must be in [1, 1000] m");
-    if (!in(t.max_loss, 0, 1)) return Status::invalid_argument("shaft max loss must be in [0, 1]");
+    if (!in(t.max_loss, 0, 0.99)) return Status::invalid_argument("shaft max loss must be in [0, 0.99]");
     if (!in(t.min_keep, 0.05, 1)) return Status::invalid_argument("shaft min keep must be in [0.05, 1]");
     const FlareSettings& f = l.lens;
     if (!in(f.strength, 0, 10)) return Status::invalid_argument("--flare-strength must be in [0, 10]");

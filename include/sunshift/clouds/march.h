@@ -83,6 +83,10 @@ public:
     /// The same coverage everywhere (the paper's C_w = 1).
     explicit CoverageField(float constant) : m_coverage(constant), m_constant(true) {}
     float at(const float p[3]) const;
+    /// Image coverage: points behind the camera or off the frame take `c` instead of the
+    /// nearest pixel's (c < 0: the nearest pixel's, the default). The shadows use 0: what the
+    /// photo does not show casts no shadow.
+    void set_outside(float c) { m_outside = c; }
     /// at() at four points (x, y, z each 4 floats).
     void at4(const float* x, const float* y, const float* z, float* out) const;
 
@@ -91,7 +95,7 @@ private:
     const CloudNoise* m_noise = nullptr;
     float m_fwd[3] = {}, m_right[3] = {}, m_up[3] = {};
     float m_kx = 0, m_ky = 0, m_sx = 0, m_sy = 0;  // image plane -> map pixels
-    float m_coverage = 0, m_inv_period = 0, m_wind_x = 0, m_wind_y = 0;
+    float m_coverage = 0, m_inv_period = 0, m_wind_x = 0, m_wind_y = 0, m_outside = -1;
     bool m_constant = false;
 };
 

@@ -37,7 +37,7 @@ struct FlareInput {
 double flare_weight(const FlareInput& in, const FlareSettings& settings, int width, int height);
 
 /// Add the flare F to `image` (3 channels, display-linear) as a screen layer, o + F (1 - o)
-/// (o clamped to [0, 1] in the factor: light the lens adds cannot push past white); returns
+/// (F and o clamped to [0, 1] in it: light the lens adds cannot push past white); returns
 /// the weight used (0: nothing drawn).
 double add_flare(ImageF& image, const FlareInput& in, const FlareSettings& settings, const ExecContext& ctx);
 

@@ -46,11 +46,12 @@ struct ShaftSettings {
     int scale = 0;
     double near_m = 20.0;  ///< the first test's distance, [1, 1000] m
     /// The darkest a shaft makes the sky: at most this fraction of its in-scatter goes (the
-    /// atmosphere's multiple scattering lights the shadowed air as well), [0, 1].
+    /// atmosphere's multiple scattering lights the shadowed air as well), [0, 0.99].
     double max_loss = 0.85;
-    /// The original sun's shafts are divided out of the photo (the photo already has them);
-    /// the divisor is at least this, [0.05, 1].
-    double min_keep = 0.3;
+    /// The original sun's shafts are divided out of the photo (the photo already has them):
+    /// the sky gains at most 1 / min_keep where the new sun lights what the old one left in
+    /// shadow, [0.05, 1].
+    double min_keep = 0.5;
 };
 
 /// The lens flare (flare.h): ghosts along the line from the sun through the image centre, a

@@ -47,6 +47,7 @@
 
 #include "render/frame_state.h"
 #include "render/passes/passes.h"
+#include "render/plan/lighting.h"
 
 namespace sunshift::render::passes {
 namespace {
@@ -162,11 +163,9 @@ public:
             const float* v0 = m_v0->row(y) + x0;
             const float* v1 = m_v1->row(y) + x0;
             for (int i = 0; i < n; ++i)
-                for (int c = 0; c < 3; ++c) {
-                    const float num = m_d1[c] * v1[i] + m_k1[c], den = m_d0[c] * v0[i] + m_k0[c];
-                    const float kk = den > 0.0f ? std::clamp(num / den * m_inv_global[c], 0.0f, m_max_k) : 1.0f;
-                    gpx[3 * i + c] = g[c] * kk;
-                }
+                for (int c = 0; c < 3; ++c)
+                    gpx[3 * i + c] = g[c] * shadow_gain_factor(m_d0[c], m_k0[c], m_d1[c], m_k1[c], v0[i], v1[i],
+                                                               m_inv_global[c], m_max_k);
         }
         // Foreground in planes (r, g, b rows) so the Hunt powers vectorise.
         if (m_aerial) {

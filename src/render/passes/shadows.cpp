@@ -12,7 +12,9 @@
 // V0 the plan's visibility at the original sun. A pixel shadowed then and lit now gains the
 // sun part (up to max_gain over a pixel lit at both), one lit then and shadowed now loses
 // it, one shadowed at both takes K1 / K0, the sky's change only (never darkened twice: the
-// photo already shows that shadow). An unmoved sun gives V1 = V0 and g = 1 exactly.
+// photo already shows that shadow). An unmoved sun takes V1 = V0: g = 1 exactly. V0 is
+// the shadow map's at the photo's own sun; a guessed or default original sun gives every
+// pixel the disc's visible fraction instead (plan/lighting.cpp: its shadows would be invented).
 //   reads  plan: geometry, visibility0, the cloud layer; sun1
 //   writes shadow1, cloud_shadow1, buf.visibility, shadows
 //   layers shadow (V1), shadow_original (V0)
@@ -49,6 +51,14 @@ public:
         f.shadow1.reset();
         f.cloud_shadow1.reset();
         if (!p.lighting_shadows && !p.lighting_shafts) return Status::ok();
+        // An unmoved sun: the original sun's visibility as it is (and no shafts to change).
+        if (f.angle_deg < 1e-9) {
+            if (p.lighting_shadows) {
+                f.buf.visibility = p.visibility0;
+                f.shadows = true;
+            }
+            return Status::ok();
+        }
         const lighting::LightingSettings& ls = f.settings.lighting;
         {
             ScopedTimer tm(f.timings, "shadow map");

@@ -8,7 +8,7 @@
 // shaft_keep gives, per node of a grid of shaft_step pixels, the fraction K of the sky's
 // in-scatter that stays. The photo already holds its own sun's shafts, so the sky layer is
 // scaled by
-//     K1 / max(K0, min_keep)
+//     min(K1 / K0, 1 / min_keep)      (K >= 1 - max_loss > 0)
 // (K0 the plan's, at the original sun: a sun that comes out from behind the ridge brightens
 // the halo the ridge had dimmed; an unmoved sun changes nothing). Shafts radiate from the
 // sun because the shadow volumes are cylinders along the sun's direction, which perspective
@@ -86,7 +86,7 @@ public:
         for (int j = 0; j < gh; ++j)
             for (int i = 0; i < gw; ++i)
                 for (int c = 0; c < 3; ++c)
-                    ratio.at(i, j, c) = keep1.at(i, j, c) / std::max(p.shaft_keep0.at(i, j, c), min_keep);
+                    ratio.at(i, j, c) = std::min(keep1.at(i, j, c) / p.shaft_keep0.at(i, j, c), 1.0f / min_keep);
         imaging::ensure_size(f.buf.shaft, f.w, f.h, 3);
         parallel_tiles(Roi{0, 0, f.w, f.h}, f.ctx, [&](const Tile& t) {
             for (int y = t.roi.y0; y < t.roi.y1; ++y)

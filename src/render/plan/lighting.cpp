@@ -25,6 +25,7 @@ CloudCasters::CloudCasters(const RelightPlan::Data& p, const RelightSettings& s)
     const bool has_mask = !p.scene->cloud_mask.empty() && !p.cloud_light_cover.empty();
     if ((mode == "keep" || mode == "add" || mode == "paper") && has_mask) {
         photo.emplace(p.cloud_light_cover, p.camera_settings, p.w, p.h);
+        photo->set_outside(0.0f);  // the photo shows no cloud beyond its frame
         if (mode != "paper" && p.slab_noise) {
             clouds::CloudVolumeSettings vs = cs.volume;
             vs.detail_distance_m = 0;
@@ -36,9 +37,10 @@ CloudCasters::CloudCasters(const RelightPlan::Data& p, const RelightSettings& s)
     }
     if (mode == "add" || mode == "procedural") {
         if (!volume) volume.emplace(*p.cloud_noise, cs.volume, R, alt);
-        if (mode == "add" && !p.added_mask.empty())
+        if (mode == "add" && !p.added_mask.empty()) {
             added.emplace(p.added_light_cover, p.camera_settings, p.w, p.h);
-        else
+            added->set_outside(0.0f);
+        } else
             added.emplace(*p.cloud_noise, cs.volume, cs.coverage);
         list.push_back({&*volume, &*added});
     }
@@ -258,13 +260,29 @@ Status plan_lighting(RelightPlan::Data& p, const RelightSettings& s, const ExecC
     p.shaft_far_m = std::max(1000.0, 1.05 * p.geometry.far_m);
     if (!casters.list.empty()) p.shaft_far_m = std::max(p.shaft_far_m, 30000.0);
     const double R = p.sky->luts().model.bottom_radius;
-    const lighting::ShadowMap terrain(p.geometry, p.sun0, ls.shadow, ctx);
+    const bool own_sun = p.original_sun == "photo";
+    const lighting::ShadowMap terrain = own_sun ? lighting::ShadowMap(p.geometry, p.sun0, ls.shadow, ctx) : lighting::ShadowMap();
     std::optional<lighting::CloudShadowMap> cloud_map;
-    if (!casters.list.empty())
+    if (own_sun && !casters.list.empty())
         cloud_map.emplace(casters.list, p.sun0, cloud_fit_points(p), R, s.sky.altitude_m, ls.shadow, ctx);
     const lighting::CloudShadowMap* cm = cloud_map ? &*cloud_map : nullptr;
-    if (ls.shadows) sun_visibility(p, &terrain, cm, ctx, p.visibility0);
-    if (ls.shafts) p.shaft_keep0 = shaft_keep(p, p.sun0, &terrain, cm, ls.shaft, ctx.seed(), 0, ctx);
+    // The original sun's shadows and shafts are divided out of the photo only when that sun is
+    // the photo's own: a guessed or default sun's would be invented (a guessed sun behind the
+    // camera put the photo's low clouds' shadows over the air in front, and dividing them out
+    // brightened the sky twofold). Then every pixel keeps the global model at the original
+    // sun (the disc's visible fraction) and the air its full in-scatter.
+    const bool measured = p.original_sun == "photo";
+    if (ls.shadows) {
+        if (measured) {
+            sun_visibility(p, &terrain, cm, ctx, p.visibility0);
+        } else {
+            p.visibility0 = ImageF(p.w, p.h, 1, float(p.vis0));
+        }
+    }
+    if (ls.shafts) {
+        p.shaft_keep0 = measured ? shaft_keep(p, p.sun0, &terrain, cm, ls.shaft, ctx.seed(), 0, ctx)
+                                 : ImageF((p.w + p.shaft_step - 1) / p.shaft_step, (p.h + p.shaft_step - 1) / p.shaft_step, 3, 1.0f);
+    }
     return Status::ok();
 }
 

@@ -3,6 +3,7 @@
 // unmoved sun then changes nothing, bit for bit).
 #pragma once
 
+#include <algorithm>
 #include <optional>
 #include <vector>
 
@@ -18,6 +19,8 @@ namespace sunshift::render {
 /// keep, paper: the photo's clouds (the structureless slab, or the volume for paper, where
 /// the light coverage says: the soft mask projected along the view rays); add: those and the
 /// added clouds (painted or procedural); procedural: the procedural clouds; remove, off: none.
+/// The photo's and the painted clouds exist only inside the frame: a sun ray that meets the
+/// cloud layer where the camera does not see it (a sun behind the camera) meets no cloud.
 struct CloudCasters {
     std::optional<clouds::CloudVolume> slab, volume;
     std::optional<clouds::CoverageField> photo, added;
@@ -49,6 +52,16 @@ void sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* terra
 ImageF shaft_keep(const RelightPlan::Data& p, const glm::dvec3& sun, const lighting::ShadowMap* terrain,
                   const lighting::CloudShadowMap* clouds, const lighting::ShaftSettings& settings,
                   std::uint64_t seed, std::uint32_t frame, const ExecContext& ctx);
+
+/// The shadows' correction of a foreground pixel's gain, one channel (shadows.cpp): its own sun
+/// and sky light, new over original, (d1 v1 + k1) / (d0 v0 + k0), against the global gain's
+/// model (every pixel lit by the visible fraction of the disc), times `inv_global` = (d0 vis0
+/// + k0) / (d1 vis1 + k1), in [0, max_k]. d the direct sun, k the sky light on the
+/// foreground's surfaces, v the pixel's visibility toward each sun.
+inline float shadow_gain_factor(float d0, float k0, float d1, float k1, float v0, float v1, float inv_global, float max_k) {
+    const float num = d1 * v1 + k1, den = d0 * v0 + k0;
+    return den > 0.0f ? std::clamp(num / den * inv_global, 0.0f, max_k) : 1.0f;
+}
 
 /// The lighting part of the plan (shadows, shafts at the original sun), when enabled.
 Status plan_lighting(RelightPlan::Data& p, const RelightSettings& settings, const ExecContext& ctx,

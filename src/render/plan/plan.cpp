@@ -429,10 +429,10 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
         p.aerial0 = aerial_grid(p, p.sun0, ctx);
     }
     SUNSHIFT_RETURN_IF_ERROR(plan_clouds(p, s, clouds, ctx, timings));
-    SUNSHIFT_RETURN_IF_ERROR(plan_lighting(p, s, ctx, timings));
     p.vis0 = disc_visibility(p, p.sun0, p.el0);
     p.irradiance0 = ground_irradiance(p, p.sun0, p.vis0);
     p.sun_power0 = p.vis0 * direct_illuminance(p, p.sun0);
+    SUNSHIFT_RETURN_IF_ERROR(plan_lighting(p, s, ctx, timings));
 
     // The photo's sun and glare as a layer. Glare (the disc's clipped blob, the lens's halo
     // and the sky's own aureole around it) is not where the new sun is: a moved sun takes
