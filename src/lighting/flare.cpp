@@ -78,7 +78,7 @@ double add_flare(ImageF& image, const FlareInput& in, const FlareSettings& s, co
     const int ghosts = std::clamp(s.ghosts, 0, 16);
     const int k = s.blades <= 0 ? 0 : (s.blades % 2 == 1 ? s.blades : s.blades / 2);
     const float halo_r = 0.4f * H, halo_w = 0.012f * H, star_len = 0.18f * H;
-    const float ghost_gain = float(s.ghost_strength), halo_gain = float(s.halo) * 0.06f, star_gain = float(s.star) * 0.5f;
+    const float ghost_gain = float(s.ghost_strength), halo_gain = float(s.halo) * 0.035f, star_gain = float(s.star) * 0.5f;
     const Aperture aperture(s.blades);
     const float star_r = 1.5f * star_len;  // the starburst's reach, with a window to 0 there
     // Each part over its own box (the frame is mostly untouched): per row, the x-range of

@@ -47,7 +47,7 @@ struct ShaftSettings {
     double near_m = 20.0;  ///< the first test's distance, [1, 1000] m
     /// The darkest a shaft makes the sky: at most this fraction of its in-scatter goes (the
     /// atmosphere's multiple scattering lights the shadowed air as well), [0, 0.99].
-    double max_loss = 0.85;
+    double max_loss = 0.6;
     /// The original sun's shafts are divided out of the photo (the photo already has them):
     /// the sky gains at most 1 / min_keep where the new sun lights what the old one left in
     /// shadow, [0.05, 1].

@@ -47,6 +47,7 @@
 
 #include "render/frame_state.h"
 #include "render/passes/passes.h"
+#include "render/plan/lighting.h"
 
 namespace sunshift::render::passes {
 namespace {
@@ -432,8 +433,9 @@ public:
     }
 
 private:
-    // Coverage along the sun's view ray: the photo's mask at the sun's pixel (keep, add,
-    // paper; none off the frame: there the sun counts as clear, as disc_visibility has it),
+    // Coverage along the sun's view ray: the photo's mask at the sun's pixel less the photo
+    // sun's halo part (keep, add, paper; none off the frame: there the sun counts as clear, as
+    // disc_visibility has it),
     // the painted mask there or the procedural field (add, procedural); remove: no clouds.
     static double sun_transmittance(const FrameState& f, const clouds::CloudVolume& vol, const clouds::CloudLight& light,
                                     const std::optional<clouds::CoverageField>& photo_cover,
@@ -453,9 +455,13 @@ private:
         clouds::MarchResult r;
         const analysis::Scene& sc = *p.scene;
         if ((f.cloud_keep || f.cloud_paper) && inside) {
-            const float m = sc.cloud_mask.at(x, y, 0);
+            // The photo sun's halo, which HYTA calls cloud, does not hide the moved sun (the
+            // sky layer counts it as clear sky once the sun moves; the shadows leave it out).
+            const float m = sc.cloud_mask.at(x, y, 0) * halo_free(p, x, y);
             if (m >= FrameState::kCloudMin) {
-                in.light_coverage = &*photo_cover;
+                std::optional<clouds::CoverageField> casters;
+                if (!p.caster_cover.empty()) casters.emplace(p.caster_cover, p.camera_settings, f.w, f.h);
+                in.light_coverage = casters ? &*casters : &*photo_cover;
                 in.fade = false;
                 clouds::march(in, dir, f.cloud_paper ? 1.0f : m, jitter, r);
                 T *= r.transmittance;

@@ -13,7 +13,8 @@
 // the halo the ridge had dimmed; an unmoved sun changes nothing). Shafts radiate from the
 // sun because the shadow volumes are cylinders along the sun's direction, which perspective
 // draws converging on it; they go down to the horizon (the view ray and the sun may both be
-// level: nothing in the march depends on the elevations). The nodes' ratios reach the pixels
+// level: nothing in the march depends on the elevations). The nodes' ratios are smoothed by a
+// 3 x 3 binomial over the sky nodes (the jitter's noise), then reach the pixels
 // through a bilinear upsample weighted by how alike the node's and the pixel's sky alpha are
 // (so a ridge's shaft does not bleed onto the ridge); foreground pixels keep 1 (the sky layer
 // is what is scaled, and the blend uses it only above the skyline).
@@ -87,6 +88,29 @@ public:
             for (int i = 0; i < gw; ++i)
                 for (int c = 0; c < 3; ++c)
                     ratio.at(i, j, c) = std::min(keep1.at(i, j, c) / p.shaft_keep0.at(i, j, c), 1.0f / min_keep);
+        // A 3 x 3 binomial over the sky nodes: the jittered segment that crosses a shadow's edge
+        // makes each node's loss noisy by about a step's share.
+        {
+            ImageF smooth = ratio;
+            for (int j = 0; j < gh; ++j)
+                for (int i = 0; i < gw; ++i) {
+                    const int cx = std::min(f.w - 1, i * k + k / 2), cy = std::min(f.h - 1, j * k + k / 2);
+                    if (alpha.at(cx, cy, 0) <= 0.02f) continue;
+                    float acc[3] = {0, 0, 0}, wsum = 0;
+                    for (int dj = -1; dj <= 1; ++dj)
+                        for (int di = -1; di <= 1; ++di) {
+                            const int ii = i + di, jj = j + dj;
+                            if (ii < 0 || jj < 0 || ii >= gw || jj >= gh) continue;
+                            const int qx = std::min(f.w - 1, ii * k + k / 2), qy = std::min(f.h - 1, jj * k + k / 2);
+                            if (alpha.at(qx, qy, 0) <= 0.02f) continue;
+                            const float wq = float((2 - std::abs(di)) * (2 - std::abs(dj)));
+                            for (int c = 0; c < 3; ++c) acc[c] += wq * ratio.at(ii, jj, c);
+                            wsum += wq;
+                        }
+                    for (int c = 0; c < 3; ++c) smooth.at(i, j, c) = acc[c] / wsum;
+                }
+            ratio = std::move(smooth);
+        }
         imaging::ensure_size(f.buf.shaft, f.w, f.h, 3);
         parallel_tiles(Roi{0, 0, f.w, f.h}, f.ctx, [&](const Tile& t) {
             for (int y = t.roi.y0; y < t.roi.y1; ++y)

@@ -24,7 +24,7 @@ CloudCasters::CloudCasters(const RelightPlan::Data& p, const RelightSettings& s)
     const CloudSettings& cs = s.clouds;
     const bool has_mask = !p.scene->cloud_mask.empty() && !p.cloud_light_cover.empty();
     if ((mode == "keep" || mode == "add" || mode == "paper") && has_mask) {
-        photo.emplace(p.cloud_light_cover, p.camera_settings, p.w, p.h);
+        photo.emplace(p.caster_cover.empty() ? p.cloud_light_cover : p.caster_cover, p.camera_settings, p.w, p.h);
         photo->set_outside(0.0f);  // the photo shows no cloud beyond its frame
         if (mode != "paper" && p.slab_noise) {
             clouds::CloudVolumeSettings vs = cs.volume;
@@ -73,10 +73,24 @@ void sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* terra
         return;
     }
     constexpr float kNone = -1.0f;
+    const float cap = float(0.9 * p.scene->settings.depth.max_distance_m);
     parallel_tiles(Roi{0, 0, p.w, p.h}, ctx, [&](const Tile& t) {
         for (int y = t.roi.y0; y < t.roi.y1; ++y)
             for (int x = t.roi.x0; x < t.roi.x1; ++x) {
-                if (!g.valid[std::size_t(y) * std::size_t(g.w) + std::size_t(x)]) {
+                // The top two rows of a surface under the sky are its silhouette: mixed depth, a
+                // normal across the edge; they take the visibility below them (one pixel's line
+                // of other light drew the skyline in the frame).
+                auto surface = [&](int yy) { return yy < 0 || g.valid[std::size_t(yy) * std::size_t(g.w) + std::size_t(x)] != 0; };
+                // The depth prior's cap (ground at the horizon, at max_distance) is no surface
+                // either: a row of points 20 km off, lit past every occluder, drew a bright line
+                // along the horizon.
+                // Nor is the band within 1 degree under the horizon: the ground-plane prior puts
+                // whatever is there (the foot of a treeline, distant hills) 100 m to 20 km off,
+                // past the occluders just above it, and its thin lit band showed as a line.
+                const float* q0 = g.position.pixel(x, y);
+                const float dz = q0[2] / std::max(1e-3f, std::sqrt(q0[0] * q0[0] + q0[1] * q0[1] + q0[2] * q0[2]));
+                if (!surface(y) || !surface(y - 1) || !surface(y - 2) || p.scene->depth.at(x, y, 0) >= cap ||
+                    (dz < 0.0f && dz > -0.0175f)) {
                     vis.at(x, y, 0) = kNone;
                     continue;
                 }
@@ -113,6 +127,10 @@ void sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* terra
             }
         }
     });
+    // A box of radius h / 300 each way: the depth's errors come as thin bands of other light
+    // (the foot of a treeline the ground prior puts far off); spread, they do not draw lines.
+    const int r = std::max(1, p.h / 300);
+    vis = imaging::box_filter(vis, r, ctx);
 }
 
 namespace {
@@ -174,7 +192,6 @@ ImageF shaft_keep(const RelightPlan::Data& p, const glm::dvec3& sun, const light
     const double near = st.near_m, far = p.shaft_far_m;
     const InScatterTable table(p, sun, near, far, ctx);
     const ImageF& alpha = p.scene->sky_alpha;
-    const ImageF& depth = p.scene->depth;
     const int n = st.steps;
     const double log_ratio = std::log(far / near);
     const float max_loss = float(st.max_loss);
@@ -197,10 +214,12 @@ ImageF shaft_keep(const RelightPlan::Data& p, const glm::dvec3& sun, const light
                 if (alpha.at(x, y, 0) <= 0.02f) continue;  // foreground: no shafts drawn
                 table.at(x, y, s_node);
                 const glm::dvec3 v = p.camera.direction(x + 0.5, y + 0.5);
-                // The ray ends at the pixel's cloud (the scene's metric depth there), at the reach,
-                // or, looking down (haze over a valley the sky mask holds), where it meets the
-                // depth prior's ground plane: no air below it to scatter.
-                double t_end = std::clamp(double(depth.at(x, y, 0)), near, far);
+                // The ray ends at the reach or, looking down (haze over a valley the sky mask
+                // holds), where it meets the depth prior's ground plane: no air below it to
+                // scatter. Not at the pixel's cloud: the mask's clouds and clear patches then
+                // drew the mask's pattern into the shafts (the loss is the clear sky's share,
+                // and a cloud pixel's in-scatter behind its cloud is the mask's guess anyway).
+                double t_end = far;
                 if (v.z < 0.0) t_end = std::min(t_end, std::max(near, eye_m / -v.z));
                 const float jitter = rng_for(seed, StageId::shafts, x, y, 0, frame).uniform();
                 // S at distance t from the table's bins (linear in log t); the segment
@@ -242,6 +261,31 @@ ImageF shaft_keep(const RelightPlan::Data& p, const glm::dvec3& sun, const light
             }
     });
     return keep;
+}
+
+float halo_free(const RelightPlan::Data& p, int x, int y) {
+    if (!p.has_cloud_halo || p.cloud_split.empty()) return 1.0f;
+    constexpr int k = RelightPlan::Data::kSmallFactor;
+    const int i = std::min(p.cloud_split.width() - 1, x / k), j = std::min(p.cloud_split.height() - 1, y / k);
+    const float cover = p.cloud_split.at(i, j, 0), halo = p.cloud_split.at(i, j, 1);
+    return cover > 1e-6f ? std::clamp((cover - halo) / cover, 0.0f, 1.0f) : 1.0f;
+}
+
+void plan_caster_cover(RelightPlan::Data& p) {
+    p.caster_cover = ImageF();
+    if (p.has_cloud_halo && !p.cloud_light_cover.empty() && !p.cloud_split.empty()) {
+        // The light cover's blocks map onto the split's 1/4-size grid by their frame pixels.
+        p.caster_cover = p.cloud_light_cover;
+        const int cw = p.caster_cover.width(), ch = p.caster_cover.height();
+        for (int j = 0; j < ch; ++j)
+            for (int i = 0; i < cw; ++i) {
+                const int si = std::min(p.cloud_split.width() - 1, i * p.cloud_split.width() / cw);
+                const int sj = std::min(p.cloud_split.height() - 1, j * p.cloud_split.height() / ch);
+                const float cover = p.cloud_split.at(si, sj, 0), halo = p.cloud_split.at(si, sj, 1);
+                const float keep = cover > 1e-6f ? std::clamp((cover - halo) / cover, 0.0f, 1.0f) : 1.0f;
+                p.caster_cover.at(i, j, 0) *= keep;
+            }
+    }
 }
 
 Status plan_lighting(RelightPlan::Data& p, const RelightSettings& s, const ExecContext& ctx, StageTimings* timings) {

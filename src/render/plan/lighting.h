@@ -35,8 +35,11 @@ struct CloudCasters {
 std::vector<glm::vec3> cloud_fit_points(const RelightPlan::Data& p);
 
 /// Sun visibility per frame pixel: terrain shadow (PCF) x cloud transmittance at the pixel's
-/// surface point; pixels without a surface (sky, the soft edge) take the value of the
-/// nearest surface pixel below them in their column (above, if none is below), or 1.
+/// surface point; pixels without a surface (sky, the soft edge, a silhouette's top two rows,
+/// the depth prior's cap at 0.9 max_distance and beyond, the band within 1 degree under the
+/// horizon) take the value of the
+/// nearest surface pixel below them in their column (above, if none is below), or 1; then a
+/// box of radius h / 300 (a thin band of wrong depth lit differently drew a line).
 /// Into `out` (resized to the frame, its memory reused).
 void sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* terrain,
                     const lighting::CloudShadowMap* clouds, const ExecContext& ctx, ImageF& out);
@@ -44,8 +47,8 @@ void sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* terra
 /// Light shafts at the nodes of the plan's shaft grid (one per shaft_step x shaft_step frame
 /// pixels, at the block's centre), 3 channels: the fraction of the sky's in-scatter that
 /// stays, 1 - min(max_loss, L / S), L = sum_i (1 - V(t_i)) (S(t_{i+1}) - S(t_i)) over
-/// `steps` log-spaced segments of the view ray from near_m to the shafts' reach (or the
-/// pixel's cloud, nearer), S(t) the atmosphere's in-scatter from the camera to distance t for
+/// `steps` log-spaced segments of the view ray from near_m to the shafts' reach (or the depth
+/// prior's ground plane, for a ray looking down), S(t) the atmosphere's in-scatter from the camera to distance t for
 /// `sun`, V the visibility of the segment's jittered point (terrain map, unfiltered, x cloud
 /// transmittance); 1 for foreground nodes. Bruneton's light shafts drop the in-scatter of the
 /// shadowed segment the same way (single and multiple scattering together).
@@ -62,6 +65,13 @@ inline float shadow_gain_factor(float d0, float k0, float d1, float k1, float v0
     const float num = d1 * v1 + k1, den = d0 * v0 + k0;
     return den > 0.0f ? std::clamp(num / den * inv_global, 0.0f, max_k) : 1.0f;
 }
+
+/// The share of frame pixel (x, y)'s cloud cover that is not the photo sun's halo (plan
+/// cloud_split; 1 without a halo).
+float halo_free(const RelightPlan::Data& p, int x, int y);
+
+/// The plan's caster_cover (plan.h): the light cover less the photo sun's halo.
+void plan_caster_cover(RelightPlan::Data& p);
 
 /// The lighting part of the plan (shadows, shafts at the original sun), when enabled.
 Status plan_lighting(RelightPlan::Data& p, const RelightSettings& settings, const ExecContext& ctx,

@@ -432,7 +432,6 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
     p.vis0 = disc_visibility(p, p.sun0, p.el0);
     p.irradiance0 = ground_irradiance(p, p.sun0, p.vis0);
     p.sun_power0 = p.vis0 * direct_illuminance(p, p.sun0);
-    SUNSHIFT_RETURN_IF_ERROR(plan_lighting(p, s, ctx, timings));
 
     // The photo's sun and glare as a layer. Glare (the disc's clipped blob, the lens's halo
     // and the sky's own aureole around it) is not where the new sun is: a moved sun takes
@@ -687,6 +686,9 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
         p.log_photo = a.sum;
         p.log_samples = a.n;
     }
+    // Last: they need the original sun's visibility, the clouds and their halo part.
+    plan_caster_cover(p);
+    SUNSHIFT_RETURN_IF_ERROR(plan_lighting(p, s, ctx, timings));
     plan = RelightPlan(std::move(d));
     return Status::ok();
 }

@@ -171,6 +171,10 @@ struct RelightPlan::Data {
     int shaft_step = 4;                ///< frame pixels per shaft node
     double shaft_far_m = 0;            ///< the shafts' reach along a view ray
     ImageF shaft_keep0;                ///< shaft nodes at the original sun (3 channels)
+    /// The photo's clouds as they cast shadows: cloud_light_cover without the photo sun's halo
+    /// (the cloud_split's halo part, when has_cloud_halo): HYTA calls a bright halo cloud, and
+    /// that "cloud" sat exactly toward the sun, shading all the air in front.
+    ImageF caster_cover;
     /// The cloud volume's settings the plan's shadows and shafts were made with.
     clouds::CloudVolumeSettings lighting_volume;
     double lighting_coverage = 0;
