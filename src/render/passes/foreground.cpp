@@ -30,7 +30,10 @@
 // Before all of this, once the sun has moved (m > 0), the photo's glare veil comes off the
 // foreground: photo - m V, V the plan's glare_foreground (the sky's halo profile over the
 // ground, at most 70 % of a pixel); the glare pass draws the glare again at the new sun.
-//   reads  plan: irradiance0, vis0, sun_power0, foreground_fill, aerial0, glare_foreground;
+// With shadows (shadows.cpp) each pixel's gain is the global one times its own sun and sky
+// light against the global model's: only the direct sun follows the pixel's visibility.
+//   reads  plan: irradiance0, vis0, sun_power0, foreground_fill, aerial0, glare_foreground,
+//          visibility0; buf.visibility (shadows);
 //          moved (sun_placement); the photo, sky alpha,
 //          depth; sun1, vis1, vis_ratio (sun_placement); aerial1 (aerial); the sky rows
 //          (sky_layer, for gain "sky"); settings.foreground
