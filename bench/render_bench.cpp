@@ -122,35 +122,25 @@ void BM_EffectsFrame1210x907(benchmark::State& state) {
     const Setup& s = setup();
     const ExecContext ctx(ExecSettings{2, 64, 0});
     const atmosphere::Sky sky(s.luts);
-    render::RelightSettings plan_settings;
-    plan_settings.sun.placement = render::SunPlacement::angles;
-    plan_settings.lighting.shadows = plan_settings.lighting.shafts = plan_settings.lighting.flare = true;
+    auto with_effects = [](render::RelightSettings rs) {
+        rs.lighting.shadows = rs.lighting.shafts = rs.lighting.flare = true;
+        return rs;
+    };
     const bool reuse = state.range(0) == 1;
     render::RelightPlan plan;
+    render::RelightSettings plan_settings = with_effects({});
+    plan_settings.sun.placement = render::SunPlacement::angles;
     if (reuse && !render::make_plan(s.cloudy.photo, s.cloudy.scene, sky, plan_settings, ctx, plan, nullptr, &s.clouds).is_ok()) {
         state.SkipWithError("plan failed");
         return;
     }
     render::Frame reused;
-    std::map<std::string, double> stage_ms;
-    int k = 0;
-    for (auto _ : state) {
-        render::RelightSettings rs = plan_settings;
-        rs.sun.azimuth_deg = -15.0;
-        rs.sun.elevation_deg = 12.0 - 0.1 * (k++ % 50);
-        StageTimings t;
-        render::Frame fresh;
-        const bool ok = reuse ? render::relight(plan, rs, ctx, reused, &t).is_ok()
-                              : render::relight(s.cloudy.photo, s.cloudy.scene, sky, rs, ctx, fresh, &t, &s.clouds).is_ok();
-        if (!ok) {
-            state.SkipWithError("relight failed");
-            return;
-        }
-        for (const auto& [name, ms] : t.entries()) stage_ms[name] += ms;
-    }
-    for (const auto& [name, ms] : stage_ms)
-        state.counters[name] = benchmark::Counter(ms / double(state.iterations()));
-    state.SetItemsProcessed(state.iterations() * 1210 * 907);
+    run_frames(state, [&](const render::RelightSettings& base, StageTimings& t) {
+        const render::RelightSettings rs = with_effects(base);
+        if (reuse) return render::relight(plan, rs, ctx, reused, &t).is_ok();
+        render::Frame f;
+        return render::relight(s.cloudy.photo, s.cloudy.scene, sky, rs, ctx, f, &t, &s.clouds).is_ok();
+    });
 }
 BENCHMARK(BM_EffectsFrame1210x907)->ArgName("plan_reused")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
 

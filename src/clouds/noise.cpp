@@ -289,6 +289,17 @@ Status validate(const NoiseSettings& s) {
     return Status::ok();
 }
 
+NoiseTextures structureless_noise() {
+    NoiseTextures t;
+    t.settings.shape_size = 32;
+    t.settings.detail_size = 16;
+    t.settings.curl_size = 32;
+    t.shape.assign(std::size_t(32) * 32 * 32 * 4, 255);
+    t.detail.assign(std::size_t(16) * 16 * 16 * 3, 0);
+    t.curl.assign(std::size_t(32) * 32 * 3, 128);  // 128: a curl of 0
+    return t;
+}
+
 Status generate_noise(NoiseTextures& out, const NoiseSettings& s, const ExecContext& ctx) {
     SUNSHIFT_RETURN_IF_ERROR(validate(s));
     NoiseTextures t;

@@ -23,16 +23,7 @@ constexpr double kPi = 3.14159265358979323846;
 // Noise whose shape is 1 everywhere (R = G = B = A = 1: b = (1 + 1 - 1) / (2 - 1) = 1), so
 // the density is the height profile alone.
 const CloudNoise& constant_noise() {
-    static const CloudNoise n = [] {
-        NoiseTextures t;
-        t.settings.shape_size = 32;
-        t.settings.detail_size = 16;
-        t.settings.curl_size = 32;
-        t.shape.assign(std::size_t(32) * 32 * 32 * 4, 255);
-        t.detail.assign(std::size_t(16) * 16 * 16 * 3, 0);
-        t.curl.assign(std::size_t(32) * 32 * 3, 128);
-        return CloudNoise(t, ExecContext());
-    }();
+    static const CloudNoise n(structureless_noise(), ExecContext());
     return n;
 }
 

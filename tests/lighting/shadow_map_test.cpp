@@ -180,16 +180,7 @@ TEST_CASE("shadow map: bad geometry builds an empty map that lights everything",
 namespace {
 
 // A structureless cloud slab (shape 1 everywhere), as the plan lights the photo's clouds.
-clouds::CloudNoise slab_noise() {
-    clouds::NoiseTextures t;
-    t.settings.shape_size = 32;
-    t.settings.detail_size = 16;
-    t.settings.curl_size = 32;
-    t.shape.assign(std::size_t(32) * 32 * 32 * 4, 255);
-    t.detail.assign(std::size_t(16) * 16 * 16 * 3, 0);
-    t.curl.assign(std::size_t(32) * 32 * 3, 128);
-    return clouds::CloudNoise(t, ExecContext());
-}
+clouds::CloudNoise slab_noise() { return clouds::CloudNoise(clouds::structureless_noise(), ExecContext()); }
 
 }  // namespace
 

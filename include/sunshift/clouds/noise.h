@@ -50,6 +50,11 @@ struct NoiseTextures {
     bool empty() const { return shape.empty(); }
 };
 
+/// Textures without structure (every shape channel 1, no detail, no curl; 32^3, 16^3, 32^2):
+/// the density is the height profile times the coverage alone. The photo's own clouds are lit
+/// in this slab (their structure is the photo's), and the tests use it for closed forms.
+NoiseTextures structureless_noise();
+
 /// Generate every texture (TBB inside ctx's arena, SIMD over texels).
 Status generate_noise(NoiseTextures& out, const NoiseSettings& settings, const ExecContext& ctx);
 

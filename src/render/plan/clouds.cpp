@@ -118,14 +118,7 @@ Status plan_clouds(RelightPlan::Data& p, const RelightSettings& s, const CloudRe
         }
     }
     if (p.clouds_mode == "keep" || p.clouds_mode == "add") {
-        clouds::NoiseTextures slab;
-        slab.settings.shape_size = 32;
-        slab.settings.detail_size = 16;
-        slab.settings.curl_size = 32;
-        slab.shape.assign(std::size_t(32) * 32 * 32 * 4, 255);
-        slab.detail.assign(std::size_t(16) * 16 * 16 * 3, 0);
-        slab.curl.assign(std::size_t(32) * 32 * 3, 128);
-        p.slab_noise = std::make_shared<const clouds::CloudNoise>(slab, ctx);
+        p.slab_noise = std::make_shared<const clouds::CloudNoise>(clouds::structureless_noise(), ctx);
     }
     ScopedTimer tm(timings, "Plan: cloud coverage");
     // The light coverage maps have the same resolution at every quality scale (blocks of
