@@ -1,5 +1,6 @@
 // Shared image operations (see filters.h).
 #include "imaging/filters.h"
+#include "imaging/pyramid.h"
 
 #include <algorithm>
 #include <cmath>
@@ -34,9 +35,20 @@ void box_row(const float* in, float* out, int w, int r) {
 }  // namespace
 
 ImageF box_filter(const ImageF& src, int radius, const ExecContext& ctx) {
-    const int w = src.width(), h = src.height();
     if (radius <= 0 || src.empty()) return src;
-    ImageF tmp(w, h, 1), out(w, h, 1);
+    ImageF tmp, out;
+    box_filter(src, radius, ctx, tmp, out);
+    return out;
+}
+
+void box_filter(const ImageF& src, int radius, const ExecContext& ctx, ImageF& tmp, ImageF& out) {
+    const int w = src.width(), h = src.height();
+    if (radius <= 0 || src.empty()) {
+        out = src;
+        return;
+    }
+    ensure_size(tmp, w, h, 1);
+    ensure_size(out, w, h, 1);
     parallel_ranges(h, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) box_row(src.row(y), tmp.row(y), w, radius);
     });
@@ -67,7 +79,6 @@ ImageF box_filter(const ImageF& src, int radius, const ExecContext& ctx) {
             }
         }
     });
-    return out;
 }
 
 ImageF gaussian_blur(const ImageF& src, double sigma, const ExecContext& ctx) {

@@ -16,6 +16,8 @@ void parallel_ranges(int n, const ExecContext& ctx, FunctionRef<void(int, int)> 
 /// Mean over the (2r+1)^2 window clipped to the image (each output divides by the pixels
 /// it actually covers, so the borders are not darkened).
 ImageF box_filter(const ImageF& src, int radius, const ExecContext& ctx);
+/// The same into `out` with the scratch `tmp` (both resized as needed, their memory reused).
+void box_filter(const ImageF& src, int radius, const ExecContext& ctx, ImageF& tmp, ImageF& out);
 
 /// Gaussian of standard deviation `sigma` (pixels) by three box passes (Wells 1986: the
 /// variance of n boxes of width w is n (w^2 - 1) / 12).

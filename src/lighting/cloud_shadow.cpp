@@ -97,19 +97,6 @@ CloudShadowMap::CloudShadowMap(const std::vector<CloudCaster>& casters, const gl
     });
 }
 
-float CloudShadowMap::transmittance(const float p[3]) const {
-    if (m_t.empty()) return 1.0f;
-    const float u = ((p[0] * m_a[0] + p[1] * m_a[1] + p[2] * m_a[2]) - m_u0) * m_inv_texel - 0.5f;
-    const float v = ((p[0] * m_b[0] + p[1] * m_b[1] + p[2] * m_b[2]) - m_v0) * m_inv_texel - 0.5f;
-    const float fu = std::clamp(u, 0.0f, float(m_w - 1)), fv = std::clamp(v, 0.0f, float(m_h - 1));
-    const int x0 = std::min(int(fu), m_w - 2), y0 = std::min(int(fv), m_h - 2);
-    const float tu = fu - float(x0), tv = fv - float(y0);
-    const float* r0 = &m_t[std::size_t(y0) * std::size_t(m_w) + std::size_t(x0)];
-    const float* r1 = r0 + m_w;
-    const float top = r0[0] + tu * (r0[1] - r0[0]), bot = r1[0] + tu * (r1[1] - r1[0]);
-    return top + tv * (bot - top);
-}
-
 ImageF CloudShadowMap::image() const {
     ImageF out(std::max(1, m_w), std::max(1, m_h), 1, 1.0f);
     for (int y = 0; y < m_h; ++y)

@@ -264,11 +264,6 @@ ShadowMap::ShadowMap(const SceneGeometry& g, const glm::dvec3& sun, const Shadow
     for (float b : tri_bias) m_triangles += b >= 0.0f ? 1 : 0;
 }
 
-void ShadowMap::to_map(const float p[3], float& u, float& v, float& z) const {
-    u = ((p[0] * m_a[0] + p[1] * m_a[1] + p[2] * m_a[2]) - m_u0) * m_inv_texel;
-    v = ((p[0] * m_b[0] + p[1] * m_b[1] + p[2] * m_b[2]) - m_v0) * m_inv_texel;
-    z = -(p[0] * m_s[0] + p[1] * m_s[1] + p[2] * m_s[2]);
-}
 
 // Bilinear percentage-closer comparison at texel coordinates (u, v): the four texels around
 // the point, each 1 when z is at most its depth (or it lies outside the map).
@@ -356,15 +351,6 @@ float ShadowMap::visibility(const float p[3], const float* n) const {
         sum += wy[j] * row;
     }
     return sum / float((2 * r + 1) * (2 * r + 1));
-}
-
-float ShadowMap::visibility_point(const float p[3]) const {
-    if (m_depth.empty()) return 1.0f;
-    float u, v, z;
-    to_map(p, u, v, z);
-    const int x = int(std::floor(u)), y = int(std::floor(v));
-    if (x < 0 || y < 0 || x >= m_w || y >= m_h) return 1.0f;
-    return z <= m_depth[std::size_t(y) * std::size_t(m_w) + std::size_t(x)] ? 1.0f : 0.0f;
 }
 
 ImageF ShadowMap::image() const {

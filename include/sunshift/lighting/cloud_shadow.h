@@ -16,6 +16,7 @@
 // through the whole shell.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -61,5 +62,19 @@ private:
     float m_u0 = 0, m_v0 = 0, m_inv_texel = 1;
     std::vector<float> m_t;
 };
+
+// Inline: called for every surface pixel and every shaft step.
+inline float CloudShadowMap::transmittance(const float p[3]) const {
+    if (m_t.empty()) return 1.0f;
+    const float u = ((p[0] * m_a[0] + p[1] * m_a[1] + p[2] * m_a[2]) - m_u0) * m_inv_texel - 0.5f;
+    const float v = ((p[0] * m_b[0] + p[1] * m_b[1] + p[2] * m_b[2]) - m_v0) * m_inv_texel - 0.5f;
+    const float fu = std::clamp(u, 0.0f, float(m_w - 1)), fv = std::clamp(v, 0.0f, float(m_h - 1));
+    const int x0 = std::min(int(fu), m_w - 2), y0 = std::min(int(fv), m_h - 2);
+    const float tu = fu - float(x0), tv = fv - float(y0);
+    const float* r0 = &m_t[std::size_t(y0) * std::size_t(m_w) + std::size_t(x0)];
+    const float* r1 = r0 + m_w;
+    const float top = r0[0] + tu * (r0[1] - r0[0]), bot = r1[0] + tu * (r1[1] - r1[0]);
+    return top + tv * (bot - top);
+}
 
 }  // namespace sunshift::lighting

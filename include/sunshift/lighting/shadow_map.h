@@ -36,6 +36,7 @@
 // slope-scaled part cover.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -122,5 +123,21 @@ private:
     std::int64_t m_triangles = 0;
     std::vector<float> m_depth;  // m_h rows of m_w
 };
+
+// Inline: the shafts test a point at every step of every sky ray.
+inline void ShadowMap::to_map(const float p[3], float& u, float& v, float& z) const {
+    u = ((p[0] * m_a[0] + p[1] * m_a[1] + p[2] * m_a[2]) - m_u0) * m_inv_texel;
+    v = ((p[0] * m_b[0] + p[1] * m_b[1] + p[2] * m_b[2]) - m_v0) * m_inv_texel;
+    z = -(p[0] * m_s[0] + p[1] * m_s[1] + p[2] * m_s[2]);
+}
+
+inline float ShadowMap::visibility_point(const float p[3]) const {
+    if (m_depth.empty()) return 1.0f;
+    float u, v, z;
+    to_map(p, u, v, z);
+    const int x = int(std::floor(u)), y = int(std::floor(v));
+    if (x < 0 || y < 0 || x >= m_w || y >= m_h) return 1.0f;
+    return z <= m_depth[std::size_t(y) * std::size_t(m_w) + std::size_t(x)] ? 1.0f : 0.0f;
+}
 
 }  // namespace sunshift::lighting

@@ -33,6 +33,7 @@ double guess_sun_elevation(const std::array<double, 3>& sky_mean);
 /// faulting in fresh pages. Not part of the result.
 struct FrameBuffers {
     ImageF sky_half, sky_small, layer_b, reduce_tmp, cloud_colour, cloud_over, cloud_depth, visibility, shaft;
+    ImageF visibility_raw, visibility_tmp;  ///< the shadows pass's scratch
     std::vector<ImageF> pyramid, collapse;
     std::vector<float> shadow_storage;  ///< the shadow map's texels
 };

@@ -73,7 +73,8 @@ public:
         if (!p.lighting_shadows) return Status::ok();
         {
             ScopedTimer tm(f.timings, "lookups");
-            sun_visibility(p, &*f.shadow1, f.cloud_shadow1 ? &*f.cloud_shadow1 : nullptr, f.ctx, f.buf.visibility);
+            sun_visibility(p, &*f.shadow1, f.cloud_shadow1 ? &*f.cloud_shadow1 : nullptr, f.ctx, f.buf.visibility,
+                           f.buf.visibility_raw, f.buf.visibility_tmp);
         }
         f.shadows = true;
         f.frame.shadow_triangles = f.shadow1->triangles();

@@ -65,11 +65,13 @@ std::vector<glm::vec3> cloud_fit_points(const RelightPlan::Data& p) {
 }
 
 void sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* terrain,
-                    const lighting::CloudShadowMap* clouds, const ExecContext& ctx, ImageF& vis) {
+                    const lighting::CloudShadowMap* clouds, const ExecContext& ctx, ImageF& out, ImageF& vis,
+                    ImageF& tmp) {
     const lighting::SceneGeometry& g = p.geometry;
     imaging::ensure_size(vis, p.w, p.h, 1);
     if (g.w != p.w || g.h != p.h) {
-        std::fill(vis.data().begin(), vis.data().end(), 1.0f);
+        imaging::ensure_size(out, p.w, p.h, 1);
+        std::fill(out.data().begin(), out.data().end(), 1.0f);
         return;
     }
     constexpr float kNone = -1.0f;
@@ -130,7 +132,7 @@ void sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* terra
     // A box of radius h / 300 each way: the depth's errors come as thin bands of other light
     // (the foot of a treeline the ground prior puts far off); spread, they do not draw lines.
     const int r = std::max(1, p.h / 300);
-    vis = imaging::box_filter(vis, r, ctx);
+    imaging::box_filter(vis, r, ctx, tmp, out);
 }
 
 namespace {
@@ -318,7 +320,8 @@ Status plan_lighting(RelightPlan::Data& p, const RelightSettings& s, const ExecC
     const bool measured = p.original_sun == "photo";
     if (ls.shadows) {
         if (measured) {
-            sun_visibility(p, &terrain, cm, ctx, p.visibility0);
+            ImageF raw, tmp;
+            sun_visibility(p, &terrain, cm, ctx, p.visibility0, raw, tmp);
         } else {
             p.visibility0 = ImageF(p.w, p.h, 1, float(p.vis0));
         }

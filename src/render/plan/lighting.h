@@ -40,9 +40,10 @@ std::vector<glm::vec3> cloud_fit_points(const RelightPlan::Data& p);
 /// horizon) take the value of the
 /// nearest surface pixel below them in their column (above, if none is below), or 1; then a
 /// box of radius h / 300 (a thin band of wrong depth lit differently drew a line).
-/// Into `out` (resized to the frame, its memory reused).
+/// Into `out` (resized to the frame, its memory reused, as the scratch `raw` and `tmp`'s).
 void sun_visibility(const RelightPlan::Data& p, const lighting::ShadowMap* terrain,
-                    const lighting::CloudShadowMap* clouds, const ExecContext& ctx, ImageF& out);
+                    const lighting::CloudShadowMap* clouds, const ExecContext& ctx, ImageF& out, ImageF& raw,
+                    ImageF& tmp);
 
 /// Light shafts at the nodes of the plan's shaft grid (one per shaft_step x shaft_step frame
 /// pixels, at the block's centre), 3 channels: the fraction of the sky's in-scatter that
