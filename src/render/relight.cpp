@@ -9,13 +9,15 @@
 // brightness changes between the original and the new sun carry through.
 //
 // The method pass by pass (each file has the maths): the new sun (sun_placement); the clear
-// sky for it (sky_render, 5.1); Reinhard's transfer onto it (transfer, 6.1); its disc
-// (sun_disc); the volumetric clouds and what becomes of the photo's (clouds, 5.2, 7.2-7.3);
-// the photo's sky relit by the ratio of the transferred renders, clouds kept, the
-// photo's glare taken out (sky_layer, eq. 12); aerial perspective (aerial); the foreground's
-// gain and Hunt effect (foreground, eqs. 13-14); the Laplacian blend in a compressed domain
-// (blend, 6.3); the HDR frame with the disc and exposure (composite); Reinhard 2002 (tone_map,
-// 6.3); the photo's glare around the new sun (glare); grey stays grey (monochrome).
+// sky for it (sky_render, 5.1); Reinhard's transfer onto it (transfer, 6.1); the volumetric
+// clouds and what becomes of the photo's (clouds, 5.2, 7.2-7.3); the shadow maps at the new
+// sun (shadows, 5.3); its disc (sun_disc); the photo's sky relit by the ratio of the
+// transferred renders, clouds kept, the photo's glare taken out (sky_layer, eq. 12); light
+// shafts on its rows (shafts, 5.3); aerial perspective (aerial); the foreground's gain, per
+// pixel under the shadows, and Hunt effect (foreground, eqs. 13-14); the Laplacian blend in a
+// compressed domain (blend, 6.3); the HDR frame with the disc and exposure (composite);
+// Reinhard 2002 (tone_map, 6.3); the photo's glare around the new sun (glare); the lens flare
+// (flare, 7.4); grey stays grey (monochrome).
 //
 // Timing. Each pass is timed under its name (--timings); a pass may split its time into named
 // parts, reported as "pass: part". Layers (--aovs) are what the passes publish.
