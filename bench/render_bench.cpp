@@ -180,6 +180,40 @@ void BM_CloudyPreview302x227(benchmark::State& state) {
 }
 BENCHMARK(BM_CloudyPreview302x227)->ArgName("procedural")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
 
+// The interactive preview (issue 18's targets, 2 cores): quarter-scale frames (302 x 227) of a
+// plan made once, the sun moving a little each frame: arg 0 the clear example photo (target
+// <= 15 ms), 1 the cloudy photo with its clouds kept (<= 33 ms), 2 the same with shadows, shafts
+// and flare (<= 50 ms).
+void BM_PreviewFrame302x227(benchmark::State& state) {
+    const Setup& s = setup();
+    const ExecContext ctx(ExecSettings{2, 64, 0});
+    const atmosphere::Sky sky(s.luts);
+    const int kind = int(state.range(0));
+    const Photo& photo = kind == 0 ? s.clear : s.cloudy;
+    render::RelightSettings plan_settings;
+    plan_settings.sun.placement = render::SunPlacement::angles;
+    plan_settings.quality.scale = 4;
+    if (kind == 2) plan_settings.lighting.shadows = plan_settings.lighting.shafts = plan_settings.lighting.flare = true;
+    render::RelightPlan plan;
+    if (!render::make_plan(photo.photo, photo.scene, sky, plan_settings, ctx, plan, nullptr, &s.clouds).is_ok()) {
+        state.SkipWithError("plan failed");
+        return;
+    }
+    render::Frame f;
+    int k = 0;
+    for (auto _ : state) {
+        render::RelightSettings rs = plan_settings;
+        rs.sun.azimuth_deg = -15.0;
+        rs.sun.elevation_deg = 12.0 - 0.1 * (k++ % 50);
+        if (!render::relight(plan, rs, ctx, f).is_ok()) {
+            state.SkipWithError("relight failed");
+            return;
+        }
+        benchmark::DoNotOptimize(f.image.data().data());
+    }
+}
+BENCHMARK(BM_PreviewFrame302x227)->ArgName("clear0_cloudy1_effects2")->Arg(0)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
 // Frames of a sequence or an editing session: the plan made once, every frame into the same
 // Frame (its buffers reused).
 void BM_RelightSequenceFrame1210x907(benchmark::State& state) {

@@ -34,6 +34,8 @@ struct RenderOptions {
     double sun_elevation = 0.0, sun_azimuth = 0.0;
     bool elevation_given = false, azimuth_given = false;
     bool no_transfer = false, no_hunt = false, no_sun_disc = false, no_glare = false, hdr = false, timings = false;
+    std::string scale = "1";  ///< --scale 1|0.5|0.25 (or 2|4)
+    bool preview = false;     ///< --preview: --scale 0.25
     render::RelightSettings relight;
 };
 
@@ -93,6 +95,9 @@ int run_render(RenderOptions& o, const std::string& command_line) {
     rs.foreground.hunt = !o.no_hunt;
     rs.sun.disc = !o.no_sun_disc;
     rs.glare.enabled = !o.no_glare;
+    if (o.preview && o.scale != "1" && o.scale != "0.25" && o.scale != "4")
+        return report(Status::invalid_argument("--preview is a quarter-size frame: it cannot go with --scale " + o.scale));
+    rs.quality.scale = o.preview ? 4 : (o.scale == "0.5" || o.scale == "2") ? 2 : (o.scale == "0.25" || o.scale == "4") ? 4 : 1;
     if (int rc = report(resolve_lighting(o.lighting, rs.lighting))) return rc;
     if (int rc = report(render::validate(rs))) return rc;
 
@@ -266,10 +271,14 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line) {
     cmd->add_flag("--no-sun-disc", o->no_sun_disc, "Leave out the new sun's disc");
     cmd->add_flag("--no-glare", o->no_glare,
                   "Leave out the photo's glare around the moved sun (it is still taken from where it was)");
-    cmd->add_option("--scale", o->relight.quality.scale,
-                    "Frame resolution: 1 full, 2 half, 4 quarter (a fast preview; the output is that size)")
+    cmd->add_option("--scale", o->scale,
+                    "Frame resolution: 1 full, 0.5 (or 2) half, 0.25 (or 4) quarter (a fast preview; the output "
+                    "is that size)")
         ->capture_default_str()
-        ->check(CLI::IsMember({1, 2, 4}));
+        ->check(CLI::IsMember({"1", "0.5", "0.25", "2", "4"}));
+    cmd->add_flag("--preview", o->preview,
+                  "The interactive preview: a quarter-size frame (as --scale 0.25), with the clouds' and the "
+                  "lighting effects' reduced sampling");
     cmd->add_flag("--no-transfer", o->no_transfer, "No colour transfer: the rendered sky as is");
     cmd->add_option("--transfer-scale", o->relight.transfer.scale_deg,
                     "Sun move (degrees) over which the sky goes from the photo's to the rendered one")

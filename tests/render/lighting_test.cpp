@@ -202,10 +202,21 @@ TEST_CASE("sunshift render --effects: every effect timed, bad lighting flags ref
     for (const char* row : {"Shadows: shadow map", "Shadows: lookups", "Light shafts: march", "Lens flare", "Plan: lighting"})
         CHECK(r.out.find(row) != std::string::npos);
     CHECK(std::filesystem::exists(tmp / "fx.png"));
+    // --preview and --scale 0.25 are the same quarter frame (bit for bit), --scale 4 too.
+    r = test::run_cli("render '" + photo + "' --sun-delta -2,-10 --preview --effects all -o '" + (tmp / "p.exr").string() + "'");
+    REQUIRE(r.exit_code == 0);
+    r = test::run_cli("render '" + photo + "' --sun-delta -2,-10 --scale 0.25 --effects all -o '" + (tmp / "q.exr").string() + "'");
+    REQUIRE(r.exit_code == 0);
+    io::LoadedImage a, b;
+    REQUIRE(io::read_image((tmp / "p.exr").string(), a).is_ok());
+    REQUIRE(io::read_image((tmp / "q.exr").string(), b).is_ok());
+    CHECK(a.rgb.width() == 600);
+    CHECK(same_bits(a.rgb, b.rgb));
     for (const std::string& flags : std::vector<std::string>{"--effects some", "--shadows --no-shadows", "--shadow-map 10",
+                                                             "--scale 0.3", "--preview --scale 0.5",
                                                              "--flare-blades 2", "--shaft-steps 1000", "--shadow-pcf 9"}) {
         INFO(flags);
-        r = test::run_cli("render '" + photo + "' --scale 4 " + flags + " -o '" + (tmp / "bad.png").string() + "'");
+        r = test::run_cli("render '" + photo + "' " + flags + " -o '" + (tmp / "bad.png").string() + "'");
         CHECK(r.exit_code == 1);
         CHECK(!std::filesystem::exists(tmp / "bad.png"));
     }

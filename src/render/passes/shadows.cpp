@@ -59,7 +59,7 @@ public:
             }
             return Status::ok();
         }
-        const lighting::LightingSettings& ls = f.settings.lighting;
+        const lighting::LightingSettings ls = lighting_at_scale(f.settings.lighting, f.scale());
         {
             ScopedTimer tm(f.timings, "shadow map");
             f.shadow1.emplace(p.geometry, f.sun1, ls.shadow, f.ctx, std::move(f.buf.shadow_storage));

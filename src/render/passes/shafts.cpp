@@ -72,7 +72,7 @@ public:
         const RelightPlan::Data& p = f.plan;
         f.shafts = false;
         if (!p.lighting_shafts || !f.shadow1 || p.shaft_keep0.empty()) return Status::ok();
-        const lighting::ShaftSettings& st = f.settings.lighting.shaft;
+        const lighting::ShaftSettings st = lighting_at_scale(f.settings.lighting, f.scale()).shaft;
         ImageF keep1;
         {
             ScopedTimer tm(f.timings, "march");

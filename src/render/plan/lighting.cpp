@@ -46,6 +46,16 @@ CloudCasters::CloudCasters(const RelightPlan::Data& p, const RelightSettings& s)
     }
 }
 
+lighting::LightingSettings lighting_at_scale(const lighting::LightingSettings& settings, int scale) {
+    lighting::LightingSettings l = settings;
+    if (scale <= 1) return l;
+    l.shadow.map_size = std::max(256, settings.shadow.map_size / scale);
+    l.shadow.cloud_map_size = std::max(32, settings.shadow.cloud_map_size / 2);
+    l.shadow.cloud_steps = std::max(8, settings.shadow.cloud_steps / 2);
+    l.shaft.steps = std::max(8, settings.shaft.steps / 2);
+    return l;
+}
+
 std::vector<glm::vec3> cloud_fit_points(const RelightPlan::Data& p) {
     std::vector<glm::vec3> pts;
     const lighting::SceneGeometry& g = p.geometry;
@@ -291,7 +301,7 @@ void plan_caster_cover(RelightPlan::Data& p) {
 }
 
 Status plan_lighting(RelightPlan::Data& p, const RelightSettings& s, const ExecContext& ctx, StageTimings* timings) {
-    const lighting::LightingSettings& ls = s.lighting;
+    const lighting::LightingSettings ls = lighting_at_scale(s.lighting, p.scale);
     p.lighting_shadows = ls.shadows;
     p.lighting_shafts = ls.shafts;
     p.lighting_volume = s.clouds.volume;

@@ -30,6 +30,12 @@ struct CloudCasters {
     CloudCasters& operator=(const CloudCasters&) = delete;
 };
 
+/// The lighting settings a frame of quality scale `scale` uses (the plan and the passes alike,
+/// so the original and the new sun's maps agree): at 2 and 4 (the preview) the shadow map has
+/// 1/scale of the texels a side (at least 256), the clouds' map and the shafts half the
+/// samples: a quarter frame's pixels are 4 times wider, so are the features worth resolving.
+lighting::LightingSettings lighting_at_scale(const lighting::LightingSettings& settings, int scale);
+
 /// The points the clouds' shadow map must cover: every 8th surface point each way, the
 /// camera, and the ends of the view rays of a 9 x 9 grid over the frame at the shafts' reach.
 std::vector<glm::vec3> cloud_fit_points(const RelightPlan::Data& p);
