@@ -27,20 +27,11 @@ using namespace sunshift::render;
 
 namespace {
 
-RelightSettings sun_at(double el, double az, const char* mode) {
-    RelightSettings s;
-    s.sun.placement = SunPlacement::angles;
-    s.sun.elevation_deg = el;
-    s.sun.azimuth_deg = az;
-    s.clouds.mode = mode;
-    return s;
-}
+using test::sun_at;
 
 double lum(const float* c) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
 
-bool same_bits(const ImageF& a, const ImageF& b) {
-    return a.data().size() == b.data().size() && std::equal(a.data().begin(), a.data().end(), b.data().begin());
-}
+using test::same_bits;
 
 }  // namespace
 

@@ -24,17 +24,9 @@ using namespace sunshift::render;
 
 namespace {
 
-RelightSettings sun_at(double el, double az) {
-    RelightSettings s;
-    s.sun.placement = SunPlacement::angles;
-    s.sun.elevation_deg = el;
-    s.sun.azimuth_deg = az;
-    return s;
-}
+using test::sun_at;
 
-bool same_bits(const ImageF& a, const ImageF& b) {
-    return a.data().size() == b.data().size() && std::equal(a.data().begin(), a.data().end(), b.data().begin());
-}
+using test::same_bits;
 
 // A plan holding just what the shafts read, for a synthetic scene.
 struct ShaftRig {

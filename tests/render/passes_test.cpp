@@ -22,13 +22,7 @@ using namespace sunshift;
 using namespace sunshift::render;
 
 namespace {
-RelightSettings sun_at(double elevation_deg, double azimuth_deg) {
-    RelightSettings s;
-    s.sun.placement = SunPlacement::angles;
-    s.sun.elevation_deg = elevation_deg;
-    s.sun.azimuth_deg = azimuth_deg;
-    return s;
-}
+using test::sun_at;
 }  // namespace
 
 TEST_CASE("the pass list: unique names, each layer published by the pass that names it, timings per pass",

@@ -58,6 +58,20 @@ render::Frame render_at(const Photo& p, render::RelightSettings s, const ExecCon
     return f;
 }
 
+render::RelightSettings sun_at(double elevation_deg, double azimuth_deg, const char* clouds_mode) {
+    render::RelightSettings s;
+    s.sun.placement = render::SunPlacement::angles;
+    s.sun.elevation_deg = elevation_deg;
+    s.sun.azimuth_deg = azimuth_deg;
+    s.clouds.mode = clouds_mode;
+    return s;
+}
+
+bool same_bits(const ImageF& a, const ImageF& b) {
+    return a.width() == b.width() && a.height() == b.height() && a.channels() == b.channels() &&
+           std::equal(a.data().begin(), a.data().end(), b.data().begin());
+}
+
 double psnr(const ImageF& a, const ImageF& b, const ImageF& alpha, bool sky) {
     double se = 0, n = 0;
     for (int y = 0; y < a.height(); ++y)

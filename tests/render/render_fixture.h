@@ -26,6 +26,12 @@ const render::CloudResources& cloud_resources();
 render::Frame render_at(const Photo& p, render::RelightSettings s, const ExecContext& ctx = {},
                         const render::CloudResources* clouds = nullptr);
 
+/// Settings with the new sun at camera-relative elevation and azimuth (degrees) and the cloud mode.
+render::RelightSettings sun_at(double elevation_deg, double azimuth_deg, const char* clouds_mode = "keep");
+
+/// The same size and the same bits.
+bool same_bits(const ImageF& a, const ImageF& b);
+
 /// PSNR in display (sRGB) values over the pixels where (alpha > 0.5) == sky.
 double psnr(const ImageF& a, const ImageF& b, const ImageF& alpha, bool sky);
 
