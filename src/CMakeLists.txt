@@ -46,6 +46,8 @@ add_library(sunshift_lib STATIC
     core/stats.cpp
     core/status.cpp
     core/timer.cpp
+    edit/session.cpp
+    edit/upsample.cpp
     imaging/filters.cpp
     imaging/pyramid.cpp
     lighting/cloud_shadow.cpp

@@ -39,6 +39,7 @@ add_executable(sunshift_tests
     core/quadratic_fit_test.cpp
     core/rng_test.cpp
     core/stats_test.cpp
+    edit/session_test.cpp
     io/bad_input_test.cpp
     io/info_test.cpp
     io/read_test.cpp

@@ -69,7 +69,8 @@ int exit_code(StatusCode code) {
         case StatusCode::invalid_argument: return kExitUsage;
         case StatusCode::bad_input:
         case StatusCode::io_error: return kExitBadInput;
-        case StatusCode::internal: return kExitInternal;
+        case StatusCode::internal:
+        case StatusCode::cancelled: return kExitInternal;  // the CLI never cancels
     }
     return kExitInternal;
 }

@@ -3,6 +3,7 @@
 #include <sunshift/core/parallel.h>
 
 #include <algorithm>
+#include <atomic>
 #include <string>
 #include <thread>
 
@@ -11,6 +12,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 namespace sunshift {
 
@@ -19,6 +21,23 @@ public:
     explicit Arena(int threads) : arena(threads) {}
     tbb::task_arena arena;
 };
+
+// The token's TBB context is isolated: it is the root of the work run under it, and cancelling
+// it cancels every algorithm started inside (their default contexts are bound to it), never
+// the caller's.
+struct CancelToken::State {
+    tbb::task_group_context context{tbb::task_group_context::isolated};
+    std::atomic<bool> flag{false};
+};
+
+CancelToken::CancelToken() : m_state(std::make_shared<State>()) {}
+
+void CancelToken::cancel() const {
+    m_state->flag.store(true, std::memory_order_release);
+    m_state->context.cancel_group_execution();
+}
+
+bool CancelToken::cancelled() const { return m_state->flag.load(std::memory_order_acquire); }
 
 int hardware_threads() {
     const int n = tbb::info::default_concurrency();
@@ -49,11 +68,31 @@ void ExecContext::log(LogLevel level, const std::string& message) const {
 }
 
 void ExecContext::run(const std::function<void()>& fn) const {
+    if (m_cancel) {
+        if (cancelled()) return;
+        const auto in_group = [&] {
+            tbb::task_group group(m_cancel->context);
+            group.run_and_wait(fn);
+        };
+        if (m_arena)
+            m_arena->arena.execute(in_group);
+        else
+            fn();  // one thread: no arena (a task group would take every core); tiles check the flag
+        return;
+    }
     if (m_arena)
         m_arena->arena.execute(fn);
     else
         fn();
 }
+
+ExecContext ExecContext::with_cancel(const CancelToken& token) const {
+    ExecContext c = *this;
+    c.m_cancel = token.state();
+    return c;
+}
+
+bool ExecContext::cancelled() const { return m_cancel && m_cancel->flag.load(std::memory_order_acquire); }
 
 TileGrid::TileGrid(const Roi& domain, int tile_size)
     : m_domain(domain), m_tile_size(std::max(1, tile_size)) {
@@ -80,14 +119,15 @@ void parallel_tiles(const TileGrid& grid, const ExecContext& ctx,
     const int n = grid.size();
     if (n == 0) return;
     if (n == 1 || ctx.threads() == 1) {
-        for (int i = 0; i < n; ++i) kernel(grid.tile(i));
+        for (int i = 0; i < n && !ctx.cancelled(); ++i) kernel(grid.tile(i));
         return;
     }
     ctx.run([&] {
         tbb::parallel_for(
             tbb::blocked_range<int>(0, n, 1),
             [&](const tbb::blocked_range<int>& r) {
-                for (int i = r.begin(); i != r.end(); ++i) kernel(grid.tile(i));
+                for (int i = r.begin(); i != r.end(); ++i)
+                    if (!ctx.cancelled()) kernel(grid.tile(i));
             },
             tbb::simple_partitioner());
     });

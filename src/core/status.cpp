@@ -10,6 +10,7 @@ const char* to_string(StatusCode code) {
         case StatusCode::bad_input: return "bad input";
         case StatusCode::io_error: return "I/O error";
         case StatusCode::internal: return "internal error";
+        case StatusCode::cancelled: return "cancelled";
     }
     return "unknown";
 }

@@ -128,6 +128,11 @@ Status relight(const ImageF& photo, const analysis::Scene& sc, const atmosphere:
     return relight(plan, s, ctx, frame, timings);
 }
 
+Status check_plan(const RelightPlan& plan, const RelightSettings& s) {
+    if (plan.empty()) return Status::invalid_argument("relight: empty plan");
+    return check_plan_settings(plan.data(), s);
+}
+
 Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecContext& ctx, Frame& frame,
                StageTimings* timings) {
     SUNSHIFT_RETURN_IF_ERROR(validate(s));
@@ -165,6 +170,11 @@ Status relight(const RelightPlan& plan, const RelightSettings& s, const ExecCont
                 if (stage != name) timings->add(name + ": " + stage, ms);
         }
         if (!st.is_ok()) return st;
+        // A cancelled pass skipped tiles: the frame is incomplete and stops here.
+        if (ctx.cancelled()) {
+            frame.buffers = std::move(buf);  // (their memory, for the next frame)
+            return Status::cancelled("relight: cancelled after " + name);
+        }
     }
     if (f.shadow1) buf.shadow_storage = f.shadow1->release_storage();  // the next frame's map
     frame.buffers = std::move(buf);

@@ -97,3 +97,28 @@ TEST_CASE("deterministic_reduce is bit-identical for threads 1/2/3 and tiles 16/
         for (int x = 0; x < domain.width(); ++x) serial += value(x, y);
     CHECK(ref == Approx(double(serial)).epsilon(1e-12));
 }
+
+TEST_CASE("a cancel token stops parallel_tiles: none run when cancelled first, the rest skipped mid-way", "[core][exec][cancel]") {
+    for (int threads : {1, 2}) {
+        const ExecContext ctx(ExecSettings{threads, 8, 0});
+        const TileGrid grid(roi_of_size(512, 512), ctx.tile_size());  // 4096 tiles
+        const CancelToken token;
+        const ExecContext c = ctx.with_cancel(token);
+        CHECK(!c.cancelled());
+        CHECK(!ctx.cancelled());
+        std::atomic<int> calls{0};
+        // Cancelled by the kernel itself after 100 tiles (as a drag would, from any thread).
+        parallel_tiles(grid, c, [&](const Tile&) {
+            if (++calls == 100) token.cancel();
+        });
+        CHECK(c.cancelled());
+        CHECK(!ctx.cancelled());  // the context without the token is untouched
+        CHECK(calls.load() >= 100);
+        CHECK(calls.load() < grid.size() / 2);
+        calls = 0;
+        parallel_tiles(grid, c, [&](const Tile&) { ++calls; });
+        CHECK(calls.load() == 0);
+        parallel_tiles(grid, ctx, [&](const Tile&) { ++calls; });
+        CHECK(calls.load() == grid.size());
+    }
+}

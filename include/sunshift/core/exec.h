@@ -27,6 +27,25 @@ Status validate(const ExecSettings& settings);
 enum class LogLevel { debug, info, warning };
 using LogFn = std::function<void(LogLevel, const std::string&)>;
 
+/// Cancellation of long work, e.g. the editor's full-resolution refine that the next drag of
+/// the sun stops at once. Copies share one state; cancel() may be called from any thread.
+/// Work run through an ExecContext carrying the token (ExecContext::with_cancel) stops
+/// spawning TBB tasks as soon as it is cancelled (TBB task-group cancellation), the tiled
+/// executor skips the tiles not yet started, and the stage that notices returns
+/// Status::cancelled: its outputs are then incomplete and must be thrown away.
+class CancelToken {
+public:
+    CancelToken();
+    void cancel() const;
+    bool cancelled() const;
+
+    struct State;  // src/core/exec.cpp
+    const std::shared_ptr<State>& state() const { return m_state; }
+
+private:
+    std::shared_ptr<State> m_state;
+};
+
 class ExecContext {
 public:
     /// All cores, 64-pixel tiles, seed 0, messages dropped.
@@ -43,7 +62,13 @@ public:
     void warn(const std::string& message) const { log(LogLevel::warning, message); }
 
     /// Run `fn` inside this context's task arena (so nested TBB work uses only its threads).
+    /// With a cancel token, inside a task group bound to the token's TBB context.
     void run(const std::function<void()>& fn) const;
+
+    /// The same context (settings, arena, log) whose work `token` can cancel.
+    ExecContext with_cancel(const CancelToken& token) const;
+    /// Whether this context's token was cancelled (false without one).
+    bool cancelled() const;
 
     class Arena;  // wraps tbb::task_arena (src/core/exec.cpp)
 
@@ -52,6 +77,7 @@ private:
     int m_threads = 1;
     std::shared_ptr<Arena> m_arena;
     LogFn m_log;
+    std::shared_ptr<CancelToken::State> m_cancel;
 };
 
 /// Number of hardware threads available to this process (>= 1).

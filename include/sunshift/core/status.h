@@ -17,6 +17,7 @@ enum class StatusCode {
     bad_input,         ///< an input file is missing, unreadable, corrupt or too large (exit 2)
     io_error,          ///< an output could not be written (exit 2)
     internal,          ///< a bug or an unexpected library failure (exit 3)
+    cancelled,         ///< stopped by a CancelToken (exec.h) before it finished; nothing was produced
 };
 
 /// Result of an operation: ok, or a code and a one-line message.
@@ -32,6 +33,7 @@ public:
     static Status bad_input(std::string msg) { return {StatusCode::bad_input, std::move(msg)}; }
     static Status io_error(std::string msg) { return {StatusCode::io_error, std::move(msg)}; }
     static Status internal(std::string msg) { return {StatusCode::internal, std::move(msg)}; }
+    static Status cancelled(std::string msg) { return {StatusCode::cancelled, std::move(msg)}; }
 
     bool is_ok() const { return m_code == StatusCode::ok; }
     StatusCode code() const { return m_code; }

@@ -111,12 +111,18 @@ struct CloudResources {
 /// sky altitude, the default sun (of a sunless photo) and its guess, the sun size, the
 /// foreground normals, aerial perspective and the quality scale (at 2 or 4 the plan holds the
 /// photo and the scene's maps box-downsampled by it, and every frame is that size).
+/// Cancelled (ctx's token): Status::cancelled and `plan` untouched.
 Status make_plan(const ImageF& photo, const analysis::Scene& scene, const atmosphere::Sky& sky,
                  const RelightSettings& settings, const ExecContext& ctx, RelightPlan& plan,
                  StageTimings* timings = nullptr, const CloudResources* clouds = nullptr);
 
+/// Whether frames with `settings` can be made from `plan`: ok, or invalid_argument naming
+/// what the plan depends on that differs (then make a new plan).
+Status check_plan(const RelightPlan& plan, const RelightSettings& settings);
+
 /// Relight the plan's photo for the new sun. invalid_argument if `settings` differ from the
-/// plan's in what the plan depends on.
+/// plan's in what the plan depends on. With a cancel token in `ctx` (exec.h) it may return
+/// Status::cancelled; the frame is then incomplete and must not be shown.
 Status relight(const RelightPlan& plan, const RelightSettings& settings, const ExecContext& ctx,
                Frame& frame, StageTimings* timings = nullptr);
 

@@ -390,7 +390,11 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
     }
     {
         ScopedTimer tm(timings, "Plan: alpha pyramid");
-        p.alpha_pyramid = gaussian_pyramid(sc.sky_alpha, blend_levels(w, h), ctx);
+        // The bands span the same photo pixels at every quality scale: a reduced frame has
+        // log2(scale) levels fewer than the full one (with the full frame's count its coarse
+        // bands were 4x as wide at 1/4 size and blended the sky's fill over a whole island).
+        const int drop = p.scale == 4 ? 2 : p.scale == 2 ? 1 : 0;
+        p.alpha_pyramid = gaussian_pyramid(sc.sky_alpha, std::max(1, blend_levels(w * p.scale, h * p.scale) - drop), ctx);
     }
     if (p.has_sky) {
         // The foreground's own colours carried under its soft edge and into the sky
@@ -689,6 +693,8 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
     // Last: they need the original sun's visibility, the clouds and their halo part.
     plan_caster_cover(p);
     SUNSHIFT_RETURN_IF_ERROR(plan_lighting(p, s, ctx, timings));
+    // Cancelled work skipped tiles: such a plan is incomplete and is not handed out.
+    if (ctx.cancelled()) return Status::cancelled("make_plan: cancelled");
     plan = RelightPlan(std::move(d));
     return Status::ok();
 }
