@@ -12,6 +12,7 @@
 #include <sunshift/atmosphere/cache.h>
 #include <sunshift/clouds/noise.h>
 #include <sunshift/io/image_io.h>
+#include <sunshift/edit/renderer.h>
 #include <sunshift/render/relight.h>
 
 using namespace sunshift;
@@ -213,6 +214,38 @@ void BM_PreviewFrame302x227(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_PreviewFrame302x227)->ArgName("clear0_cloudy1_effects2")->Arg(0)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// The editor's way from a preview frame to the screen (edit::Renderer): the mask-aware,
+// photo-guided upsample of the 302 x 227 frame to the 1210 x 907 display and its 8-bit sRGB
+// conversion. With BM_PreviewFrame302x227 it is the CPU side of the drag-to-screen latency.
+void BM_PreviewToDisplay1210x907(benchmark::State& state) {
+    const Setup& s = setup();
+    const ExecContext ctx(ExecSettings{2, 64, 0});
+    const atmosphere::Sky sky(s.luts);
+    render::RelightSettings rs;
+    rs.sun.placement = render::SunPlacement::angles;
+    rs.sun.elevation_deg = 10.0;
+    rs.quality.scale = 4;
+    render::Frame f;
+    if (!render::relight(s.cloudy.photo, s.cloudy.scene, sky, rs, ctx, f, nullptr, &s.clouds).is_ok()) {
+        state.SkipWithError("relight failed");
+        return;
+    }
+    const edit::Session session(s.cloudy.photo, s.cloudy.scene, s.luts, s.clouds, ctx);  // the guides at 1/4
+    const ImageF &small_photo = session.photo_at(4), &small_alpha = session.alpha_at(4);
+    ImageF shown;
+    std::vector<std::uint8_t> bgr;
+    const int part = int(state.range(0));  // 0 both, 1 the upsample, 2 the conversion
+    edit::upsample_frame(f.image, small_photo, small_alpha, s.cloudy.photo, s.cloudy.scene.sky_alpha, ctx, shown);
+    for (auto _ : state) {
+        if (part != 2)
+            edit::upsample_frame(f.image, small_photo, small_alpha, s.cloudy.photo, s.cloudy.scene.sky_alpha, ctx, shown);
+        if (part != 1) edit::to_bgr8(shown, bgr, ctx);
+        benchmark::DoNotOptimize(bgr.data());
+        benchmark::DoNotOptimize(shown.data().data());
+    }
+}
+BENCHMARK(BM_PreviewToDisplay1210x907)->ArgName("both0_upsample1_convert2")->Arg(0)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // Frames of a sequence or an editing session: the plan made once, every frame into the same
 // Frame (its buffers reused).

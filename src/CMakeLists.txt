@@ -46,6 +46,7 @@ add_library(sunshift_lib STATIC
     core/stats.cpp
     core/status.cpp
     core/timer.cpp
+    edit/renderer.cpp
     edit/session.cpp
     edit/upsample.cpp
     imaging/filters.cpp
@@ -112,11 +113,13 @@ add_executable(sunshift
     cli/cmd_render.cpp
     cli/cmd_sky.cpp
     cli/cmd_convert.cpp
+    cli/cmd_edit.cpp
     cli/cmd_evaluate.cpp
     cli/cmd_info.cpp
     cli/cmd_passes.cpp
     cli/main.cpp
 )
-target_link_libraries(sunshift PRIVATE sunshift::sunshift CLI11::CLI11 opencv_core
+# highgui (Debian's is built with Qt 5: trackbars, status bar) only for `sunshift edit`.
+target_link_libraries(sunshift PRIVATE sunshift::sunshift CLI11::CLI11 opencv_core opencv_highgui
                                        nlohmann_json::nlohmann_json)
 sunshift_target_flags(sunshift)

@@ -39,6 +39,7 @@ add_executable(sunshift_tests
     core/quadratic_fit_test.cpp
     core/rng_test.cpp
     core/stats_test.cpp
+    edit/renderer_test.cpp
     edit/session_test.cpp
     io/bad_input_test.cpp
     io/info_test.cpp
@@ -98,6 +99,17 @@ add_custom_target(update-golden
     DEPENDS sunshift_tests
     WORKING_DIRECTORY "${PROJECT_BINARY_DIR}"
     COMMENT "Rewriting tests/golden/*/ref from this build")
+
+# `sunshift edit` in a real window under Xvfb, driven by xdotool (click the sun, drag it,
+# save, rerun the saved command: bit for bit); skipped (77) without Xvfb/xdotool, which
+# scripts/setup installs. Not under the sanitizers (Qt's own allocations at exit).
+if(NOT SUNSHIFT_SANITIZE)
+    add_test(NAME edit.editor_under_xvfb
+             COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/edit/editor_xvfb_test.sh" "$<TARGET_FILE:sunshift>"
+                     "${PROJECT_SOURCE_DIR}/examples/photos/sunset_sun_low_mountains.jpg"
+                     "${PROJECT_BINARY_DIR}/test-output/editor" "${PROJECT_BINARY_DIR}/test-output/atmosphere-cache")
+    set_tests_properties(edit.editor_under_xvfb PROPERTIES LABELS "edit;editor" TIMEOUT 900 SKIP_RETURN_CODE 77)
+endif()
 
 # find_package(sunshift) from an installed copy: install to a scratch prefix, then configure,
 # build and run examples/consumer against it. Not under sanitizers (the consumer is not

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
     commands["analyze"] = add_analyze_command(app);
     commands["evaluate"] = add_evaluate_command(app);
     commands["render"] = add_render_command(app, cmdline);
+    commands["edit"] = add_edit_command(app);
     commands["passes"] = add_passes_command(app);
     commands["sky"] = add_sky_command(app, cmdline);
     commands["precompute"] = add_precompute_command(app);

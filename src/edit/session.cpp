@@ -13,7 +13,7 @@
 namespace sunshift::edit {
 namespace {
 
-int level_index(int scale) { return scale == 1 ? 0 : scale == 2 ? 1 : 2; }
+int level_index(int scale) { return scale == 1 ? 0 : scale == 2 ? 1 : scale == 4 ? 2 : 3; }
 
 // The shortest %g that parses back to the same double, so the command reads well and still
 // reproduces the frame.
@@ -102,7 +102,7 @@ Session::Session(ImageF photo, analysis::Scene scene, const atmosphere::Atmosphe
       m_scene(std::move(scene)),
       m_sky(std::make_shared<const atmosphere::Sky>(luts)),
       m_clouds(std::move(clouds)) {
-    for (int scale : {2, 4}) {
+    for (int scale : {2, 4, 8}) {
         Level& l = level(scale);
         l.photo = imaging::downsample(m_photo, scale, ctx);
         l.alpha = imaging::downsample(m_scene.sky_alpha, scale, ctx);
@@ -115,9 +115,18 @@ const Session::Level& Session::level(int scale) const { return m_levels[level_in
 const ImageF& Session::photo_at(int scale) const { return scale == 1 ? m_photo : level(scale).photo; }
 const ImageF& Session::alpha_at(int scale) const { return scale == 1 ? m_scene.sky_alpha : level(scale).alpha; }
 
+int Session::preview_scale() const {
+    for (int k : {1, 2, 4}) {
+        const double px = double((width() + k - 1) / k) * double((height() + k - 1) / k);
+        if (px <= 80000.0) return k;
+    }
+    return 8;
+}
+
 Status Session::render(const EditSettings& e, int scale, const ExecContext& ctx, render::Frame& frame,
                        StageTimings* timings) {
-    if (scale != 1 && scale != 2 && scale != 4) return Status::invalid_argument("edit: scale must be 1, 2 or 4");
+    if (scale != 1 && scale != 2 && scale != 4 && scale != 8)
+        return Status::invalid_argument("edit: scale must be 1, 2, 4 or 8");
     const render::RelightSettings s = relight_settings(e, scale);
     SUNSHIFT_RETURN_IF_ERROR(render::validate(s));
     Level& l = level(scale);

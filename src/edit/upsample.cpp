@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -29,41 +30,68 @@ void upsample_frame(const ImageF& frame, const ImageF& frame_photo, const ImageF
     constexpr float e = 1.0f / 1024.0f;
     const int sw = frame.width(), sh = frame.height(), W = photo.width(), H = photo.height();
     if (out.width() != W || out.height() != H || out.channels() != 3) out = ImageF::uninitialized(W, H, 3);
+    // Per frame pixel, premultiplied by the side's weight: sky (a f, a), ground ((1 - a) r,
+    // 1 - a). The display's loop is then four multiply-adds per value and two divisions.
+    ImageF sky = ImageF::uninitialized(sw, sh, 4), ground = ImageF::uninitialized(sw, sh, 4);
+    imaging::parallel_ranges(sh, ctx, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y)
+            for (int x = 0; x < sw; ++x) {
+                const float* f = frame.pixel(x, y);
+                const float* p = frame_photo.pixel(x, y);
+                const float a = frame_alpha.at(x, y, 0);
+                float* s4 = sky.pixel(x, y);
+                float* g4 = ground.pixel(x, y);
+                for (int c = 0; c < 3; ++c) {
+                    s4[c] = a * f[c];
+                    g4[c] = (1 - a) * (f[c] + e) / (p[c] + e);
+                }
+                s4[3] = a;
+                g4[3] = 1 - a;
+            }
+    });
+    // Separable bilinear (pixel-centre aligned, clamped): the 8 planes first along x to the
+    // display's width on the frame's rows, then each display row as the lerp of two of those
+    // rows (contiguous: the compiler vectorises it), then the per-pixel mix.
     const float kx = float(sw) / float(W), ky = float(sh) / float(H);
-    imaging::parallel_ranges(H, ctx, [&](int y0, int y1) {
+    ImageF wide = ImageF::uninitialized(W, sh, 8);
+    imaging::parallel_ranges(sh, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
-            // Pixel-centre aligned source coordinate, clamped to the frame.
-            const float fy = std::clamp((float(y) + 0.5f) * ky - 0.5f, 0.0f, float(sh - 1));
-            const int ya = std::min(int(fy), sh - 1), yb = std::min(ya + 1, sh - 1);
-            const float ty = fy - float(ya);
+            const float *s4 = sky.row(y), *g4 = ground.row(y);
+            float* o = wide.row(y);
             for (int x = 0; x < W; ++x) {
                 const float fx = std::clamp((float(x) + 0.5f) * kx - 0.5f, 0.0f, float(sw - 1));
-                const int xa = std::min(int(fx), sw - 1), xb = std::min(xa + 1, sw - 1);
-                const float tx = fx - float(xa);
-                const int xs[4] = {xa, xb, xa, xb}, ys[4] = {ya, ya, yb, yb};
-                const float w[4] = {(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty};
-                float sky[3] = {0, 0, 0}, ratio[3] = {0, 0, 0}, plain[3] = {0, 0, 0}, ws = 0, wg = 0;
-                for (int i = 0; i < 4; ++i) {
-                    const float* f = frame.pixel(xs[i], ys[i]);
-                    const float* p = frame_photo.pixel(xs[i], ys[i]);
-                    const float a = frame_alpha.at(xs[i], ys[i], 0);
-                    const float as = w[i] * a, ag = w[i] * (1 - a);
-                    ws += as;
-                    wg += ag;
-                    for (int c = 0; c < 3; ++c) {
-                        sky[c] += as * f[c];
-                        ratio[c] += ag * (f[c] + e) / (p[c] + e);
-                        plain[c] += w[i] * f[c];
-                    }
+                const int i0 = std::min(int(fx), sw - 1), i1 = std::min(i0 + 1, sw - 1);
+                const float u = fx - float(i0);
+                for (int c = 0; c < 4; ++c) {
+                    o[8 * x + c] = s4[4 * i0 + c] + u * (s4[4 * i1 + c] - s4[4 * i0 + c]);
+                    o[8 * x + 4 + c] = g4[4 * i0 + c] + u * (g4[4 * i1 + c] - g4[4 * i0 + c]);
                 }
-                const float A = alpha.at(x, y, 0);
-                const float* P = photo.pixel(x, y);
-                float* o = out.pixel(x, y);
-                constexpr float kMin = 1e-4f;  // no weight on a side: plain bilinear for it
+            }
+        }
+    });
+    imaging::parallel_ranges(H, ctx, [&](int y0, int y1) {
+        std::vector<float> v(std::size_t(W) * 8);
+        for (int y = y0; y < y1; ++y) {
+            const float fy = std::clamp((float(y) + 0.5f) * ky - 0.5f, 0.0f, float(sh - 1));
+            const int ya = std::min(int(fy), sh - 1), yb = std::min(ya + 1, sh - 1);
+            const float t = fy - float(ya);
+            const float *ra = wide.row(ya), *rb = wide.row(yb);
+            for (std::size_t i = 0; i < v.size(); ++i) v[i] = ra[i] + t * (rb[i] - ra[i]);
+            const float* A = alpha.row(y);
+            const float* P = photo.row(y);
+            float* o = out.row(y);
+            for (int x = 0; x < W; ++x) {
+                const float* sv = &v[std::size_t(x) * 8];
+                const float* gv = sv + 4;
+                // A side with no weight around (all sky or all ground) takes the other's value.
+                constexpr float kMin = 1e-4f;
+                const bool has_sky = sv[3] > kMin, has_ground = gv[3] > kMin;
+                const float is = has_sky ? 1.0f / sv[3] : 0.0f, ig = has_ground ? 1.0f / gv[3] : 0.0f;
+                const float a = A[x];
                 for (int c = 0; c < 3; ++c) {
-                    const float s = ws > kMin ? sky[c] / ws : plain[c];
-                    const float g = wg > kMin ? (P[c] + e) * ratio[c] / wg - e : plain[c];
-                    o[c] = std::max(0.0f, A * s + (1 - A) * g);
+                    const float g = has_ground ? (P[3 * x + c] + e) * gv[c] * ig - e : 0.0f;
+                    const float s = has_sky ? sv[c] * is : g;
+                    o[3 * x + c] = std::max(0.0f, a * s + (1 - a) * (has_ground ? g : s));
                 }
             }
         }

@@ -87,8 +87,8 @@ Status validate(const RelightSettings& s) {
         return Status::invalid_argument("--tonemap must be reinhard, reinhard-local or none");
     if (!std::isfinite(s.tone_map.exposure_ev) || std::fabs(s.tone_map.exposure_ev) > 30)
         return Status::invalid_argument("--exposure must be within +-30 EV");
-    if (s.quality.scale != 1 && s.quality.scale != 2 && s.quality.scale != 4)
-        return Status::invalid_argument("--scale must be 1 (full), 2 (half) or 4 (quarter)");
+    if (s.quality.scale != 1 && s.quality.scale != 2 && s.quality.scale != 4 && s.quality.scale != 8)
+        return Status::invalid_argument("--scale must be 1 (full), 2 (half) or 4 (quarter); 8 for the editor's previews");
     if (!member(s.clouds.mode, {"keep", "paper", "remove", "add", "procedural", "off"}))
         return Status::invalid_argument("--clouds must be keep, paper, remove, add, procedural or off");
     if (!(s.clouds.coverage >= 0.0 && s.clouds.coverage <= 1.0))

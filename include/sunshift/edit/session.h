@@ -3,7 +3,8 @@
 // layer over it, and tests drive it directly.
 //
 // A session holds one analysed photo, the atmosphere, the cloud noise and one relight plan per
-// frame scale (1 full, 2 half, 4 the quarter-size preview). The plans hold all per-photo work
+// frame scale (1 full, 2 half, 4 quarter, 8 eighth; the preview is the scale that makes about
+// 80 000 pixels: 4 for 1210 x 907, 8 for 2400 x 1600). The plans hold all per-photo work
 // (downsampled photo and maps, statistics, the original sky, pyramids, the original sun's
 // shadows); a frame with a new sun reuses them and recomputes only what depends on the sun. A
 // plan is remade only when a setting it depends on changes (render::check_plan: sun size,
@@ -86,13 +87,17 @@ public:
     int width() const { return m_photo.width(); }
     int height() const { return m_photo.height(); }
 
-    /// Render `e` at `scale` (1, 2, 4) into `frame`, making that scale's plan first if it has
+    /// The preview's scale: the least of 1, 2, 4, 8 whose frame has at most 80 000 pixels
+    /// (1210 x 907: 4, a 302 x 227 frame, the size the preview benchmarks time).
+    int preview_scale() const;
+
+    /// Render `e` at `scale` (1, 2, 4, 8) into `frame`, making that scale's plan first if it has
     /// none or its plan does not fit `e`. With a cancel token in `ctx`: Status::cancelled
     /// when stopped (the frame is then incomplete; the plans kept are whole).
     Status render(const EditSettings& e, int scale, const ExecContext& ctx, render::Frame& frame,
                   StageTimings* timings = nullptr);
 
-    /// The photo box-downsampled by `scale` (1, 2, 4) as the plan of that scale holds it (the
+    /// The photo box-downsampled by `scale` (1, 2, 4, 8) as the plan of that scale holds it (the
     /// guide of the preview's upsample).
     const ImageF& photo_at(int scale) const;
     /// The sky alpha likewise.
@@ -112,7 +117,7 @@ private:
     analysis::Scene m_scene;
     std::shared_ptr<const atmosphere::Sky> m_sky;
     render::CloudResources m_clouds;
-    Level m_levels[3];  // scale 1, 2, 4
+    Level m_levels[4];  // scale 1, 2, 4, 8
     SessionCounters m_counters;
 };
 

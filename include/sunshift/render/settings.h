@@ -120,7 +120,7 @@ struct ToneMapSettings {
 /// camera and the sun scaled), so every pass works at it; each pass also sees it in the frame
 /// state to pick its own internal sampling.
 struct QualitySettings {
-    int scale = 1;  ///< 1, 2 or 4
+    int scale = 1;  ///< 1, 2 or 4 (`render --scale`); 8 too (the editor's preview of large photos)
 };
 
 /// Everything relight() needs besides the plan. The plan depends on sun (default sun, guess,
