@@ -83,6 +83,10 @@ for i in $(seq 1 30); do
 done
 xdotool mouseup 1
 wait_for "^edit: frame [0-9]+ scale 1 " 120 "$(wc -l <"$log")"   # the full frame of the new sun
+# f: the lens flare on (a key toggle; the saved command must carry it).
+lines=$(wc -l <"$log")
+xdotool windowfocus --sync "$window" key f
+wait_for "^edit: frame [0-9]+ scale 1 " 120 "$lines"
 
 # The README's screenshot: the whole screen, cropped to the window.
 read -r ww wh < <(xdotool getwindowgeometry "$window" | sed -n 's/ *Geometry: \([0-9]*\)x\([0-9]*\)/\1 \2/p')
@@ -104,6 +108,7 @@ command=$(cat "$command_file")
 echo "saved: $image"
 echo "command: $command"
 case "$command" in "sunshift render "*) ;; *) fail "the command is not a sunshift render: $command" ;; esac
+case "$command" in *" --flare"*) ;; *) fail "the command lacks the --flare the f key turned on" ;; esac
 args=${command#sunshift }
 eval "set -- $args"
 again=$out/again.png
