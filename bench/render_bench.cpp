@@ -235,17 +235,21 @@ void BM_PreviewToDisplay1210x907(benchmark::State& state) {
     const ImageF &small_photo = session.photo_at(4), &small_alpha = session.alpha_at(4);
     ImageF shown;
     std::vector<std::uint8_t> bgr;
-    const int part = int(state.range(0));  // 0 both, 1 the upsample, 2 the conversion
+    // 0 the editor's fused path (upsample into bytes), 1 the float upsample alone, 2 the
+    // conversion of a float frame alone.
+    const int part = int(state.range(0));
     edit::upsample_frame(f.image, small_photo, small_alpha, s.cloudy.photo, s.cloudy.scene.sky_alpha, ctx, shown);
     for (auto _ : state) {
-        if (part != 2)
+        if (part == 0)
+            edit::upsample_frame_bgr8(f.image, small_photo, small_alpha, s.cloudy.photo, s.cloudy.scene.sky_alpha, ctx, bgr);
+        if (part == 1)
             edit::upsample_frame(f.image, small_photo, small_alpha, s.cloudy.photo, s.cloudy.scene.sky_alpha, ctx, shown);
-        if (part != 1) edit::to_bgr8(shown, bgr, ctx);
+        if (part == 2) edit::to_bgr8(shown, bgr, ctx);
         benchmark::DoNotOptimize(bgr.data());
         benchmark::DoNotOptimize(shown.data().data());
     }
 }
-BENCHMARK(BM_PreviewToDisplay1210x907)->ArgName("both0_upsample1_convert2")->Arg(0)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PreviewToDisplay1210x907)->ArgName("fused0_upsample1_convert2")->Arg(0)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // Frames of a sequence or an editing session: the plan made once, every frame into the same
 // Frame (its buffers reused).

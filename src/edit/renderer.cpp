@@ -14,6 +14,7 @@
 
 #include <sunshift/core/color.h>
 
+#include "edit/srgb8.h"
 #include "imaging/filters.h"
 
 namespace sunshift::edit {
@@ -28,27 +29,18 @@ double ms_since(Clock::time_point t0) {
 }  // namespace
 
 void to_bgr8(const ImageF& linear, std::vector<std::uint8_t>& out, const ExecContext& ctx) {
-    // sRGB encoding through a table over [0, 1] in 1/16384 steps: finer than the curve's
-    // steepest 8-bit step near black (slope 12.92: 1/3300 linear per code value).
-    constexpr int kN = 16384;
-    static const std::array<std::uint8_t, kN + 1> table = [] {
-        std::array<std::uint8_t, kN + 1> t{};
-        for (int i = 0; i <= kN; ++i)
-            t[std::size_t(i)] = std::uint8_t(std::lround(255.0 * linear_to_srgb(double(i) / kN)));
-        return t;
-    }();
     const int w = linear.width(), h = linear.height(), n = linear.channels();
     out.resize(std::size_t(w) * std::size_t(h) * 3);
     imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
-        for (int y = y0; y < y1; ++y)
-            for (int x = 0; x < w; ++x) {
-                const float* p = linear.pixel(x, y);
-                std::uint8_t* o = out.data() + (std::size_t(y) * std::size_t(w) + std::size_t(x)) * 3;
-                for (int c = 0; c < 3; ++c) {
-                    const float v = std::clamp(p[n == 1 ? 0 : c], 0.0f, 1.0f);
-                    o[2 - c] = table[std::size_t(v * kN + 0.5f)];
-                }
+        std::vector<float> grey(n == 1 ? std::size_t(w) * 3 : 0);
+        for (int y = y0; y < y1; ++y) {
+            const float* row = linear.row(y);
+            if (n == 1) {
+                for (int x = 0; x < w; ++x) grey[3 * std::size_t(x)] = grey[3 * std::size_t(x) + 1] = grey[3 * std::size_t(x) + 2] = row[x];
+                row = grey.data();
             }
+            srgb8_row(row, w, out.data() + std::size_t(y) * std::size_t(w) * 3);
+        }
     });
 }
 
@@ -132,13 +124,11 @@ bool Renderer::publish(std::uint64_t generation, int scale, const render::Frame&
     d.sun_elevation_deg = frame.sun_elevation_deg;
     d.sun_azimuth_deg = frame.sun_azimuth_deg;
     d.sun_visible = frame.sun_visible;
-    ImageF shown;
     if (frame.image.width() == m_width && frame.image.height() == m_height) {
         to_bgr8(frame.image, d.bgr, m_ctx);
     } else if (frame.image.width() < m_width) {
-        upsample_frame(frame.image, m_session.photo_at(scale), m_session.alpha_at(scale), m_display_photo,
-                       m_display_alpha, m_ctx, shown);
-        to_bgr8(shown, d.bgr, m_ctx);
+        upsample_frame_bgr8(frame.image, m_session.photo_at(scale), m_session.alpha_at(scale), m_display_photo,
+                            m_display_alpha, m_ctx, d.bgr);
     } else {
         to_bgr8(resize_area(frame.image, m_width, m_height), d.bgr, m_ctx);
     }

@@ -21,15 +21,19 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "edit/srgb8.h"
 #include "imaging/filters.h"
 
 namespace sunshift::edit {
 
-void upsample_frame(const ImageF& frame, const ImageF& frame_photo, const ImageF& frame_alpha, const ImageF& photo,
-                    const ImageF& alpha, const ExecContext& ctx, ImageF& out) {
+namespace {
+
+// The upsample; each display row is made in `row(y)` (3 W floats) and handed to `done(y)`.
+template <class RowFn, class DoneFn>
+void upsample_rows(const ImageF& frame, const ImageF& frame_photo, const ImageF& frame_alpha, const ImageF& photo,
+                   const ImageF& alpha, const ExecContext& ctx, RowFn&& row, DoneFn&& done) {
     constexpr float e = 1.0f / 1024.0f;
     const int sw = frame.width(), sh = frame.height(), W = photo.width(), H = photo.height();
-    if (out.width() != W || out.height() != H || out.channels() != 3) out = ImageF::uninitialized(W, H, 3);
     // Per frame pixel, premultiplied by the side's weight: sky (a f, a), ground ((1 - a) r,
     // 1 - a). The display's loop is then four multiply-adds per value and two divisions.
     ImageF sky = ImageF::uninitialized(sw, sh, 4), ground = ImageF::uninitialized(sw, sh, 4);
@@ -70,7 +74,7 @@ void upsample_frame(const ImageF& frame, const ImageF& frame_photo, const ImageF
         }
     });
     imaging::parallel_ranges(H, ctx, [&](int y0, int y1) {
-        std::vector<float> v(std::size_t(W) * 8);
+        std::vector<float> v(std::size_t(W) * 8), scratch(std::size_t(W) * 3);
         for (int y = y0; y < y1; ++y) {
             const float fy = std::clamp((float(y) + 0.5f) * ky - 0.5f, 0.0f, float(sh - 1));
             const int ya = std::min(int(fy), sh - 1), yb = std::min(ya + 1, sh - 1);
@@ -79,7 +83,7 @@ void upsample_frame(const ImageF& frame, const ImageF& frame_photo, const ImageF
             for (std::size_t i = 0; i < v.size(); ++i) v[i] = ra[i] + t * (rb[i] - ra[i]);
             const float* A = alpha.row(y);
             const float* P = photo.row(y);
-            float* o = out.row(y);
+            float* o = row(y, scratch.data());
             for (int x = 0; x < W; ++x) {
                 const float* sv = &v[std::size_t(x) * 8];
                 const float* gv = sv + 4;
@@ -94,8 +98,29 @@ void upsample_frame(const ImageF& frame, const ImageF& frame_photo, const ImageF
                     o[3 * x + c] = std::max(0.0f, a * s + (1 - a) * (has_ground ? g : s));
                 }
             }
+            done(y, o);
         }
     });
+}
+
+}  // namespace
+
+void upsample_frame(const ImageF& frame, const ImageF& frame_photo, const ImageF& frame_alpha, const ImageF& photo,
+                    const ImageF& alpha, const ExecContext& ctx, ImageF& out) {
+    const int W = photo.width(), H = photo.height();
+    if (out.width() != W || out.height() != H || out.channels() != 3) out = ImageF::uninitialized(W, H, 3);
+    upsample_rows(
+        frame, frame_photo, frame_alpha, photo, alpha, ctx, [&](int y, float*) { return out.row(y); },
+        [](int, const float*) {});
+}
+
+void upsample_frame_bgr8(const ImageF& frame, const ImageF& frame_photo, const ImageF& frame_alpha,
+                         const ImageF& photo, const ImageF& alpha, const ExecContext& ctx, std::vector<std::uint8_t>& out) {
+    const int W = photo.width(), H = photo.height();
+    out.resize(std::size_t(W) * std::size_t(H) * 3);
+    upsample_rows(
+        frame, frame_photo, frame_alpha, photo, alpha, ctx, [](int, float* scratch) { return scratch; },
+        [&](int y, const float* rgb) { srgb8_row(rgb, W, out.data() + std::size_t(y) * std::size_t(W) * 3); });
 }
 
 ImageF resize_area(const ImageF& src, int width, int height) {

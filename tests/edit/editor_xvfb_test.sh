@@ -4,10 +4,14 @@
 # run and must reproduce the saved image bit for bit (idiff). A screenshot of the window is
 # kept for the README (OUT/editor.png) and the drag-to-screen latencies are summarised.
 #
-# Usage: editor_xvfb_test.sh SUNSHIFT PHOTO OUT_DIR CACHE_DIR
+# Usage: editor_xvfb_test.sh SUNSHIFT PHOTO OUT_DIR CACHE_DIR [SUN_X SUN_Y END_X END_Y [KEYS]]
+#   SUN_X SUN_Y: the photo's sun (photo pixels; default the example's, 1194 663), END_X END_Y
+#   where the drag ends (default 1250 735); KEYS: editor keys pressed before the drag (e.g.
+#   "h l f": every effect), for measuring the latency with them.
 # Exit 77 (ctest: skipped) when Xvfb or xdotool are missing (scripts/setup installs them).
 set -euo pipefail
 sunshift=$1 photo=$2 out=$3 cache=$4
+sun_x=${5:-1194} sun_y=${6:-663} end_x=${7:-1250} end_y=${8:-735} keys=${9:-}
 for tool in Xvfb xdotool xwd xwdtopnm idiff oiiotool; do
     command -v "$tool" >/dev/null || { echo "editor test: $tool not installed (run scripts/setup)"; exit 77; }
 done
@@ -67,14 +71,25 @@ read -r wx wy < <(xdotool getwindowgeometry "$window" | sed -n 's/ *Position: \(
 # The example's sun is at (1194, 663) photo pixels; display = photo x scale.
 to_screen() { awk -v x="$1" -v y="$2" -v s="$scale" -v ox="$((wx + ix))" -v oy="$((wy + iy))" \
                   'BEGIN { printf "%d %d\n", ox + x * s, oy + y * s }'; }
-read -r sx sy < <(to_screen 1194 663)
-xdotool mousemove "$sx" "$sy" click 1
-echo "clicked the sun at screen $sx,$sy"
+if [ "$sun_x" = none ]; then  # a photo without a sun in view: the n key, the drag from above
+    xdotool windowfocus --sync "$window" key n
+    read -r sx sy < <(to_screen "$end_x" "$((end_y / 2))")
+    echo "pressed n (no sun in view)"
+else
+    read -r sx sy < <(to_screen "$sun_x" "$sun_y")
+    xdotool mousemove "$sx" "$sy" click 1
+    echo "clicked the sun at screen $sx,$sy"
+fi
 wait_for "^edit: frame [0-9]+ scale 1 " 300   # analysed, tables loaded, the first full frame
+for k in $keys; do
+    lines=$(wc -l <"$log")
+    xdotool windowfocus --sync "$window" key "$k"
+    wait_for "^edit: frame [0-9]+ scale 1 " 120 "$lines"
+done
 frames_before=$(grep -c "^edit: frame" "$log" || true)
 
 # Drag it down towards the mountains in 30 steps over about 1.5 s.
-read -r ex ey < <(to_screen 1250 735)
+read -r ex ey < <(to_screen "$end_x" "$end_y")
 xdotool mousemove "$sx" "$sy" mousedown 1
 for i in $(seq 1 30); do
     px=$(( sx + (ex - sx) * i / 30 )) py=$(( sy + (ey - sy) * i / 30 ))
@@ -108,7 +123,13 @@ command=$(cat "$command_file")
 echo "saved: $image"
 echo "command: $command"
 case "$command" in "sunshift render "*) ;; *) fail "the command is not a sunshift render: $command" ;; esac
-case "$command" in *" --flare"*) ;; *) fail "the command lacks the --flare the f key turned on" ;; esac
+flare_presses=1
+for k in $keys; do [ "$k" = f ] && flare_presses=$((flare_presses + 1)); done
+if [ $((flare_presses % 2)) -eq 1 ]; then
+    case "$command" in *" --flare"*) ;; *) fail "the command lacks the --flare the f key turned on" ;; esac
+else
+    case "$command" in *" --flare"*) fail "the command has --flare, the f key turned it off" ;; esac
+fi
 args=${command#sunshift }
 eval "set -- $args"
 again=$out/again.png

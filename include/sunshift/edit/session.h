@@ -132,6 +132,12 @@ private:
 void upsample_frame(const ImageF& frame, const ImageF& frame_photo, const ImageF& frame_alpha,
                     const ImageF& photo, const ImageF& alpha, const ExecContext& ctx, ImageF& out);
 
+/// The same, written as the display's 8-bit sRGB B, G, R bytes (the editor's path: no float
+/// frame at the display size is stored).
+void upsample_frame_bgr8(const ImageF& frame, const ImageF& frame_photo, const ImageF& frame_alpha,
+                         const ImageF& photo, const ImageF& alpha, const ExecContext& ctx,
+                         std::vector<std::uint8_t>& out);
+
 /// Area-resample an image (any channels) to width x height (OpenCV INTER_AREA; the display's
 /// copy of the photo, its alpha and full-resolution frames).
 ImageF resize_area(const ImageF& src, int width, int height);
