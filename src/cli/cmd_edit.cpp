@@ -429,13 +429,14 @@ int run_edit(EditOptions& o) {
             if (is_preview) latency_ms = latency;  // drag to screen: the preview's
             frame_ms = last.render_ms;
             shown_scale = last.scale;
-            mode_text = shown_scale == 1 ? "full resolution"
-                        : is_preview    ? "preview 1/" + std::to_string(shown_scale)
-                                        : "refining 1/" + std::to_string(shown_scale);
+            mode_text = last.final ? (shown_scale == 1 ? "full resolution" : "full quality (the window's size)")
+                        : is_preview ? "preview 1/" + std::to_string(shown_scale)
+                                     : "refining 1/" + std::to_string(shown_scale);
             status(describe());
             if (!o.common.quiet && o.common.verbose) {
-                std::printf("edit: frame %llu scale %d render %.1f ms latency %.1f ms\n",
-                            static_cast<unsigned long long>(last.generation), last.scale, last.render_ms, latency);
+                std::printf("edit: frame %llu scale %d render %.1f ms latency %.1f ms final %d\n",
+                            static_cast<unsigned long long>(last.generation), last.scale, last.render_ms, latency,
+                            last.final ? 1 : 0);
                 std::fflush(stdout);
             }
         }

@@ -51,6 +51,16 @@ Renderer::Renderer(Session& session, const RendererSettings& settings, const Exe
     m_display_photo = resize_area(session.photo(), m_width, m_height);
     m_display_alpha = resize_area(session.scene().sky_alpha, m_width, m_height);
     m_preview_scale = session.preview_scale();
+    // The final scale: the largest k whose frame covers the display; refines from the preview
+    // to it, with a half-size step between a 1/4 (or smaller) preview and a full frame.
+    m_final_scale = 1;
+    for (int k : {2, 4, 8})
+        if (k <= m_preview_scale && (session.width() + k - 1) / k >= m_width && (session.height() + k - 1) / k >= m_height)
+            m_final_scale = k;
+    if (m_final_scale < m_preview_scale) {
+        if (m_final_scale == 1 && m_preview_scale >= 4) m_refines.push_back(2);
+        m_refines.push_back(m_final_scale);
+    }
     m_thread = std::thread([this] { loop(); });
 }
 
@@ -112,12 +122,13 @@ std::string Renderer::last_error() const {
     return m_error;
 }
 
-bool Renderer::publish(std::uint64_t generation, int scale, const render::Frame& frame, double ms,
+bool Renderer::publish(std::uint64_t generation, int scale, bool final, const render::Frame& frame, double ms,
                        Clock::time_point requested) {
     const Clock::time_point t0 = Clock::now();
     DisplayFrame d;
     d.generation = generation;
     d.scale = scale;
+    d.final = final;
     d.width = m_width;
     d.height = m_height;
     d.requested = requested;
@@ -145,7 +156,7 @@ void Renderer::loop() {
         std::unique_lock<std::mutex> lock(m_mutex);
         m_wake.wait(lock, [&] {
             return m_stop || !m_jobs.empty() || m_preview_done < m_generation ||
-                   (m_settings.refine && m_rest && m_refined < 2);
+                   (m_settings.refine && m_rest && m_refined < m_refines.size());
         });
         if (m_stop) return;
         if (!m_jobs.empty()) {
@@ -161,7 +172,7 @@ void Renderer::loop() {
         const EditSettings e = m_state;
         const Clock::time_point requested = m_requested;
         const bool preview = m_preview_done < g;
-        const int scale = preview ? m_preview_scale : m_refined == 0 ? 2 : 1;
+        const int scale = preview ? m_preview_scale : m_refines[m_refined];
         ExecContext ctx = m_ctx;
         if (!preview) {
             m_running.emplace();
@@ -173,20 +184,21 @@ void Renderer::loop() {
         render::Frame& frame = frames[scale == 1 ? 0 : scale == 2 ? 1 : scale == 4 ? 2 : 3];
         const Status st = m_session.render(e, scale, ctx, frame);
         const double ms = ms_since(t0);
-        if (st.is_ok()) publish(g, scale, frame, ms, requested);
+        // Final: nothing sharper follows for this state (no refine, or its last step).
+        const bool final = preview ? (m_refines.empty() || !m_settings.refine) : m_refined + 1 == m_refines.size();
+        if (st.is_ok()) publish(g, scale, final, frame, ms, requested);
 
         lock.lock();
         m_running.reset();
         if (preview) {
             m_preview_done = g;
-            // No half step after a half-size preview, no refine at all of a full-size one.
-            m_refined = m_preview_scale >= 4 ? 0 : m_preview_scale == 2 ? 1 : 2;
+            m_refined = 0;
         } else if (st.is_ok() && m_preview_done == g) {
-            m_refined = scale == 2 ? 1 : 2;
+            ++m_refined;
         }
         if (!st.is_ok() && st.code() != StatusCode::cancelled) {
             m_error = st.message();
-            if (m_preview_done == g) m_refined = 2;  // do not retry a failing state
+            if (m_preview_done == g) m_refined = m_refines.size();  // do not retry a failing state
         }
     }
 }

@@ -80,11 +80,11 @@ else
     xdotool mousemove "$sx" "$sy" click 1
     echo "clicked the sun at screen $sx,$sy"
 fi
-wait_for "^edit: frame [0-9]+ scale 1 " 300   # analysed, tables loaded, the first full frame
+wait_for "^edit: frame .* final 1$" 300   # analysed, tables loaded, the first full frame
 for k in $keys; do
     lines=$(wc -l <"$log")
     xdotool windowfocus --sync "$window" key "$k"
-    wait_for "^edit: frame [0-9]+ scale 1 " 120 "$lines"
+    wait_for "^edit: frame .* final 1$" 120 "$lines"
 done
 frames_before=$(grep -c "^edit: frame" "$log" || true)
 
@@ -97,11 +97,11 @@ for i in $(seq 1 30); do
     sleep 0.05
 done
 xdotool mouseup 1
-wait_for "^edit: frame [0-9]+ scale 1 " 120 "$(wc -l <"$log")"   # the full frame of the new sun
+wait_for "^edit: frame .* final 1$" 120 "$(wc -l <"$log")"   # the full frame of the new sun
 # f: the lens flare on (a key toggle; the saved command must carry it).
 lines=$(wc -l <"$log")
 xdotool windowfocus --sync "$window" key f
-wait_for "^edit: frame [0-9]+ scale 1 " 120 "$lines"
+wait_for "^edit: frame .* final 1$" 120 "$lines"
 
 # The README's screenshot: the whole screen, cropped to the window.
 read -r ww wh < <(xdotool getwindowgeometry "$window" | sed -n 's/ *Geometry: \([0-9]*\)x\([0-9]*\)/\1 \2/p')

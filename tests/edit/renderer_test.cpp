@@ -123,3 +123,31 @@ TEST_CASE("edit renderer: the next request cancels the refine under way, run_ful
     INFO("cancelled " << session->counters().cancelled << ", frames " << session->counters().frames);
     CHECK(session->counters().cancelled >= 1);
 }
+
+TEST_CASE("edit renderer: a window half the photo's size is final at half size", "[edit][renderer]") {
+    const ExecContext ctx(ExecSettings{2, 64, 0});
+    auto session = palm_session(ctx);
+    edit::RendererSettings rs;
+    rs.display_width = session->width() / 2;
+    rs.display_height = session->height() / 2;
+    edit::Renderer r(*session, rs, ctx);
+    CHECK(r.preview_scale() == 4);
+    CHECK(r.final_scale() == 2);
+    edit::EditSettings e;
+    e.set_sun(350, 150);
+    const std::uint64_t g = r.request(e, true);
+    std::vector<edit::DisplayFrame> got;
+    const auto deadline = Clock::now() + std::chrono::seconds(60);
+    while (Clock::now() < deadline && (got.empty() || !got.back().final)) {
+        if (auto f = r.take()) got.push_back(std::move(*f));
+        else std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    REQUIRE(!got.empty());
+    CHECK(got.back().generation == g);
+    CHECK(got.back().final);
+    CHECK(got.back().scale == 2);
+    CHECK(got.back().width == rs.display_width);
+    CHECK(int(got.back().bgr.size()) == rs.display_width * rs.display_height * 3);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    CHECK(!r.take().has_value());  // nothing at full size follows
+}

@@ -28,6 +28,7 @@ namespace sunshift::edit {
 struct DisplayFrame {
     std::uint64_t generation = 0;
     int scale = 4;                    ///< the preview's (4 or 8), 2 half, 1 full resolution
+    bool final = false;               ///< the last refine: nothing sharper will come for this state
     int width = 0, height = 0;        ///< the display's size
     std::vector<std::uint8_t> bgr;    ///< 8-bit sRGB, interleaved B, G, R, rows top down
     double render_ms = 0.0;           ///< relight + upsample + conversion
@@ -67,10 +68,13 @@ public:
 
     int display_width() const { return m_width; }
     int display_height() const { return m_height; }
+    /// The scale of the preview and of the last refine (see the file comment).
+    int preview_scale() const { return m_preview_scale; }
+    int final_scale() const { return m_final_scale; }
 
 private:
     void loop();
-    bool publish(std::uint64_t generation, int scale, const render::Frame& frame, double ms,
+    bool publish(std::uint64_t generation, int scale, bool final, const render::Frame& frame, double ms,
                  std::chrono::steady_clock::time_point requested);
 
     Session& m_session;
@@ -87,8 +91,9 @@ private:
     bool m_rest = false;
     std::chrono::steady_clock::time_point m_requested;
     std::uint64_t m_preview_done = 0;  ///< newest generation whose preview ran
-    int m_refined = 0;                 ///< of m_preview_done: 0 none, 1 half, 2 full done
-    int m_preview_scale = 4;
+    std::size_t m_refined = 0;         ///< of m_preview_done: refine steps done
+    int m_preview_scale = 4, m_final_scale = 1;
+    std::vector<int> m_refines;        ///< the refine steps' scales, coarse to fine
     std::optional<CancelToken> m_running;  ///< token of the render under way, if any
     std::vector<std::pair<EditSettings, std::function<void(const Status&, const render::Frame&)>>> m_jobs;
     std::optional<DisplayFrame> m_ready;
