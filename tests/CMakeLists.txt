@@ -54,6 +54,7 @@ add_executable(sunshift_tests
     render/passes_test.cpp
     render/relight_test.cpp
     render/render_fixture.cpp
+    sun/spa_test.cpp
 )
 # src/ too: white-box tests of private mappings (atmosphere/lut_coords.h).
 target_include_directories(sunshift_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"

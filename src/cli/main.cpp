@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
     commands["edit"] = add_edit_command(app);
     commands["passes"] = add_passes_command(app);
     commands["sky"] = add_sky_command(app, cmdline);
+    commands["sun"] = add_sun_command(app);
     commands["precompute"] = add_precompute_command(app);
 
     try {
