@@ -64,6 +64,8 @@ add_library(sunshift_lib STATIC
     post/convert.cpp
     post/exposure.cpp
     post/tonemap.cpp
+    sequence/frames.cpp
+    sequence/path.cpp
     sun/spa.cpp
     # The relit frame: the per-photo plan, then the passes in the order relight() runs them.
     render/plan/clouds.cpp
@@ -114,6 +116,7 @@ add_executable(sunshift
     cli/cmd_render.cpp
     cli/cmd_sky.cpp
     cli/cmd_sun.cpp
+    cli/cmd_sequence.cpp
     cli/cmd_convert.cpp
     cli/cmd_edit.cpp
     cli/cmd_evaluate.cpp

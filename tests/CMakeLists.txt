@@ -54,6 +54,8 @@ add_executable(sunshift_tests
     render/passes_test.cpp
     render/relight_test.cpp
     render/render_fixture.cpp
+    sequence/frames_test.cpp
+    sequence/sequence_cli_test.cpp
     sun/spa_test.cpp
 )
 # src/ too: white-box tests of private mappings (atmosphere/lut_coords.h).

@@ -30,6 +30,8 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line);
 RunFn add_evaluate_command(CLI::App& app);
 /// `sunshift edit PHOTO|SCENE`: the interactive editor (needs a display).
 RunFn add_edit_command(CLI::App& app);
+/// `sunshift sequence INPUT --frames A-B -o PATTERN`: a time-lapse as frame jobs.
+RunFn add_sequence_command(CLI::App& app);
 /// `sunshift sun --lat --lon --at`: the solar position (NREL SPA).
 RunFn add_sun_command(CLI::App& app);
 /// `sunshift passes`: the passes of a relit frame, in order.

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     commands["passes"] = add_passes_command(app);
     commands["sky"] = add_sky_command(app, cmdline);
     commands["sun"] = add_sun_command(app);
+    commands["sequence"] = add_sequence_command(app);
     commands["precompute"] = add_precompute_command(app);
 
     try {

@@ -178,6 +178,11 @@ Status open_input(const std::string& path, const ReadSettings& settings, ImageIn
     info.bits_per_sample = spec.get_int_attribute("oiio:BitsPerSample", int(spec.format.size() * 8));
     info.color_space = spec.get_string_attribute("oiio:ColorSpace");
     info.transfer = decide_transfer(spec, info.gamma);
+    for (const OIIO::ParamValue& a : spec.extra_attribs) {
+        const std::string name = a.name().string();
+        if (name.rfind("sunshift:", 0) == 0 && a.type() == OIIO::TypeDesc::STRING)
+            info.sunshift[name.substr(9)] = a.get_string();
+    }
     info.orientation = spec.get_int_attribute("Orientation", 1);
     if (info.orientation < 1 || info.orientation > 8) info.orientation = 1;
     const bool swap = settings.apply_orientation && info.orientation >= 5;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -52,6 +53,9 @@ struct ImageInfo {
     /// 43.27 mm diagonal of a 36 x 24 mm frame to the image diagonal.
     std::optional<double> vfov_deg;
     std::optional<GpsPosition> gps;
+    /// The "sunshift:KEY" string attributes of a file sunshift wrote (io::WriteSettings::
+    /// metadata), by KEY: how `sequence --resume` knows a frame is its own and complete.
+    std::map<std::string, std::string> sunshift;
 };
 
 /// Read the header of `path`. Fails with bad_input for a missing or unreadable file and for

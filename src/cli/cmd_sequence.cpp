@@ -1,0 +1,371 @@
+// `sunshift sequence INPUT --frames A-B -o out/frame.####.png`: a time-lapse (paper 7.5) as
+// independent, deterministic frame jobs. The sun follows keyframes (--key, --keys FILE) or a
+// real solar day (--date --from --to --lat --lon, NREL SPA); the per-photo work (analysis,
+// plan, tables, noise) is done once per run; each frame's file is written atomically with
+// its frame number and the job's fingerprint in its metadata, so --resume skips exactly the
+// frames a killed run completed. Farm tasks select their frames with --chunk K/N,
+// --task-index I --task-count N or Slurm's array variables (include/sunshift/sequence/frames.h).
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <sunshift/analysis/analyze.h>
+#include <sunshift/io/image_io.h>
+#include <sunshift/render/relight.h>
+#include <sunshift/sequence/frames.h>
+#include <sunshift/sequence/path.h>
+#include <sunshift/sun/spa.h>
+
+#include "analysis_options.h"
+#include "args.h"
+#include "atmosphere_options.h"
+#include "cloud_options.h"
+#include "commands.h"
+#include "lighting_options.h"
+
+namespace sunshift::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct SequenceOptions {
+    CommonOptions common;
+    AtmosphereOptions atmosphere;
+    CloudOptions clouds;
+    LightingOptions lighting;
+    AnalysisOptions analysis;
+    bool analysis_given = false, threads_given = false;
+    std::string input, output, frames;
+    std::vector<std::string> keys;
+    std::string keys_file, ease = "smooth";
+    // A real solar day.
+    std::string date, from, to, tz = "+00:00";
+    double lat = std::numeric_limits<double>::quiet_NaN(), lon = std::numeric_limits<double>::quiet_NaN();
+    double heading = std::numeric_limits<double>::quiet_NaN();
+    // Selection.
+    std::string chunk;
+    int task_index = -1, task_count = 0;
+    bool resume = false;
+    std::string wind_per_frame;
+    bool no_transfer = false;
+    std::string scale = "1";
+    std::string fingerprint;  ///< of every option that changes a frame's bytes
+    render::RelightSettings relight;
+};
+
+// FNV-1a, 64 bits: a stable fingerprint of the job's options (same flags -> same value on
+// every machine and build).
+std::string fnv1a(const std::string& s) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : s) {
+        h ^= c;
+        h *= 1099511628211ull;
+    }
+    char buf[20];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+}
+
+// Whether `path` is frame `frame` of this job, complete: it decodes whole and its metadata
+// names the job and the frame. A truncated or foreign file is rendered again.
+bool frame_complete(const std::string& path, int frame, const std::string& job, const ExecContext& ctx) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) return false;
+    io::LoadedImage img;
+    if (!io::read_image(path, img, {}, ctx).is_ok()) return false;
+    const auto& m = img.info.sunshift;
+    const auto f = m.find("frame"), j = m.find("sequence_job"), d = m.find("sequence_done");
+    return f != m.end() && j != m.end() && d != m.end() && f->second == std::to_string(frame) && j->second == job &&
+           d->second == "1";
+}
+
+int env_int(const char* name, int fallback) {
+    const char* v = std::getenv(name);
+    if (!v || !*v) return fallback;
+    char* end = nullptr;
+    const long x = std::strtol(v, &end, 10);
+    return (end && *end == '\0') ? int(x) : fallback;
+}
+
+class Progress {
+public:
+    Progress(int total, bool quiet) : m_total(total), m_quiet(quiet), m_tty(::isatty(STDERR_FILENO)) {}
+    void frame(int done, int frame, double seconds, const char* what) {
+        if (m_quiet) return;
+        const double elapsed = std::chrono::duration<double>(Clock::now() - m_start).count();
+        const double rate = done / std::max(elapsed, 1e-9);
+        if (m_tty) {
+            const int width = 30, filled = m_total ? width * done / m_total : width;
+            std::fprintf(stderr, "\r[%s%s] %d/%d frames, %.2f frames/s, ETA %.0f s   ", std::string(filled, '#').c_str(),
+                         std::string(width - filled, ' ').c_str(), done, m_total, rate,
+                         rate > 0 ? (m_total - done) / rate : 0.0);
+            if (done == m_total) std::fprintf(stderr, "\n");
+        } else {
+            std::fprintf(stderr, "sequence: frame %d %s (%d/%d) in %.2f s\n", frame, what, done, m_total, seconds);
+        }
+        std::fflush(stderr);
+    }
+
+private:
+    int m_total;
+    bool m_quiet, m_tty;
+    Clock::time_point m_start = Clock::now();
+};
+
+int run_sequence(SequenceOptions& o) {
+    // Under Slurm the thread count is the task's CPUs unless --threads says otherwise.
+    if (!o.threads_given) o.common.exec.threads = env_int("SLURM_CPUS_PER_TASK", o.common.exec.threads);
+    ExecContext ctx;
+    if (int rc = report(make_context(o.common, ctx))) return rc;
+
+    // Which frames: the range, then this task's share.
+    sequence::FrameRange range;
+    if (int rc = report(sequence::parse_frame_range(o.frames, range))) return rc;
+    std::vector<int> frames = sequence::frames_of(range);
+    const int slurm_task = env_int("SLURM_ARRAY_TASK_ID", -1);
+    if (!o.chunk.empty() && o.task_count > 0)
+        return report(Status::invalid_argument("use one of --chunk and --task-index/--task-count"));
+    if (!o.chunk.empty()) {
+        int k = 0, n = 0;
+        char tail = 0;
+        if (std::sscanf(o.chunk.c_str(), "%d/%d%c", &k, &n, &tail) != 2)
+            return report(Status::invalid_argument("--chunk takes K/N, e.g. 3/8"));
+        if (int rc = report(sequence::chunk_of(frames, k, n, frames))) return rc;
+    } else if (o.task_count > 0 || o.task_index >= 0) {
+        if (o.task_count < 1 || o.task_index < 0 || o.task_index >= o.task_count)
+            return report(Status::invalid_argument("--task-index I needs --task-count N with 0 <= I < N"));
+        if (int rc = report(sequence::chunk_of(frames, o.task_index + 1, o.task_count, frames))) return rc;
+    } else if (slurm_task >= 0) {
+        frames = sequence::array_task_frames(frames, slurm_task, env_int("SLURM_ARRAY_TASK_STEP", 1));
+    }
+    std::string probe;
+    if (int rc = report(sequence::frame_path(o.output, range.first, probe))) return rc;
+    if (int rc = report(io::check_output_path(probe))) return rc;
+
+    // The path of the sun.
+    const bool solar = !o.date.empty();
+    sequence::SunPath path;
+    if (int rc = report(sequence::parse_ease(o.ease, path.ease))) return rc;
+    if (solar) {
+        if (!o.keys.empty() || !o.keys_file.empty())
+            return report(Status::invalid_argument("use keyframes (--key, --keys) or a solar day (--date), not both"));
+        if (o.from.empty() || o.to.empty() || std::isnan(o.lat) || std::isnan(o.lon))
+            return report(Status::invalid_argument("a solar day needs --date, --from, --to, --lat and --lon"));
+        if (std::isnan(o.heading))
+            return report(Status::invalid_argument(
+                "a solar day needs the camera's heading (--heading DEG: the compass azimuth of the view direction)"));
+    } else {
+        if (!o.keys_file.empty())
+            if (int rc = report(sequence::load_path_json(o.keys_file, path))) return rc;
+        for (const std::string& k : o.keys) {
+            sequence::SunKey key;
+            if (int rc = report(sequence::parse_key(k, key))) return rc;
+            path.keys.push_back(key);
+        }
+        if (int rc = report(sequence::validate(path))) return rc;
+    }
+    sun::CivilTime t_from, t_to;
+    sun::Observer observer;
+    if (solar) {
+        if (int rc = report(sun::parse_iso8601(o.date + "T" + o.from + o.tz, t_from))) return rc;
+        if (int rc = report(sun::parse_iso8601(o.date + "T" + o.to + o.tz, t_to))) return rc;
+        observer.latitude_deg = o.lat;
+        observer.longitude_deg = o.lon;
+    }
+    double wind[2] = {0, 0};
+    if (!o.wind_per_frame.empty() && !parse_numbers(o.wind_per_frame, 2, wind))
+        return report(Status::invalid_argument("--wind-per-frame takes X,Y in metres"));
+
+    render::RelightSettings& rs = o.relight;
+    rs.transfer.enabled = !o.no_transfer;
+    rs.quality.scale = (o.scale == "0.5" || o.scale == "2") ? 2 : (o.scale == "0.25" || o.scale == "4") ? 4 : 1;
+    if (int rc = report(resolve_lighting(o.lighting, rs.lighting))) return rc;
+    if (int rc = report(render::validate(rs))) return rc;
+
+    // Per-photo work, once per run.
+    const Clock::time_point t_photo = Clock::now();
+    StageTimings timings;
+    analysis::Scene scene;
+    io::LoadedImage photo;
+    const bool bundle = fs::is_directory(o.input);
+    if (bundle && o.analysis_given)
+        return report(Status::invalid_argument("analysis options apply to a photo input, not to a scene bundle"));
+    if (bundle) {
+        if (int rc = report(analysis::load_scene(o.input, scene, true, ctx))) return rc;
+        if (int rc = report(io::read_image(analysis::resolve_photo_path(o.input, scene), photo, {}, ctx))) return rc;
+    } else {
+        if (int rc = report(resolve_analysis(o.analysis))) return rc;
+        if (int rc = report(io::read_image(o.input, photo, o.analysis.read, ctx))) return rc;
+        if (int rc = report(analysis::analyze(photo.rgb, photo.info, o.analysis.settings, ctx, scene))) return rc;
+    }
+    o.fingerprint = fnv1a(o.fingerprint + "|photo " + scene.photo_hash);  // a changed photo is another job
+    atmosphere::AtmosphereLuts luts;
+    if (int rc = report(load_atmosphere(o.atmosphere, o.common.quiet, ctx, luts))) return rc;
+    const atmosphere::Sky sky(luts);
+    render::CloudResources clouds;
+    if (int rc = report(resolve_clouds(o.clouds, o.atmosphere, photo.rgb.width(), photo.rgb.height(), ctx, rs.clouds,
+                                       clouds)))
+        return rc;
+    const double wind0[2] = {rs.clouds.volume.wind_x_m, rs.clouds.volume.wind_y_m};
+    const auto settings_of = [&](int f) {
+        render::RelightSettings s = rs;
+        if (solar) {
+            // The frame's instant: linear in the frame number between --from and --to.
+            const double u = range.last > range.first ? double(f - range.first) / double(range.last - range.first) : 0.0;
+            sun::CivilTime t = t_from;
+            const double minutes0 = t_from.hour * 60.0 + t_from.minute + t_from.second / 60.0;
+            const double minutes1 = t_to.hour * 60.0 + t_to.minute + t_to.second / 60.0;
+            const double m = minutes0 + u * (minutes1 - minutes0);
+            t.hour = int(m / 60.0);
+            t.minute = int(m - t.hour * 60.0);
+            t.second = (m - t.hour * 60.0 - t.minute) * 60.0;
+            sun::SolarPosition p;
+            (void)sun::solar_position(t, observer, std::numeric_limits<double>::quiet_NaN(), 0.0, p);
+            s.sun.placement = render::SunPlacement::angles;
+            s.sun.elevation_deg = p.elevation_deg;
+            s.sun.azimuth_deg = std::remainder(p.azimuth_deg - o.heading, 360.0);
+        } else {
+            s.sun = sequence::sun_at(path, f, rs.sun);
+        }
+        s.clouds.frame = std::uint32_t(f);
+        s.clouds.volume.wind_x_m = wind0[0] + f * wind[0];
+        s.clouds.volume.wind_y_m = wind0[1] + f * wind[1];
+        return s;
+    };
+    // A plan depends on the cloud layer only with shadows or shafts: with wind per frame it is
+    // remade per frame then (the plan's lighting part, about 0.1 s at 1210 x 907).
+    const bool replan = (wind[0] != 0 || wind[1] != 0) && (rs.lighting.shadows || rs.lighting.shafts);
+    render::RelightPlan plan;
+    if (!frames.empty())
+        if (int rc = report(render::make_plan(photo.rgb, scene, sky, settings_of(frames.front()), ctx, plan, &timings,
+                                              &clouds)))
+            return rc;
+    const double per_photo_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_photo).count();
+
+    if (frames.empty()) {
+        if (!o.common.quiet) std::fprintf(stderr, "sequence: no frames for this task\n");
+        return kExitOk;
+    }
+    Progress progress(int(frames.size()), o.common.quiet);
+    render::Frame frame;  // one Frame: its buffers are reused from frame to frame
+    int written = 0, skipped = 0, done = 0;
+    std::vector<std::pair<int, std::string>> failed;
+    const Clock::time_point t_all = Clock::now();
+    for (int f : frames) {
+        std::string out;
+        (void)sequence::frame_path(o.output, f, out);
+        const Clock::time_point t0 = Clock::now();
+        if (o.resume && frame_complete(out, f, o.fingerprint, ctx)) {
+            ++skipped;
+            progress.frame(++done, f, 0.0, "complete already");
+            continue;
+        }
+        const render::RelightSettings s = settings_of(f);
+        Status st = Status::ok();
+        if (replan) st = render::make_plan(photo.rgb, scene, sky, s, ctx, plan, nullptr, &clouds);
+        if (st.is_ok()) st = render::relight(plan, s, ctx, frame);
+        if (st.is_ok()) {
+            io::WriteSettings ws;
+            ws.exr_type = io::ExrType::half;
+            ws.metadata = {{"frame", std::to_string(f)},
+                           {"sequence_job", o.fingerprint},
+                           {"sequence_done", "1"},
+                           {"input", fs::path(o.input).filename().string()},
+                           {"sun_elevation_deg", std::to_string(frame.sun_elevation_deg)},
+                           {"sun_azimuth_deg", std::to_string(frame.sun_azimuth_deg)}};
+            io::OutputFormat format;
+            (void)io::output_format_for(out, format);
+            st = io::write_image(out, format == io::OutputFormat::exr ? frame.hdr : frame.image, nullptr, ws, ctx);
+        }
+        const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+        if (st.is_ok()) {
+            ++written;
+            progress.frame(++done, f, seconds, "written");
+        } else {
+            failed.emplace_back(f, st.message());
+            std::fprintf(stderr, "sunshift: error: frame %d: %s\n", f, st.message().c_str());
+            progress.frame(++done, f, seconds, "FAILED");
+        }
+    }
+    const double all_s = std::chrono::duration<double>(Clock::now() - t_all).count();
+    if (!o.common.quiet || !failed.empty())
+        std::printf("sequence: %d frames: %d written, %d complete already, %d failed; %.2f frames/s (per-photo work "
+                    "(analysis, tables, plan) %.0f ms once)\n",
+                    int(frames.size()), written, skipped, int(failed.size()),
+                    written > 0 ? written / std::max(all_s, 1e-9) : 0.0, per_photo_ms);
+    if (!failed.empty()) {
+        std::string list;
+        for (const auto& [f, msg] : failed) list += (list.empty() ? "" : " ") + std::to_string(f);
+        std::fprintf(stderr, "sunshift: error: %d frames failed: %s\n", int(failed.size()), list.c_str());
+        return kExitBadInput;
+    }
+    return kExitOk;
+}
+
+}  // namespace
+
+RunFn add_sequence_command(CLI::App& app) {
+    auto o = std::make_shared<SequenceOptions>();
+    CLI::App* cmd = app.add_subcommand("sequence", "Render a time-lapse: the sun along a path, frame by frame");
+    cmd->add_option("input", o->input, "A photo (analysed once) or a scene bundle folder")->required();
+    cmd->add_option("-o,--output", o->output, "Frame files: a pattern with a run of # or %04d (frame.####.png)")
+        ->required();
+    cmd->add_option("--frames", o->frames, "Frames to render: N, A-B or A-B:STEP")->required();
+    cmd->add_option("--key", o->keys, "A sun key: FRAME:ELEVATION,AZIMUTH or FRAME:px:X,Y (two or more)");
+    cmd->add_option("--keys", o->keys_file, "Sun keys from a JSON file ({\"ease\": ..., \"keys\": [...]})");
+    cmd->add_option("--ease", o->ease, "Between keys: linear or smooth")->capture_default_str();
+    cmd->add_option("--date", o->date, "A real solar day: the date YYYY-MM-DD (with --from --to --lat --lon)");
+    cmd->add_option("--from", o->from, "First frame's local time HH:MM[:SS]");
+    cmd->add_option("--to", o->to, "Last frame's local time HH:MM[:SS]");
+    cmd->add_option("--tz", o->tz, "The times' UTC offset, +HH:MM")->capture_default_str();
+    cmd->add_option("--lat", o->lat, "Latitude of the place, degrees north")->check(CLI::Range(-90.0, 90.0));
+    cmd->add_option("--lon", o->lon, "Longitude of the place, degrees east")->check(CLI::Range(-180.0, 180.0));
+    cmd->add_option("--heading", o->heading, "Compass azimuth of the camera's view direction, degrees");
+    cmd->add_option("--chunk", o->chunk, "Render chunk K of N of the frames (a farm task)");
+    cmd->add_option("--task-index", o->task_index, "This task's index, 0-based (with --task-count)");
+    cmd->add_option("--task-count", o->task_count, "Number of tasks the frames are split into");
+    cmd->add_flag("--resume", o->resume, "Skip frames whose complete file of this job exists");
+    cmd->add_option("--wind-per-frame", o->wind_per_frame, "The clouds' drift per frame X,Y in metres");
+    cmd->add_option("--sun-size", o->relight.sun.size, "Sun disc size scale")->capture_default_str();
+    cmd->add_flag("--no-transfer", o->no_transfer, "No colour transfer");
+    cmd->add_option("--exposure", o->relight.tone_map.exposure_ev, "Exposure change, stops")->capture_default_str();
+    cmd->add_option("--scale", o->scale, "Frame resolution: 1, 0.5 or 0.25")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"1", "0.5", "0.25", "2", "4"}));
+    add_analysis_options(*cmd, o->analysis);
+    add_cloud_options(*cmd, o->clouds, o->relight.clouds);
+    add_lighting_options(*cmd, o->lighting, o->relight.lighting);
+    add_atmosphere_options(*cmd, o->atmosphere);
+    add_common_options(*cmd, o->common);
+    return [o, cmd] {
+        o->analysis_given = analysis_options_given(*cmd);
+        o->threads_given = cmd->count("--threads") > 0;
+        // The fingerprint: every option that changes a frame's bytes, by name and value (not
+        // the frame selection, the output, threads or tiles, progress or resume).
+        static const std::set<std::string> ignore = {"--frames", "--chunk", "--task-index", "--task-count",
+                                                     "--resume", "--threads", "--tile-size", "--quiet",
+                                                     "--verbose", "--cache-dir", "--output"};
+        std::string desc = fs::path(o->input).filename().string();
+        for (const CLI::Option* opt : cmd->get_options()) {
+            bool skip = opt->count() == 0;
+            for (const std::string& n : opt->get_lnames()) skip = skip || ignore.count("--" + n) > 0 || n == "help";
+            if (skip) continue;
+            desc += "|" + opt->get_name();
+            for (const std::string& r : opt->results()) desc += "=" + r;
+        }
+        o->fingerprint = fnv1a(desc);
+        return run_sequence(*o);
+    };
+}
+
+}  // namespace sunshift::cli

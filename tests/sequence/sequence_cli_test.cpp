@@ -1,0 +1,147 @@
+// `sunshift sequence` as farm jobs: the same frames bit for bit whatever the threads and the
+// split into chunks, tasks or Slurm array tasks; --resume after a killed run re-renders only
+// what was not complete; a failing frame is reported after the others, with a non-zero exit.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include <sunshift/io/image_io.h>
+
+#include "imaging/filters.h"
+#include "render/render_fixture.h"
+#include "support/test_env.h"
+
+using namespace sunshift;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A 384 x 256 copy of palm island (fast frames), with its sun keys.
+std::string small_photo(const test::TempDir& tmp) {
+    io::LoadedImage full;
+    REQUIRE(io::read_image(test::photo("cumulus_sea_palm_island_01.png").string(), full).is_ok());
+    const ImageF small = imaging::downsample(full.rgb, 2, ExecContext());
+    const std::string path = (tmp / "small.png").string();
+    REQUIRE(io::write_image(path, small, nullptr, io::WriteSettings{}, ExecContext()).is_ok());
+    return path;
+}
+
+std::string job(const std::string& photo, const std::string& extra) {
+    return "sequence " + test::quote(photo) + " --no-sun --key 1:30,-20 --key 12:-1,10 --cache-dir " +
+           test::quote(test::output_dir("atmosphere-cache").string()) + " " + extra;
+}
+
+ImageF pixels(const fs::path& p) {
+    io::LoadedImage img;
+    REQUIRE(io::read_image(p.string(), img).is_ok());
+    return img.rgb;
+}
+
+}  // namespace
+
+TEST_CASE("sunshift sequence: frames bit for bit across threads, chunks, tasks and array tasks", "[sequence][cli][determinism]") {
+    test::TempDir tmp;
+    const std::string photo = small_photo(tmp);
+    fs::create_directories(tmp / "a");
+    auto r = test::run_cli(job(photo, "--frames 1-12 --threads 1 -o " + test::quote((tmp / "a" / "f.####.png").string())));
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.find("12 written") != std::string::npos);
+    fs::create_directories(tmp / "b");
+    const std::string b = " --frames 1-12 -o " + test::quote((tmp / "b" / "f.####.png").string());
+    for (const char* split : {"--threads 2 --chunk 1/3", "--threads 2 --chunk 2/3", "--threads 2 --task-index 2 --task-count 3"}) {
+        r = test::run_cli(job(photo, split + b));
+        INFO(split << ": " << r.out << r.err);
+        REQUIRE(r.exit_code == 0);
+        CHECK(r.out.find("4 written") != std::string::npos);
+    }
+    for (int f = 1; f <= 12; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "f.%04d.png", f);
+        INFO("frame " << f);
+        CHECK(test::same_bits(pixels(tmp / "a" / name), pixels(tmp / "b" / name)));
+    }
+    // Slurm's array variables select [ID, ID + STEP - 1]; SLURM_CPUS_PER_TASK sets the threads.
+    fs::create_directories(tmp / "c");
+    // (run_cli puts the binary first: the environment goes through the shell.)
+    const std::string cmd = "cd " + test::quote(tmp.path().string()) + " && SLURM_ARRAY_TASK_ID=5 SLURM_ARRAY_TASK_STEP=3 "
+                            "SLURM_CPUS_PER_TASK=2 " + test::quote(test::cli_path().string()) + " " +
+                            job(photo, "--frames 1-12 -o " + test::quote((tmp / "c" / "f.####.png").string())) + " > out.txt 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    for (int f = 1; f <= 12; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "f.%04d.png", f);
+        CHECK(fs::exists(tmp / "c" / name) == (f >= 5 && f <= 7));
+    }
+    CHECK(test::same_bits(pixels(tmp / "a" / "f.0006.png"), pixels(tmp / "c" / "f.0006.png")));
+}
+
+TEST_CASE("sunshift sequence --resume: only frames not complete are rendered again", "[sequence][cli][resume]") {
+    test::TempDir tmp;
+    const std::string photo = small_photo(tmp);
+    fs::create_directories(tmp / "s");
+    const std::string out = " -o " + test::quote((tmp / "s" / "f.####.png").string());
+    // A run killed mid-sequence (SIGKILL after the first frames are written).
+    const std::string killed = "cd " + test::quote(tmp.path().string()) + " && timeout -s KILL 3 " +
+                               test::quote(test::cli_path().string()) + " " +
+                               job(photo, "--frames 1-60 --threads 1" + out) + " >/dev/null 2>&1";
+    (void)std::system(killed.c_str());
+    int before = 0;
+    for (int f = 1; f <= 60; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "f.%04d.png", f);
+        before += fs::exists(tmp / "s" / name);
+    }
+    INFO(before << " frames complete when killed");
+    // A truncated frame (as a copy cut short on a shared disk) and a missing one besides.
+    {
+        std::ifstream in(tmp / "s" / "f.0002.png", std::ios::binary);
+        std::string bytes((std::istreambuf_iterator<char>(in)), {});
+        std::ofstream cut(tmp / "s" / "f.0002.png", std::ios::binary | std::ios::trunc);
+        cut << bytes.substr(0, bytes.size() / 2);
+    }
+    const auto kept = fs::last_write_time(tmp / "s" / "f.0001.png");
+    auto r = test::run_cli(job(photo, "--frames 1-60 --resume" + out));
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    const int complete_already = before - 1;  // less the truncated one
+    CHECK(r.out.find(std::to_string(60 - complete_already) + " written, " + std::to_string(complete_already) +
+                     " complete already") != std::string::npos);
+    CHECK(fs::last_write_time(tmp / "s" / "f.0001.png") == kept);  // not rendered again
+    // Every frame is whole and equal to a clean run's.
+    fs::create_directories(tmp / "clean");
+    for (const char* frames : {"--frames 1-2", "--frames 21-41:20"}) {
+        r = test::run_cli(job(photo, std::string(frames) + " -o " + test::quote((tmp / "clean" / "f.####.png").string())));
+        REQUIRE(r.exit_code == 0);
+    }
+    for (int f : {1, 2, 21, 41}) {
+        char name[32];
+        std::snprintf(name, sizeof name, "f.%04d.png", f);
+        INFO("frame " << f);
+        CHECK(test::same_bits(pixels(tmp / "s" / name), pixels(tmp / "clean" / name)));
+    }
+    // Other flags are another job: its frames are not taken for complete.
+    r = test::run_cli(job(photo, "--frames 1-2 --resume --exposure 0.5" + out));
+    CHECK(r.out.find("2 written, 0 complete already") != std::string::npos);
+}
+
+TEST_CASE("sunshift sequence: a failing frame is reported after the others, exit non-zero", "[sequence][cli][bad]") {
+    test::TempDir tmp;
+    const std::string photo = small_photo(tmp);
+    fs::create_directories(tmp / "s" / "f.0003.png");  // a folder where frame 3's file goes
+    auto r = test::run_cli(job(photo, "--frames 1-5 -o " + test::quote((tmp / "s" / "f.####.png").string())));
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.out.find("4 written, 0 complete already, 1 failed") != std::string::npos);
+    CHECK(r.err.find("frames failed: 3") != std::string::npos);
+    CHECK(fs::exists(tmp / "s" / "f.0005.png"));
+    for (const char* bad : {"--frames 5-1", "--chunk 4/3", "--task-index 3 --task-count 3", "--key 1:95,0",
+                            "--ease bouncy", "--date 2026-06-21 --from 17:00 --to 20:00 --lat 40 --lon 2"}) {
+        INFO(bad);
+        r = test::run_cli("sequence " + test::quote(photo) + " --no-sun --key 1:30,-20 --key 12:-1,10 " +
+                          (std::string(bad).find("--frames") == std::string::npos ? "--frames 1-3 " : "") + bad +
+                          " -o " + test::quote((tmp / "bad.####.png").string()));
+        CHECK(r.exit_code == 1);
+    }
+}
