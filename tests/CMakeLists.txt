@@ -114,6 +114,22 @@ if(NOT SUNSHIFT_SANITIZE)
     set_tests_properties(edit.editor_under_xvfb PROPERTIES LABELS "edit;editor" TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()
 
+# `sunshift sequence` as a Slurm job array on a private cluster started by the test itself
+# (tests/farm/slurm-local.sh: munged, slurmctld, slurmd by hand), with one node and with two
+# emulated ones; every frame compared with a local render bit for bit. Own ports each, so
+# ctest -j runs them side by side. Skipped (77) without slurm-wlm/munge (scripts/setup).
+if(NOT SUNSHIFT_SANITIZE)
+    foreach(_nodes 1 2)
+        math(EXPR _port "16817 + 10 * ${_nodes}")
+        add_test(NAME farm.slurm_array_${_nodes}_node
+                 COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm_sequence_test.sh" "$<TARGET_FILE:sunshift>"
+                         "${CMAKE_CURRENT_SOURCE_DIR}/data/photos/cumulus_sea_palm_island_01.png"
+                         "${PROJECT_BINARY_DIR}/test-output/atmosphere-cache" ${_nodes} ${_port})
+        set_tests_properties(farm.slurm_array_${_nodes}_node PROPERTIES LABELS "farm;sequence" TIMEOUT 600
+                                                                   SKIP_RETURN_CODE 77)
+    endforeach()
+endif()
+
 # find_package(sunshift) from an installed copy: install to a scratch prefix, then configure,
 # build and run examples/consumer against it. Not under sanitizers (the consumer is not
 # instrumented).
