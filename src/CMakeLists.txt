@@ -60,6 +60,7 @@ add_library(sunshift_lib STATIC
     io/image_read.cpp
     io/image_write.cpp
     io/stream_check.cpp
+    io/video.cpp
     io/settings.cpp
     post/convert.cpp
     post/exposure.cpp
@@ -102,7 +103,7 @@ target_include_directories(sunshift_lib
 target_compile_features(sunshift_lib PUBLIC cxx_std_20)
 target_link_libraries(sunshift_lib
     PUBLIC TBB::tbb glm::glm
-    PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR opencv_core opencv_imgproc opencv_dnn nlohmann_json::nlohmann_json)
+    PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR opencv_core opencv_imgproc opencv_dnn opencv_videoio nlohmann_json::nlohmann_json)
 sunshift_target_flags(sunshift_lib)
 
 add_executable(sunshift

@@ -62,7 +62,8 @@ add_executable(sunshift_tests
 target_include_directories(sunshift_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}"
                                                   "${PROJECT_SOURCE_DIR}/src")
 target_link_libraries(sunshift_tests PRIVATE sunshift::sunshift Catch2::Catch2
-                                             OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+                                             OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json
+                                             opencv_core opencv_imgcodecs opencv_videoio)
 target_compile_definitions(sunshift_tests PRIVATE
     SUNSHIFT_TEST_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
     SUNSHIFT_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -20,6 +20,7 @@
 
 #include <sunshift/analysis/analyze.h>
 #include <sunshift/io/image_io.h>
+#include <sunshift/io/video.h>
 #include <sunshift/render/relight.h>
 #include <sunshift/sequence/frames.h>
 #include <sunshift/sequence/path.h>
@@ -59,6 +60,8 @@ struct SequenceOptions {
     std::string wind_per_frame;
     bool no_transfer = false;
     std::string scale = "1";
+    std::string video;  ///< --video OUT: encode the whole range once it is complete
+    io::VideoSettings video_settings;
     std::string fingerprint;  ///< of every option that changes a frame's bytes
     render::RelightSettings relight;
 };
@@ -303,6 +306,28 @@ int run_sequence(SequenceOptions& o) {
                     "(analysis, tables, plan) %.0f ms once)\n",
                     int(frames.size()), written, skipped, int(failed.size()),
                     written > 0 ? written / std::max(all_s, 1e-9) : 0.0, per_photo_ms);
+    if (failed.empty() && !o.video.empty()) {
+        // The video needs every frame of the range: a farm task with its share only leaves it
+        // to `sunshift encode` after the array (examples/slurm).
+        std::vector<std::string> files;
+        bool all = true;
+        for (int f : sequence::frames_of(range)) {
+            std::string p;
+            (void)sequence::frame_path(o.output, f, p);
+            all = all && fs::exists(p);
+            files.push_back(p);
+        }
+        if (!all) {
+            std::fprintf(stderr, "sequence: --video skipped: frames of %s are missing (run sunshift encode when all "
+                                 "are done)\n", o.frames.c_str());
+        } else {
+            std::string codec;
+            if (int rc = report(io::encode_video(files, o.video, o.video_settings, ctx, &codec))) return rc;
+            if (!o.common.quiet)
+                std::printf("wrote %s (%d frames, %s, %g frames/s)\n", o.video.c_str(), int(files.size()), codec.c_str(),
+                            o.video_settings.fps);
+        }
+    }
     if (!failed.empty()) {
         std::string list;
         for (const auto& [f, msg] : failed) list += (list.empty() ? "" : " ") + std::to_string(f);
@@ -335,6 +360,10 @@ RunFn add_sequence_command(CLI::App& app) {
     cmd->add_option("--task-index", o->task_index, "This task's index, 0-based (with --task-count)");
     cmd->add_option("--task-count", o->task_count, "Number of tasks the frames are split into");
     cmd->add_flag("--resume", o->resume, "Skip frames whose complete file of this job exists");
+    cmd->add_option("--video", o->video, "Also encode the frames into this video (.mp4) when all are there");
+    cmd->add_option("--fps", o->video_settings.fps, "The video's frames per second")->capture_default_str();
+    cmd->add_option("--codec", o->video_settings.codec, "auto (H.264, else MPEG-4), h264 or mpeg4")
+        ->capture_default_str();
     cmd->add_option("--wind-per-frame", o->wind_per_frame, "The clouds' drift per frame X,Y in metres");
     cmd->add_option("--sun-size", o->relight.sun.size, "Sun disc size scale")->capture_default_str();
     cmd->add_flag("--no-transfer", o->no_transfer, "No colour transfer");
@@ -354,7 +383,8 @@ RunFn add_sequence_command(CLI::App& app) {
         // the frame selection, the output, threads or tiles, progress or resume).
         static const std::set<std::string> ignore = {"--frames", "--chunk", "--task-index", "--task-count",
                                                      "--resume", "--threads", "--tile-size", "--quiet",
-                                                     "--verbose", "--cache-dir", "--output"};
+                                                     "--verbose", "--cache-dir", "--output", "--video",
+                                                     "--fps", "--codec"};
         std::string desc = fs::path(o->input).filename().string();
         for (const CLI::Option* opt : cmd->get_options()) {
             bool skip = opt->count() == 0;
@@ -365,6 +395,54 @@ RunFn add_sequence_command(CLI::App& app) {
         }
         o->fingerprint = fnv1a(desc);
         return run_sequence(*o);
+    };
+}
+
+RunFn add_encode_command(CLI::App& app) {
+    struct Options {
+        std::string pattern, output, frames;
+        io::VideoSettings video;
+        CommonOptions common;
+    };
+    auto o = std::make_shared<Options>();
+    CLI::App* cmd = app.add_subcommand("encode", "Encode frames (a pattern of # or %04d) into a video");
+    cmd->add_option("frames_pattern", o->pattern, "Frame files: out/frame.####.png")->required();
+    cmd->add_option("output", o->output, "The video: .mp4, .mov, .mkv or .avi")->required();
+    cmd->add_option("--frames", o->frames, "Frames A-B[:STEP] (default: every one found from 0 or 1 on)");
+    cmd->add_option("--fps", o->video.fps, "Frames per second")->capture_default_str();
+    cmd->add_option("--codec", o->video.codec, "auto (H.264, else MPEG-4), h264 or mpeg4")->capture_default_str();
+    add_common_options(*cmd, o->common);
+    return [o]() -> int {
+        ExecContext ctx;
+        if (int rc = report(make_context(o->common, ctx))) return rc;
+        std::vector<std::string> files;
+        std::string p;
+        if (int rc = report(sequence::frame_path(o->pattern, 0, p))) return rc;
+        if (!o->frames.empty()) {
+            sequence::FrameRange range;
+            if (int rc = report(sequence::parse_frame_range(o->frames, range))) return rc;
+            for (int f : sequence::frames_of(range)) {
+                (void)sequence::frame_path(o->pattern, f, p);
+                if (!fs::exists(p)) return report(Status::bad_input(p + ": frame " + std::to_string(f) + " is missing"));
+                files.push_back(p);
+            }
+        } else {
+            int f = 0;
+            (void)sequence::frame_path(o->pattern, f, p);
+            if (!fs::exists(p)) f = 1;
+            for (;; ++f) {
+                (void)sequence::frame_path(o->pattern, f, p);
+                if (!fs::exists(p)) break;
+                files.push_back(p);
+            }
+            if (files.empty()) return report(Status::bad_input(o->pattern + ": no frames found (from 0 or 1 on)"));
+        }
+        std::string codec;
+        if (int rc = report(io::encode_video(files, o->output, o->video, ctx, &codec))) return rc;
+        if (!o->common.quiet)
+            std::printf("wrote %s (%d frames, %s, %g frames/s)\n", o->output.c_str(), int(files.size()), codec.c_str(),
+                        o->video.fps);
+        return kExitOk;
     };
 }
 

@@ -32,6 +32,8 @@ RunFn add_evaluate_command(CLI::App& app);
 RunFn add_edit_command(CLI::App& app);
 /// `sunshift sequence INPUT --frames A-B -o PATTERN`: a time-lapse as frame jobs.
 RunFn add_sequence_command(CLI::App& app);
+/// `sunshift encode PATTERN OUT.mp4`: frames into a video.
+RunFn add_encode_command(CLI::App& app);
 /// `sunshift sun --lat --lon --at`: the solar position (NREL SPA).
 RunFn add_sun_command(CLI::App& app);
 /// `sunshift passes`: the passes of a relit frame, in order.

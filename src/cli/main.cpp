@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
     commands["sky"] = add_sky_command(app, cmdline);
     commands["sun"] = add_sun_command(app);
     commands["sequence"] = add_sequence_command(app);
+    commands["encode"] = add_encode_command(app);
     commands["precompute"] = add_precompute_command(app);
 
     try {

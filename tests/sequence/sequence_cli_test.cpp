@@ -6,6 +6,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
 #include <sunshift/io/image_io.h>
 
 #include "imaging/filters.h"
@@ -144,4 +148,44 @@ TEST_CASE("sunshift sequence: a failing frame is reported after the others, exit
                           " -o " + test::quote((tmp / "bad.####.png").string()));
         CHECK(r.exit_code == 1);
     }
+}
+
+TEST_CASE("sunshift sequence --video and sunshift encode: an H.264 file with every frame", "[sequence][cli][video]") {
+    test::TempDir tmp;
+    const std::string photo = small_photo(tmp);
+    fs::create_directories(tmp / "v");
+    const std::string pattern = (tmp / "v" / "f.####.png").string();
+    auto r = test::run_cli(job(photo, "--frames 1-6 -o " + test::quote(pattern) + " --video " +
+                                          test::quote((tmp / "a.mp4").string()) + " --fps 12"));
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.find("(6 frames, h264, 12 frames/s)") != std::string::npos);
+    r = test::run_cli("encode " + test::quote(pattern) + " " + test::quote((tmp / "b.mkv").string()) + " --codec mpeg4");
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.find("(6 frames, mpeg4") != std::string::npos);
+    for (const char* file : {"a.mp4", "b.mkv"}) {
+        cv::VideoCapture cap((tmp / file).string());
+        REQUIRE(cap.isOpened());
+        int n = 0;
+        cv::Mat m;
+        double mean_first = -1;
+        while (cap.read(m)) {
+            CHECK(m.cols == 384);
+            CHECK(m.rows == 256);
+            if (n == 0) mean_first = cv::mean(m)[0];
+            ++n;
+        }
+        CHECK(n == 6);
+        // The first frame, encoded lossily, keeps its mean blue within a few codes.
+        io::LoadedImage png;
+        REQUIRE(io::read_image((tmp / "v" / "f.0001.png").string(), png).is_ok());
+        cv::Mat ref = cv::imread((tmp / "v" / "f.0001.png").string());
+        CHECK(std::abs(mean_first - cv::mean(ref)[0]) < 4.0);
+    }
+    // Bad: a missing frame, an unknown container, no frames at all.
+    r = test::run_cli("encode " + test::quote(pattern) + " x.mp4 --frames 1-7");
+    CHECK(r.exit_code == 2);
+    r = test::run_cli("encode " + test::quote(pattern) + " " + test::quote((tmp / "x.gif").string()));
+    CHECK(r.exit_code == 1);
+    CHECK(!fs::exists(tmp / "x.gif"));
 }
