@@ -67,6 +67,7 @@ add_library(sunshift_lib STATIC
     post/tonemap.cpp
     sequence/frames.cpp
     sequence/path.cpp
+    sun/heading.cpp
     sun/spa.cpp
     # The relit frame: the per-photo plan, then the passes in the order relight() runs them.
     render/plan/clouds.cpp

@@ -56,6 +56,7 @@ add_executable(sunshift_tests
     render/render_fixture.cpp
     sequence/frames_test.cpp
     sequence/sequence_cli_test.cpp
+    sun/heading_test.cpp
     sun/spa_test.cpp
 )
 # src/ too: white-box tests of private mappings (atmosphere/lut_coords.h).

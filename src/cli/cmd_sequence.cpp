@@ -24,6 +24,7 @@
 #include <sunshift/render/relight.h>
 #include <sunshift/sequence/frames.h>
 #include <sunshift/sequence/path.h>
+#include <sunshift/sun/heading.h>
 #include <sunshift/sun/spa.h>
 
 #include "analysis_options.h"
@@ -53,6 +54,7 @@ struct SequenceOptions {
     std::string date, from, to, tz = "+00:00";
     double lat = std::numeric_limits<double>::quiet_NaN(), lon = std::numeric_limits<double>::quiet_NaN();
     double heading = std::numeric_limits<double>::quiet_NaN();
+    std::string capture_time, capture_tz;  ///< the photo's capture instant (else EXIF + --capture-tz)
     // Selection.
     std::string chunk;
     int task_index = -1, task_count = 0;
@@ -162,11 +164,8 @@ int run_sequence(SequenceOptions& o) {
     if (solar) {
         if (!o.keys.empty() || !o.keys_file.empty())
             return report(Status::invalid_argument("use keyframes (--key, --keys) or a solar day (--date), not both"));
-        if (o.from.empty() || o.to.empty() || std::isnan(o.lat) || std::isnan(o.lon))
-            return report(Status::invalid_argument("a solar day needs --date, --from, --to, --lat and --lon"));
-        if (std::isnan(o.heading))
-            return report(Status::invalid_argument(
-                "a solar day needs the camera's heading (--heading DEG: the compass azimuth of the view direction)"));
+        if (o.from.empty() || o.to.empty())
+            return report(Status::invalid_argument("a solar day needs --date, --from and --to (and the place)"));
     } else {
         if (!o.keys_file.empty())
             if (int rc = report(sequence::load_path_json(o.keys_file, path))) return rc;
@@ -182,8 +181,6 @@ int run_sequence(SequenceOptions& o) {
     if (solar) {
         if (int rc = report(sun::parse_iso8601(o.date + "T" + o.from + o.tz, t_from))) return rc;
         if (int rc = report(sun::parse_iso8601(o.date + "T" + o.to + o.tz, t_to))) return rc;
-        observer.latitude_deg = o.lat;
-        observer.longitude_deg = o.lon;
     }
     double wind[2] = {0, 0};
     if (!o.wind_per_frame.empty() && !parse_numbers(o.wind_per_frame, 2, wind))
@@ -212,6 +209,37 @@ int run_sequence(SequenceOptions& o) {
         if (int rc = report(analysis::analyze(photo.rgb, photo.info, o.analysis.settings, ctx, scene))) return rc;
     }
     o.fingerprint = fnv1a(o.fingerprint + "|photo " + scene.photo_hash);  // a changed photo is another job
+    if (solar) {
+        // The place: --lat/--lon, else the photo's GPS.
+        if (std::isnan(o.lat) != std::isnan(o.lon))
+            return report(Status::invalid_argument("--lat and --lon go together"));
+        if (std::isnan(o.lat) && !photo.info.gps)
+            return report(Status::invalid_argument("a solar day needs the place: --lat and --lon (the photo has no GPS)"));
+        observer.latitude_deg = std::isnan(o.lat) ? photo.info.gps->latitude_deg : o.lat;
+        observer.longitude_deg = std::isnan(o.lon) ? photo.info.gps->longitude_deg : o.lon;
+        if (std::isnan(o.lat) && photo.info.gps->altitude_m) observer.elevation_m = *photo.info.gps->altitude_m;
+        // The heading: --heading, else calibrated from the photo's sun at its capture time.
+        if (std::isnan(o.heading)) {
+            sun::CivilTime capture;
+            if (!o.capture_time.empty()) {
+                if (int rc = report(sun::parse_iso8601(o.capture_time, capture))) return rc;
+            } else if (photo.info.datetime_original.empty()) {
+                return report(Status::invalid_argument(
+                    "a solar day needs the camera's heading: --heading DEG, or the capture time (--capture-time, or "
+                    "EXIF DateTimeOriginal, which this photo lacks) with the photo's sun"));
+            } else if (o.capture_tz.empty()) {
+                return report(Status::invalid_argument("EXIF DateTimeOriginal (" + photo.info.datetime_original +
+                                                       ") has no zone: give its UTC offset with --capture-tz +HH:MM"));
+            } else if (int rc = report(sun::parse_exif_time(photo.info.datetime_original, o.capture_tz, capture))) {
+                return rc;
+            }
+            sun::SolarPosition at;
+            if (int rc = report(sun::calibrate_heading(scene, capture, observer, o.heading, &at))) return rc;
+            if (!o.common.quiet)
+                std::fprintf(stderr, "sequence: camera heading %.2f deg (the photo's sun at SPA's azimuth %.2f, "
+                                     "elevation %.2f at capture)\n", o.heading, at.azimuth_deg, at.elevation_deg);
+        }
+    }
     atmosphere::AtmosphereLuts luts;
     if (int rc = report(load_atmosphere(o.atmosphere, o.common.quiet, ctx, luts))) return rc;
     const atmosphere::Sky sky(luts);
@@ -355,7 +383,11 @@ RunFn add_sequence_command(CLI::App& app) {
     cmd->add_option("--tz", o->tz, "The times' UTC offset, +HH:MM")->capture_default_str();
     cmd->add_option("--lat", o->lat, "Latitude of the place, degrees north")->check(CLI::Range(-90.0, 90.0));
     cmd->add_option("--lon", o->lon, "Longitude of the place, degrees east")->check(CLI::Range(-180.0, 180.0));
-    cmd->add_option("--heading", o->heading, "Compass azimuth of the camera's view direction, degrees");
+    cmd->add_option("--heading", o->heading,
+                    "Compass azimuth of the camera's view direction, degrees (default: from the photo's sun at its "
+                    "capture time)");
+    cmd->add_option("--capture-time", o->capture_time, "The photo's capture time, ISO 8601 with zone (default: EXIF)");
+    cmd->add_option("--capture-tz", o->capture_tz, "UTC offset of the EXIF capture time, +HH:MM");
     cmd->add_option("--chunk", o->chunk, "Render chunk K of N of the frames (a farm task)");
     cmd->add_option("--task-index", o->task_index, "This task's index, 0-based (with --task-count)");
     cmd->add_option("--task-count", o->task_count, "Number of tasks the frames are split into");
