@@ -264,3 +264,28 @@ TEST_CASE("sunshift render --clouds: modes, a painted mask, and bad cloud flags 
     CHECK(r.err.find("cloud mask") != std::string::npos);
     CHECK(!std::filesystem::exists(tmp / "x.png"));
 }
+
+TEST_CASE("the cloud_ratio layer is zero outside the pixels the clouds pass wrote", "[render][clouds]") {
+    const test::Photo& p = test::palm_island();
+    render::RelightSettings s = test::sun_at(12.0, -10.0, "keep");
+    s.quality.scale = 4;
+    // Two frames into one Frame: the second's buffer holds the first's values where it does not
+    // write; the layer must not show them.
+    const atmosphere::Sky sky(test::default_luts());
+    s.keep_aovs = true;
+    render::Frame f;
+    REQUIRE(render::relight(p.img.rgb, p.scene, sky, s, ExecContext(), f, nullptr, &test::cloud_resources()).is_ok());
+    s.sun.elevation_deg = 3.0;
+    REQUIRE(render::relight(p.img.rgb, p.scene, sky, s, ExecContext(), f, nullptr, &test::cloud_resources()).is_ok());
+    const ImageF& ratio = f.aovs.at("cloud_ratio");
+    const ImageF& alpha = f.aovs.at("sky_alpha");
+    int ground_nonzero = 0;
+    float largest = 0;
+    for (int y = 0; y < ratio.height(); ++y)
+        for (int x = 0; x < ratio.width(); ++x) {
+            largest = std::max(largest, ratio.at(x, y, 0));
+            if (alpha.at(x, y, 0) == 0.0f && ratio.at(x, y, 0) != 0.0f) ++ground_nonzero;
+        }
+    CHECK(ground_nonzero == 0);
+    CHECK(largest < 50.0f);  // a ratio of radiances, not stale memory
+}

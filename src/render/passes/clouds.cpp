@@ -427,8 +427,18 @@ public:
             f.frame.sun_visible = f.vis1;
         }
         if (f.keep_aovs()) f.publish("cloud_depth", f.buf.cloud_depth);
-        if (f.keep_aovs() && (f.cloud_keep || f.cloud_paper))
-            f.publish(f.cloud_keep ? "cloud_ratio" : "cloud_paper", f.buf.cloud_colour);
+        if (f.keep_aovs() && (f.cloud_keep || f.cloud_paper)) {
+            // Only the pixels the pass wrote: elsewhere the buffer holds an older frame's values
+            // (the frame never reads them; the layer would mislead).
+            ImageF layer = f.buf.cloud_colour;
+            for (int y = 0; y < f.h; ++y)
+                for (int x = 0; x < f.w; ++x) {
+                    bool keep = false, paper = false, over = false;
+                    wants(x, y, keep, paper, over);
+                    if (!keep && !paper) std::fill_n(layer.pixel(x, y), layer.channels(), 0.0f);
+                }
+            f.publish(f.cloud_keep ? "cloud_ratio" : "cloud_paper", std::move(layer));
+        }
         return Status::ok();
     }
 
