@@ -209,14 +209,7 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
     });
     for (const Status& r : results) SUNSHIFT_RETURN_IF_ERROR(r);
     // scene.json last: a bundle with a scene.json is complete.
-    io::AtomicFile file;
-    SUNSHIFT_RETURN_IF_ERROR(file.open((d / "scene.json").string()));
-    {
-        std::ofstream out(file.temp_path());
-        out << j.dump(2) << "\n";
-        if (!out) return Status::io_error((d / "scene.json").string() + ": cannot write");
-    }
-    return file.commit();
+    return io::write_text_atomic((d / "scene.json").string(), j.dump(2) + "\n");
 }
 
 std::string resolve_photo_path(const std::string& dir, const Scene& sc) {

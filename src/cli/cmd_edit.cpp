@@ -101,17 +101,6 @@ cv::Mat show_linear(const ImageF& linear, int w, int h) {
 
 // --- Saving -----------------------------------------------------------------------------------
 
-Status write_text(const std::string& path, const std::string& text) {
-    io::AtomicFile f;
-    SUNSHIFT_RETURN_IF_ERROR(f.open(path));
-    {
-        std::ofstream out(f.temp_path(), std::ios::binary);
-        out << text;
-        if (!out.flush()) return Status::io_error(path + ": cannot write");
-    }
-    return f.commit();
-}
-
 // The atmosphere flags the editor was given, for the saved command.
 std::vector<std::string> atmosphere_arguments(const AtmosphereOptions& a) {
     std::vector<std::string> v;
@@ -494,7 +483,7 @@ int run_edit(EditOptions& o) {
                     w = io::write_image(image, frame.image, nullptr, ws, ctx);
                 }
                 const std::string txt = fs::path(image).replace_extension(".txt").string();
-                if (w.is_ok()) w = write_text(txt, command + "\n");
+                if (w.is_ok()) w = io::write_text_atomic(txt, command + "\n");
                 std::lock_guard<std::mutex> lock(save_mutex);
                 save_message = w.is_ok() ? "saved " + image + "; reproduce it with: " + command
                                          : "sunshift: error: " + w.message();

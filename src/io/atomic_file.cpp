@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -64,6 +65,17 @@ Status AtomicFile::commit() {
     fsync_path(p.has_parent_path() ? p.parent_path().string() : std::string("."),
                O_RDONLY | O_DIRECTORY);
     return Status::ok();
+}
+
+Status write_text_atomic(const std::string& path, const std::string& text) {
+    AtomicFile file;
+    SUNSHIFT_RETURN_IF_ERROR(file.open(path));
+    {
+        std::ofstream out(file.temp_path(), std::ios::binary);
+        out << text;
+        if (!out.flush()) return Status::io_error(path + ": cannot write");
+    }
+    return file.commit();
 }
 
 }  // namespace sunshift::io

@@ -27,22 +27,6 @@ std::unique_ptr<edit::Session> palm_session(const ExecContext& ctx = {}) {
     return std::make_unique<edit::Session>(p.img.rgb, p.scene, test::default_luts(), test::cloud_resources(), ctx);
 }
 
-// PSNR in display (sRGB) values over the pixels where (alpha > 0.5) == sky, or all (alpha empty).
-double psnr_display(const ImageF& a, const ImageF& b, const ImageF& alpha, int side) {
-    double se = 0, n = 0;
-    for (int y = 0; y < a.height(); ++y)
-        for (int x = 0; x < a.width(); ++x) {
-            if (side >= 0 && (alpha.at(x, y, 0) > 0.5f) != (side == 1)) continue;
-            for (int c = 0; c < 3; ++c) {
-                const double d = linear_to_srgb(std::clamp(a.at(x, y, c), 0.0f, 1.0f)) -
-                                 linear_to_srgb(std::clamp(b.at(x, y, c), 0.0f, 1.0f));
-                se += d * d;
-                n += 1;
-            }
-        }
-    return 10.0 * std::log10(1.0 / std::max(se / std::max(n, 1.0), 1e-12));
-}
-
 }  // namespace
 
 TEST_CASE("edit session: a new sun reuses the plan, settings it depends on remake it", "[edit][session]") {
@@ -95,15 +79,14 @@ TEST_CASE("edit session: the preview is close to the full frame, the upsample cl
     REQUIRE(s->render(e, 4, ExecContext(), quarter).is_ok());
     // At the preview's own size, against the full frame box-downsampled.
     const ImageF full_small = imaging::downsample(full.image, 4, ExecContext());
-    const ImageF alpha_small = s->alpha_at(4);
-    const double small_all = psnr_display(quarter.image, full_small, alpha_small, -1);
+    const double small_all = test::psnr(quarter.image, full_small);
     // At the display's size: bilinear against the mask-aware, photo-guided upsample.
     const ImageF bilinear = imaging::upsample(quarter.image, s->width(), s->height(), ExecContext());
     ImageF guided;
     edit::upsample_frame(quarter.image, s->photo_at(4), s->alpha_at(4), s->photo(), alpha, ExecContext(), guided);
-    const double bil_fg = psnr_display(bilinear, full.image, alpha, 0), gui_fg = psnr_display(guided, full.image, alpha, 0);
-    const double bil_sky = psnr_display(bilinear, full.image, alpha, 1), gui_sky = psnr_display(guided, full.image, alpha, 1);
-    const double bil_all = psnr_display(bilinear, full.image, alpha, -1), gui_all = psnr_display(guided, full.image, alpha, -1);
+    const double bil_fg = test::psnr(bilinear, full.image, alpha, false), gui_fg = test::psnr(guided, full.image, alpha, false);
+    const double bil_sky = test::psnr(bilinear, full.image, alpha, true), gui_sky = test::psnr(guided, full.image, alpha, true);
+    const double bil_all = test::psnr(bilinear, full.image), gui_all = test::psnr(guided, full.image);
     INFO("quarter vs downsampled full " << small_all << " dB; full size: bilinear fg " << bil_fg << " sky " << bil_sky
                                         << " all " << bil_all << ", guided fg " << gui_fg << " sky " << gui_sky
                                         << " all " << gui_all);

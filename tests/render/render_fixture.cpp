@@ -72,11 +72,14 @@ bool same_bits(const ImageF& a, const ImageF& b) {
            std::equal(a.data().begin(), a.data().end(), b.data().begin());
 }
 
-double psnr(const ImageF& a, const ImageF& b, const ImageF& alpha, bool sky) {
+namespace {
+// Display (sRGB) PSNR over the pixels `keep` selects.
+template <class Keep>
+double psnr_where(const ImageF& a, const ImageF& b, Keep keep) {
     double se = 0, n = 0;
     for (int y = 0; y < a.height(); ++y)
         for (int x = 0; x < a.width(); ++x) {
-            if ((alpha.at(x, y, 0) > 0.5f) != sky) continue;
+            if (!keep(x, y)) continue;
             for (int c = 0; c < 3; ++c) {
                 const double d = linear_to_srgb(std::clamp(double(a.at(x, y, c)), 0.0, 1.0)) -
                                  linear_to_srgb(std::clamp(double(b.at(x, y, c)), 0.0, 1.0));
@@ -84,7 +87,16 @@ double psnr(const ImageF& a, const ImageF& b, const ImageF& alpha, bool sky) {
                 n += 1;
             }
         }
-    return 10.0 * std::log10(1.0 / std::max(se / n, 1e-12));
+    return 10.0 * std::log10(1.0 / std::max(se / std::max(n, 1.0), 1e-12));
+}
+}  // namespace
+
+double psnr(const ImageF& a, const ImageF& b, const ImageF& alpha, bool sky) {
+    return psnr_where(a, b, [&](int x, int y) { return (alpha.at(x, y, 0) > 0.5f) == sky; });
+}
+
+double psnr(const ImageF& a, const ImageF& b) {
+    return psnr_where(a, b, [](int, int) { return true; });
 }
 
 }  // namespace sunshift::test

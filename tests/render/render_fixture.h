@@ -34,5 +34,7 @@ bool same_bits(const ImageF& a, const ImageF& b);
 
 /// PSNR in display (sRGB) values over the pixels where (alpha > 0.5) == sky.
 double psnr(const ImageF& a, const ImageF& b, const ImageF& alpha, bool sky);
+/// The same over every pixel.
+double psnr(const ImageF& a, const ImageF& b);
 
 }  // namespace sunshift::test

@@ -81,7 +81,6 @@ TEST_CASE("SPA: refraction is about 0.5 deg at the horizon, falls with height, n
         }
         if (p.e0_deg > 44.0 && p.e0_deg < 46.0) CHECK_THAT(p.refraction_deg, WithinAbs(0.0163, 0.002));
         if (p.e0_deg < -1.0) CHECK(p.refraction_deg == 0.0);  // the sun well below the horizon
-        (void)previous;
     }
     CHECK(seen >= 1);
     // Refraction falls monotonically with the true elevation above the horizon.

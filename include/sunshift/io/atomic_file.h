@@ -33,4 +33,7 @@ private:
     bool m_committed = false;
 };
 
+/// Write `text` to `path` through an AtomicFile (a scene.json, a saved command line).
+Status write_text_atomic(const std::string& path, const std::string& text);
+
 }  // namespace sunshift::io
