@@ -56,6 +56,8 @@ add_library(sunshift_lib STATIC
     lighting/settings.cpp
     lighting/shadow_map.cpp
     io/atomic_file.cpp
+    io/cache_fill.cpp
+    io/file_lock.cpp
     io/image_info.cpp
     io/image_read.cpp
     io/image_write.cpp

@@ -42,6 +42,7 @@ add_executable(sunshift_tests
     edit/renderer_test.cpp
     edit/session_test.cpp
     io/bad_input_test.cpp
+    io/cache_fill_test.cpp
     io/info_test.cpp
     io/read_test.cpp
     io/write_test.cpp
@@ -118,15 +119,15 @@ endif()
 
 # `sunshift sequence` as a Slurm job array on a private cluster started by the test itself
 # (tests/farm/slurm-local.sh: munged, slurmctld, slurmd by hand), with one node and with two
-# emulated ones; every frame compared with a local render bit for bit. Own ports each, so
+# emulated ones; every frame compared with a local render bit for bit, and the shared cache
+# filled by one task while the others wait on its lock. Own ports each, so
 # ctest -j runs them side by side. Skipped (77) without slurm-wlm/munge (scripts/setup).
 if(NOT SUNSHIFT_SANITIZE)
     foreach(_nodes 1 2)
         math(EXPR _port "16817 + 10 * ${_nodes}")
         add_test(NAME farm.slurm_array_${_nodes}_node
                  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm_sequence_test.sh" "$<TARGET_FILE:sunshift>"
-                         "${CMAKE_CURRENT_SOURCE_DIR}/data/photos/cumulus_sea_palm_island_01.png"
-                         "${PROJECT_BINARY_DIR}/test-output/atmosphere-cache" ${_nodes} ${_port})
+                         "${CMAKE_CURRENT_SOURCE_DIR}/data/photos/cumulus_sea_palm_island_01.png" ${_nodes} ${_port})
         set_tests_properties(farm.slurm_array_${_nodes}_node PROPERTIES LABELS "farm;sequence" TIMEOUT 600
                                                                    SKIP_RETURN_CODE 77)
     endforeach()

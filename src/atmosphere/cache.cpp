@@ -24,6 +24,7 @@
 #include <unistd.h>
 
 #include <sunshift/io/atomic_file.h>
+#include <sunshift/io/cache_fill.h>
 
 namespace sunshift::atmosphere {
 namespace {
@@ -276,23 +277,18 @@ Status get_luts(AtmosphereLuts& out, const AtmosphereSettings& settings, const C
     CacheOutcome& o = outcome ? *outcome : local;
     o = CacheOutcome{};
     if (!cache.dir.empty()) o.path = cache_path(cache.dir, settings);
-    if (!o.path.empty() && cache.read) {
-        const Status s = load_luts(o.path, settings, out);
-        if (s.is_ok()) {
-            o.loaded = true;
-            return Status::ok();
-        }
-        if (std::filesystem::exists(o.path)) ctx.warn(s.message() + "; recomputing");
-    }
-    SUNSHIFT_RETURN_IF_ERROR(build_luts(out, settings, ctx, progress));
-    o.computed = true;
-    if (!o.path.empty() && cache.write) {
-        const Status s = save_luts(o.path, out);
-        if (s.is_ok())
-            o.saved = true;
-        else
-            ctx.warn(s.message() + " (continuing without the cache)");
-    }
+    io::CacheFillSettings fill;
+    fill.read = cache.read;
+    fill.write = cache.write;
+    fill.lock_timeout_s = cache.lock_timeout_s;
+    io::CacheFillOutcome f;
+    SUNSHIFT_RETURN_IF_ERROR(io::fill_cache_entry(
+        o.path, fill, ctx, [&] { return load_luts(o.path, settings, out); },
+        [&] { return build_luts(out, settings, ctx, progress); }, [&] { return save_luts(o.path, out); }, f));
+    o.loaded = f.loaded;
+    o.waited = f.waited;
+    o.computed = f.computed;
+    o.saved = f.saved;
     return Status::ok();
 }
 

@@ -11,6 +11,7 @@
 
 #include <sunshift/core/rng.h>
 #include <sunshift/io/atomic_file.h>
+#include <sunshift/io/cache_fill.h>
 
 namespace sunshift::clouds {
 namespace {
@@ -140,23 +141,17 @@ Status get_noise(NoiseTextures& out, const NoiseSettings& s, const std::string& 
     NoiseCacheOutcome& o = outcome ? *outcome : local;
     o = NoiseCacheOutcome{};
     if (!dir.empty()) o.path = noise_cache_path(dir, s);
-    if (!o.path.empty() && read) {
-        const Status st = load_noise(o.path, s, out);
-        if (st.is_ok()) {
-            o.loaded = true;
-            return Status::ok();
-        }
-        if (std::filesystem::exists(o.path)) ctx.warn(st.message() + "; regenerating");
-    }
-    SUNSHIFT_RETURN_IF_ERROR(generate_noise(out, s, ctx));
-    o.generated = true;
-    if (!o.path.empty() && write) {
-        const Status st = save_noise(o.path, out);
-        if (st.is_ok())
-            o.saved = true;
-        else
-            ctx.warn(st.message() + " (continuing without the cache)");
-    }
+    io::CacheFillSettings fill;
+    fill.read = read;
+    fill.write = write;
+    io::CacheFillOutcome f;
+    SUNSHIFT_RETURN_IF_ERROR(io::fill_cache_entry(
+        o.path, fill, ctx, [&] { return load_noise(o.path, s, out); }, [&] { return generate_noise(out, s, ctx); },
+        [&] { return save_noise(o.path, out); }, f));
+    o.loaded = f.loaded;
+    o.waited = f.waited;
+    o.generated = f.computed;
+    o.saved = f.saved;
     return Status::ok();
 }
 

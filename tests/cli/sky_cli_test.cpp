@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include <fstream>
+#include <thread>
+#include <vector>
 
 #include <OpenImageIO/imageio.h>
 
@@ -51,4 +53,25 @@ TEST_CASE("sky: equirect HDRI with the sun on the centre column, absolute units 
     CHECK(r.exit_code == 1);
     r = run_cli("sky --projection cube -o " + quote(out) + common);
     CHECK(r.exit_code == 1);
+}
+
+TEST_CASE("precompute: three processes on one empty cache folder fill each file once", "[cli][cache]") {
+    TempDir dir;
+    const auto settings_file = dir / "atm.json";
+    std::ofstream(settings_file) << sunshift::atmosphere::to_json(small_atmosphere(2));
+    const std::string args = "precompute --verbose --atmosphere " + quote(settings_file.string()) + " --cache-dir " +
+                             quote((dir / "cache").string());
+    std::vector<RunResult> runs(3);
+    std::vector<std::thread> procs;
+    for (auto& r : runs) procs.emplace_back([&r, &args] { r = run_cli(args); });
+    for (auto& p : procs) p.join();
+    int wrote_atmosphere = 0, wrote_noise = 0;
+    for (const RunResult& r : runs) {
+        REQUIRE(r.exit_code == 0);
+        wrote_atmosphere += r.out.find("wrote " + (dir / "cache").string() + "/atmosphere-") != std::string::npos;
+        wrote_noise += r.out.find("wrote " + (dir / "cache").string() + "/cloud-noise-") != std::string::npos;
+        CHECK(r.err.find("warning") == std::string::npos);
+    }
+    CHECK(wrote_atmosphere == 1);
+    CHECK(wrote_noise == 1);
 }

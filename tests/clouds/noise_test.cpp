@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include <sunshift/clouds/noise.h>
+#include <sunshift/io/file_lock.h>
 
 #include "clouds/noise_kernels.h"
 #include "support/test_env.h"
@@ -220,8 +221,9 @@ TEST_CASE("cloud noise cache: round trip, and stale, truncated or corrupt files 
     // Truncated.
     std::filesystem::resize_file(o.path, 64 + 100);
     CHECK(load_noise(o.path, s, x).code() == StatusCode::bad_input);
-    // No temporary files left beside it.
+    // No temporary files left beside it: the entry and its lock file (io/file_lock.h).
     int files = 0;
     for (const auto& e : std::filesystem::directory_iterator(dir.path())) files += e.is_regular_file();
-    CHECK(files == 1);
+    CHECK(files == 2);
+    CHECK(std::filesystem::exists(io::FileLock::lock_path_for(o.path)));
 }

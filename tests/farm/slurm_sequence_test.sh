@@ -4,10 +4,10 @@
 # variant), every frame must equal the same frame rendered locally bit for bit, and with
 # NODES=2 the tasks must have landed on both nodes. Every wait has a deadline; the daemons
 # started are stopped by PID from a trap.
-# Usage: slurm_sequence_test.sh SUNSHIFT PHOTO CACHE_DIR NODES PORT
+# Usage: slurm_sequence_test.sh SUNSHIFT PHOTO NODES PORT
 # Exit 77 (ctest: skipped) without Slurm (scripts/setup installs slurm-wlm and munge).
 set -euo pipefail
-sunshift=$1 photo=$2 cache=$3 nodes=$4 port=$5
+sunshift=$1 photo=$2 nodes=$3 port=$4
 here=$(cd "$(dirname "$0")" && pwd)
 examples=$(cd "$here/../../examples/slurm" && pwd)
 for tool in slurmctld slurmd munged sbatch squeue idiff oiiotool; do
@@ -27,9 +27,13 @@ work=$FARM/work
 mkdir -p "$work/farm" "$work/chunks" "$work/local" "$work/logs"
 oiiotool "$photo" --resize 256x0 --nosoftwareattrib -o "$work/small.png"
 export SUNSHIFT=$sunshift SUNSHIFT_INPUT=$work/small.png SUNSHIFT_FRAMES=1-8
-export SUNSHIFT_ARGS="--no-sun --key 1:30,-20 --key 8:-1,10 --cache-dir $cache --quiet"
-# The cache is filled once, before the tasks read it (they would each compute it otherwise).
-"$sunshift" precompute --cache-dir "$cache" --quiet
+# A fresh cache folder that every task shares, filled by whichever task misses it first (the
+# others wait on its lock and load it: io/file_lock.h), with small tables so that the fill
+# takes about a second; --verbose makes each task log what it did with the cache.
+"$sunshift" precompute --dump-settings | sed -e 's/"scattering_orders": [0-9]*/"scattering_orders": 2/' \
+    -e 's/"scattering_r": [0-9]*/"scattering_r": 8/' -e 's/"scattering_mu": [0-9]*/"scattering_mu": 64/' \
+    -e 's/"scattering_mu_s": [0-9]*/"scattering_mu_s": 16/' >"$work/atmosphere.json"
+export SUNSHIFT_ARGS="--no-sun --key 1:30,-20 --key 8:-1,10 --atmosphere $work/atmosphere.json --cache-dir $FARM/cache --verbose"
 
 wait_job() {  # wait_job JOB SECONDS
     local deadline=$(( $(date +%s) + $2 ))
@@ -56,6 +60,17 @@ completed=$(grep -c " JobState=COMPLETED .* ArrayJobId=$job " "$FARM/log/jobcomp
 [ "$completed" -eq 4 ] || { echo "slurm test: FAILED: $completed of 4 tasks completed"; cat "$work"/logs/*; exit 1; }
 completed=$(grep -c " JobState=COMPLETED .* ArrayJobId=$chunks " "$FARM/log/jobcomp.txt" || true)
 [ "$completed" -eq 3 ] || { echo "slurm test: FAILED: $completed of 3 chunk tasks completed"; cat "$work"/logs/*; exit 1; }
+
+# Each cache file was computed by one task of the seven (the array's 4 and the chunks' 3 start
+# together on an empty folder); every other task loaded it.
+for kind in atmosphere cloud-noise; do
+    computed=$(cat "$work"/logs/*.log | grep -c "cache: computed $FARM/cache/$kind-" || true)
+    loaded=$(cat "$work"/logs/*.log | grep -c "cache: loaded $FARM/cache/$kind-" || true)
+    [ "$computed" -eq 1 ] || { echo "slurm test: FAILED: the $kind cache was computed $computed times"; exit 1; }
+    [ "$loaded" -eq 6 ] || { echo "slurm test: FAILED: the $kind cache was loaded by $loaded tasks, not 6"; exit 1; }
+    waited=$(cat "$work"/logs/*.log | grep -c "cache: loaded $FARM/cache/$kind-.*(filled by another process)" || true)
+    echo "slurm: the $kind cache computed by 1 task, loaded by 6 ($waited waited for its lock)"
+done
 
 # The same frames on this machine, one process, another thread count.
 "$sunshift" sequence "$work/small.png" --frames 1-8 -o "$work/local/f.####.png" --threads 1 $SUNSHIFT_ARGS

@@ -73,12 +73,13 @@ Status load_noise(const std::string& path, const NoiseSettings& settings, NoiseT
 
 /// What get_noise did.
 struct NoiseCacheOutcome {
-    bool loaded = false, generated = false, saved = false;
+    bool loaded = false, waited = false, generated = false, saved = false;
     std::string path;
 };
 
 /// The textures for `settings`: from `cache_dir` when a valid file is there, else generated
 /// (and saved when `write`). An empty cache_dir means no cache. A rejected file is a warning.
+/// Filled once for all processes sharing the folder, as the atmosphere cache (io/cache_fill.h).
 Status get_noise(NoiseTextures& out, const NoiseSettings& settings, const std::string& cache_dir, bool read,
                  bool write, const ExecContext& ctx, NoiseCacheOutcome* outcome = nullptr);
 
