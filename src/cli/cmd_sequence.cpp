@@ -227,10 +227,12 @@ int run_sequence(SequenceOptions& o) {
                 return report(Status::invalid_argument(
                     "a solar day needs the camera's heading: --heading DEG, or the capture time (--capture-time, or "
                     "EXIF DateTimeOriginal, which this photo lacks) with the photo's sun"));
-            } else if (o.capture_tz.empty()) {
+            } else if (o.capture_tz.empty() && photo.info.offset_time_original.empty()) {
                 return report(Status::invalid_argument("EXIF DateTimeOriginal (" + photo.info.datetime_original +
                                                        ") has no zone: give its UTC offset with --capture-tz +HH:MM"));
-            } else if (int rc = report(sun::parse_exif_time(photo.info.datetime_original, o.capture_tz, capture))) {
+            } else if (int rc = report(sun::parse_exif_time(
+                           photo.info.datetime_original,
+                           o.capture_tz.empty() ? photo.info.offset_time_original : o.capture_tz, capture))) {
                 return rc;
             }
             sun::SolarPosition at;
@@ -387,7 +389,7 @@ RunFn add_sequence_command(CLI::App& app) {
                     "Compass azimuth of the camera's view direction, degrees (default: from the photo's sun at its "
                     "capture time)");
     cmd->add_option("--capture-time", o->capture_time, "The photo's capture time, ISO 8601 with zone (default: EXIF)");
-    cmd->add_option("--capture-tz", o->capture_tz, "UTC offset of the EXIF capture time, +HH:MM");
+    cmd->add_option("--capture-tz", o->capture_tz, "UTC offset of the EXIF capture time, +HH:MM (default: EXIF OffsetTimeOriginal)");
     cmd->add_option("--chunk", o->chunk, "Render chunk K of N of the frames (a farm task)");
     cmd->add_option("--task-index", o->task_index, "This task's index, 0-based (with --task-count)");
     cmd->add_option("--task-count", o->task_count, "Number of tasks the frames are split into");

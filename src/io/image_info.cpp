@@ -79,8 +79,13 @@ std::optional<double> resolution_unit_mm(int unit) {
 }
 
 void fill_camera(const OIIO::ImageSpec& spec, ImageInfo& info) {
+    // EXIF 2.31's OffsetTime* tags give the UTC offset of the matching date/time tag.
     info.datetime_original = trimmed_attribute(spec, "Exif:DateTimeOriginal");
-    if (info.datetime_original.empty()) info.datetime_original = trimmed_attribute(spec, "DateTime");
+    info.offset_time_original = trimmed_attribute(spec, "Exif:OffsetTimeOriginal");
+    if (info.datetime_original.empty()) {
+        info.datetime_original = trimmed_attribute(spec, "DateTime");
+        info.offset_time_original = trimmed_attribute(spec, "Exif:OffsetTime");
+    }
     info.camera_make = trimmed_attribute(spec, "Make");
     info.camera_model = trimmed_attribute(spec, "Model");
 
@@ -242,6 +247,8 @@ std::string to_json(const ImageInfo& info) {
     j["orientation"] = info.orientation;
     j["datetime_original"] = info.datetime_original.empty() ? nlohmann::ordered_json(nullptr)
                                                             : nlohmann::ordered_json(info.datetime_original);
+    j["offset_time_original"] = info.offset_time_original.empty() ? nlohmann::ordered_json(nullptr)
+                                                                  : nlohmann::ordered_json(info.offset_time_original);
     j["camera_make"] = info.camera_make;
     j["camera_model"] = info.camera_model;
     auto opt = [](const std::optional<double>& v) {
@@ -305,7 +312,9 @@ std::string to_text(const ImageInfo& info) {
     if (info.transfer == Transfer::gamma) cs += num(info.gamma, " %.2f");
     row("colour space", cs);
     row("orientation", std::to_string(info.orientation) + " (" + orientation_name(info.orientation) + ")");
-    row("date/time", info.datetime_original.empty() ? "-" : info.datetime_original);
+    row("date/time", info.datetime_original.empty() ? "-"
+                     : info.datetime_original + (info.offset_time_original.empty() ? " (no zone)"
+                                                                                    : " " + info.offset_time_original));
     // Many cameras repeat the make in the model ("Canon" / "Canon EOS 400D").
     const bool repeats = !info.camera_make.empty() &&
                          info.camera_model.rfind(info.camera_make, 0) == 0;

@@ -88,7 +88,7 @@ TEST_CASE("cache fill: four tasks missing one entry compute it once, the others 
     CHECK(waited >= 1);  // the threads start together: at least one found the lock taken
 }
 
-TEST_CASE("cache fill: no lock to be had means computing alone, with a warning; no path means no cache",
+TEST_CASE("cache fill: no lock to be had means computing alone with a warning, no path means no cache",
           "[io][cache]") {
     test::TempDir dir;
     // The cache "folder" is a regular file: neither the lock nor the entry can be created.

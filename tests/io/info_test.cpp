@@ -31,6 +31,7 @@ TEST_CASE("EXIF of real photos: camera, date and focal length", "[io][info][phot
     CHECK(info.camera_make == "PENTAX");
     CHECK(info.camera_model == "PENTAX K-7");
     CHECK(info.datetime_original == "2014:11:18 17:43:55");
+    CHECK(info.offset_time_original.empty());  // this camera wrote no zone
     CHECK(*info.focal_length_mm == Approx(20.0));
     CHECK(*info.focal_length_35mm == Approx(30.0));
     CHECK(info.focal_length_35mm_source == "exif");
@@ -73,6 +74,7 @@ TEST_CASE("GPS coordinates with S/W references come out negative", "[io][info]")
     spec.attribute("Exif:FocalLength", 24.0f);
     spec.attribute("Exif:FocalLengthIn35mmFilm", 36);
     spec.attribute("Exif:DateTimeOriginal", "2026:06:21 12:00:00");
+    spec.attribute("Exif:OffsetTimeOriginal", "+10:00");
     std::vector<unsigned char> px(8 * 8 * 3, 128);
     auto out = OIIO::ImageOutput::create(path);
     REQUIRE(out->open(path, spec));
@@ -87,6 +89,7 @@ TEST_CASE("GPS coordinates with S/W references come out negative", "[io][info]")
     CHECK(*info.gps->altitude_m == Approx(58.0));
     CHECK(*info.focal_length_35mm == 36.0);
     CHECK(info.datetime_original == "2026:06:21 12:00:00");
+    CHECK(info.offset_time_original == "+10:00");
 
     // The JSON form carries the same values.
     const auto j = nlohmann::json::parse(io::to_json(info));
@@ -94,4 +97,5 @@ TEST_CASE("GPS coordinates with S/W references come out negative", "[io][info]")
     CHECK(j["width"] == 8);
     CHECK(j["transfer"] == "sRGB");
     CHECK(j["focal_length_35mm_source"] == "exif");
+    CHECK(j["offset_time_original"] == "+10:00");
 }

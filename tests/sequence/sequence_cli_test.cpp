@@ -9,6 +9,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <nlohmann/json.hpp>
 
 #include <sunshift/io/image_io.h>
 
@@ -42,7 +45,96 @@ ImageF pixels(const fs::path& p) {
     return img.rgb;
 }
 
+// The ridge photo (EXIF 2014:11:18 17:43:55, no zone) halved, its EXIF kept; with
+// `offset` its OffsetTimeOriginal is set too. Its sun is near (560, 597).
+std::string ridge_half(const test::TempDir& tmp, const std::string& name, const std::string& offset) {
+    OIIO::ImageBuf in(test::photo("sunset_sun_behind_ridge_clouds_01.jpg").string());
+    REQUIRE(in.read(0, 0, true, OIIO::TypeDesc::UINT8));
+    OIIO::ImageSpec spec = in.spec();
+    const int w = spec.width / 2, h = spec.height / 2;
+    OIIO::ImageBuf half = OIIO::ImageBufAlgo::resize(in, "", 0.0f, OIIO::ROI(0, w, 0, h, 0, 1, 0, 3));
+    REQUIRE(!half.has_error());
+    // The camera's tags (EXIF, GPS, make, model): what the analysis and the calibration read
+    // (OpenImageIO 2.4 asserts writing some of this photo's IPTC tags back: left out).
+    half.specmod().extra_attribs.clear();
+    for (const OIIO::ParamValue& a : spec.extra_attribs) {
+        const std::string n = a.name().string();
+        if (n.rfind("Exif:", 0) == 0 || n.rfind("exif:", 0) == 0 || n.rfind("GPS:", 0) == 0 || n == "Make" ||
+            n == "Model")
+            half.specmod().attribute(n, a.type(), a.data());
+    }
+    if (!offset.empty()) half.specmod().attribute("Exif:OffsetTimeOriginal", offset);
+    half.specmod().attribute("Compression", "jpeg:98");
+    const std::string path = (tmp / name).string();
+    REQUIRE(half.write(path));
+    return path;
+}
+
+// "camera heading H deg (the photo's sun at SPA's azimuth A, elevation E at capture)".
+bool parse_heading(const std::string& err, double& heading, double& spa_azimuth) {
+    const auto at = err.find("camera heading ");
+    return at != std::string::npos &&
+           std::sscanf(err.c_str() + at, "camera heading %lf deg (the photo's sun at SPA's azimuth %lf", &heading,
+                       &spa_azimuth) == 2;
+}
+
+double frame_attribute(const fs::path& p, const std::string& key) {
+    io::ImageInfo info;
+    REQUIRE(io::read_info(p.string(), info).is_ok());
+    REQUIRE(info.sunshift.count(key) == 1);
+    return std::stod(info.sunshift.at(key));
+}
+
 }  // namespace
+
+TEST_CASE("sunshift sequence --date: the heading from a real photo's EXIF time and its sun", "[sequence][cli][heading]") {
+    test::TempDir tmp;
+    const std::string cache = " --cache-dir " + test::quote(test::output_dir("atmosphere-cache").string());
+    const std::string look = " --sun 560,597 --clouds off";
+    const std::string place = " --lat 42.95 --lon -2.35" + look;
+    const std::string day = " --date 2014-11-18 --from 17:43:55 --to 17:43:55 --tz +01:00 --frames 1";
+    // EXIF without a zone: the offset must be given.
+    const std::string plain = ridge_half(tmp, "plain.jpg", "");
+    auto r = test::run_cli("sequence " + test::quote(plain) + day + place + cache + " -o " +
+                           test::quote((tmp / "x.#.exr").string()));
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("--capture-tz") != std::string::npos);
+    // With --capture-tz: the frame at the capture instant has the photo's own sun azimuth.
+    r = test::run_cli("sequence " + test::quote(plain) + day + place + cache + " --capture-tz +01:00 -o " +
+                      test::quote((tmp / "a.#.exr").string()));
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    double heading = 0, spa_az = 0;
+    REQUIRE(parse_heading(r.err, heading, spa_az));
+    // SPA's azimuth as `sunshift sun` prints it for that instant and place.
+    const auto sun = test::run_cli("sun --lat 42.95 --lon -2.35 --at 2014-11-18T17:43:55+01:00 --json");
+    REQUIRE(sun.exit_code == 0);
+    CHECK(spa_az == Approx(nlohmann::json::parse(sun.out)["azimuth_deg"].get<double>()).margin(0.006));
+    // The photo looks south-west at sunset (the sun low in the WSW, a little left of centre).
+    CHECK(heading > 240.0);
+    CHECK(heading < 255.0);
+    // Render at the photo's own sun: the same camera-relative azimuth.
+    r = test::run_cli("render " + test::quote(plain) + look + cache + " -o " + test::quote((tmp / "r.exr").string()));
+    REQUIRE(r.exit_code == 0);
+    CHECK(frame_attribute(tmp / "a.1.exr", "sun_azimuth_deg") ==
+          Approx(frame_attribute(tmp / "r.exr", "sun_azimuth_deg")).margin(1e-5));
+
+    // The zone from EXIF OffsetTimeOriginal: the same heading without --capture-tz; a given
+    // --capture-tz overrides it (an hour off moves SPA's sun by nearly 10 degrees).
+    const std::string zoned = ridge_half(tmp, "zoned.jpg", "+01:00");
+    r = test::run_cli("sequence " + test::quote(zoned) + day + place + cache + " -o " +
+                      test::quote((tmp / "b.#.exr").string()));
+    REQUIRE(r.exit_code == 0);
+    double heading2 = 0, spa_az2 = 0;
+    REQUIRE(parse_heading(r.err, heading2, spa_az2));
+    CHECK(spa_az2 == spa_az);
+    CHECK(heading2 == Approx(heading).margin(0.05));
+    r = test::run_cli("sequence " + test::quote(zoned) + day + place + cache + " --capture-tz +00:00 -o " +
+                      test::quote((tmp / "c.#.exr").string()));
+    REQUIRE(r.exit_code == 0);
+    REQUIRE(parse_heading(r.err, heading2, spa_az2));
+    CHECK(std::abs(spa_az2 - spa_az) > 8.0);
+}
 
 TEST_CASE("sunshift sequence: frames bit for bit across threads, chunks, tasks and array tasks", "[sequence][cli][determinism]") {
     test::TempDir tmp;

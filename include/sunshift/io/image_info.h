@@ -42,6 +42,7 @@ struct ImageInfo {
     double gamma = 2.2;       ///< for Transfer::gamma
     int orientation = 1;      ///< EXIF orientation 1..8
     std::string datetime_original;  ///< EXIF DateTimeOriginal ("YYYY:MM:DD HH:MM:SS"), or ""
+    std::string offset_time_original;  ///< its UTC offset, EXIF OffsetTimeOriginal ("+HH:MM"), or ""
     std::string camera_make;
     std::string camera_model;
     std::optional<double> focal_length_mm;  ///< EXIF FocalLength (> 0)
