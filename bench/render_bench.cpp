@@ -14,6 +14,7 @@
 #include <sunshift/io/image_io.h>
 #include <sunshift/edit/renderer.h>
 #include <sunshift/render/relight.h>
+#include <sunshift/sequence/frame_writer.h>
 
 using namespace sunshift;
 
@@ -272,6 +273,60 @@ void BM_RelightSequenceFrame1210x907(benchmark::State& state) {
     });
 }
 BENCHMARK(BM_RelightSequenceFrame1210x907)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// A frame of `sunshift sequence` as it runs: the plan made once, the frame rendered and
+// written to a file (8-bit PNG or half EXR, with the sequence's metadata), either in line
+// (overlap 0) or through sequence::FrameWriter, frame N encoding while N + 1 renders (1, what
+// the command does). items_per_second is frames/s. Args: photo 0 clear (the example), 1
+// cloudy (palm island, its clouds kept and relit); format 0 PNG, 1 EXR.
+void BM_SequenceFrame1210x907(benchmark::State& state) {
+    const Setup& s = setup();
+    const Photo& p = state.range(0) == 0 ? s.clear : s.cloudy;
+    const char* ext = state.range(1) == 0 ? ".png" : ".exr";
+    const bool overlap = state.range(2) == 1;
+    const ExecContext ctx(ExecSettings{2, 64, 0});
+    const atmosphere::Sky sky(s.luts);
+    render::RelightSettings rs;
+    rs.sun.placement = render::SunPlacement::angles;
+    rs.sun.azimuth_deg = -15.0;
+    rs.sun.elevation_deg = 12.0;
+    render::RelightPlan plan;
+    if (!render::make_plan(p.photo, p.scene, sky, rs, ctx, plan, nullptr, &s.clouds).is_ok()) {
+        state.SkipWithError("plan failed");
+        return;
+    }
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "sunshift-bench-sequence";
+    std::filesystem::create_directories(dir);
+    render::Frame frames[2];
+    sequence::FrameWriter writer(ctx);
+    io::WriteSettings ws;
+    ws.metadata = {{"frame", "0"}, {"sequence_job", "0123456789abcdef"}, {"sequence_done", "1"}};
+    int k = 0;
+    bool ok = true;
+    for (auto _ : state) {
+        render::Frame& f = frames[k % 2];
+        rs.sun.elevation_deg = 12.0 - 0.1 * (k % 50);
+        ok = ok && render::relight(plan, rs, ctx, f).is_ok();
+        const std::string path = (dir / ("f" + std::to_string(k % 4) + ext)).string();
+        const ImageF& img = state.range(1) == 0 ? f.image : f.hdr;
+        if (overlap) {
+            const auto prev = writer.write(k, path, img, ws);
+            ok = ok && (!prev || prev->status.is_ok());
+        } else {
+            ok = ok && io::write_image(path, img, nullptr, ws, ctx).is_ok();
+        }
+        ++k;
+    }
+    const auto last = writer.wait();
+    if (!ok || (last && !last->status.is_ok())) state.SkipWithError("frame failed");
+    std::filesystem::remove_all(dir);
+    state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SequenceFrame1210x907)
+    ->ArgNames({"cloudy", "exr", "overlap"})
+    ->ArgsProduct({{0, 1}, {0, 1}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_MeanSkyColour1210x907(benchmark::State& state) {
     const Setup& s = setup();

@@ -67,6 +67,7 @@ add_library(sunshift_lib STATIC
     post/convert.cpp
     post/exposure.cpp
     post/tonemap.cpp
+    sequence/frame_writer.cpp
     sequence/frames.cpp
     sequence/path.cpp
     sun/heading.cpp

@@ -55,6 +55,7 @@ add_executable(sunshift_tests
     render/passes_test.cpp
     render/relight_test.cpp
     render/render_fixture.cpp
+    sequence/frame_writer_test.cpp
     sequence/frames_test.cpp
     sequence/sequence_cli_test.cpp
     sun/heading_test.cpp

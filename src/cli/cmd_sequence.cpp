@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <limits>
 #include <memory>
 #include <set>
@@ -22,6 +23,7 @@
 #include <sunshift/io/image_io.h>
 #include <sunshift/io/video.h>
 #include <sunshift/render/relight.h>
+#include <sunshift/sequence/frame_writer.h>
 #include <sunshift/sequence/frames.h>
 #include <sunshift/sequence/path.h>
 #include <sunshift/sun/heading.h>
@@ -290,36 +292,9 @@ int run_sequence(SequenceOptions& o) {
         return kExitOk;
     }
     Progress progress(int(frames.size()), o.common.quiet);
-    render::Frame frame;  // one Frame: its buffers are reused from frame to frame
     int written = 0, skipped = 0, done = 0;
     std::vector<std::pair<int, std::string>> failed;
-    const Clock::time_point t_all = Clock::now();
-    for (int f : frames) {
-        std::string out;
-        (void)sequence::frame_path(o.output, f, out);
-        const Clock::time_point t0 = Clock::now();
-        if (o.resume && frame_complete(out, f, o.fingerprint, ctx)) {
-            ++skipped;
-            progress.frame(++done, f, 0.0, "complete already");
-            continue;
-        }
-        const render::RelightSettings s = settings_of(f);
-        Status st = Status::ok();
-        if (replan) st = render::make_plan(photo.rgb, scene, sky, s, ctx, plan, nullptr, &clouds);
-        if (st.is_ok()) st = render::relight(plan, s, ctx, frame);
-        if (st.is_ok()) {
-            io::WriteSettings ws;
-            ws.exr_type = io::ExrType::half;
-            ws.metadata = {{"frame", std::to_string(f)},
-                           {"sequence_job", o.fingerprint},
-                           {"sequence_done", "1"},
-                           {"input", fs::path(o.input).filename().string()},
-                           {"sun_elevation_deg", std::to_string(frame.sun_elevation_deg)},
-                           {"sun_azimuth_deg", std::to_string(frame.sun_azimuth_deg)}};
-            io::OutputFormat format;
-            (void)io::output_format_for(out, format);
-            st = io::write_image(out, format == io::OutputFormat::exr ? frame.hdr : frame.image, nullptr, ws, ctx);
-        }
+    const auto record = [&](int f, const Status& st, Clock::time_point t0) {
         const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
         if (st.is_ok()) {
             ++written;
@@ -329,7 +304,52 @@ int run_sequence(SequenceOptions& o) {
             std::fprintf(stderr, "sunshift: error: frame %d: %s\n", f, st.message().c_str());
             progress.frame(++done, f, seconds, "FAILED");
         }
+    };
+    // Frame N is written while frame N + 1 renders (sequence/frame_writer.h): two Frames take
+    // turns, the one being written is never rendered into.
+    sequence::FrameWriter writer(ctx);
+    Clock::time_point pending_t0;
+    const auto finish = [&](const std::optional<sequence::WriteOutcome>& w) {
+        if (w) record(w->frame, w->status, pending_t0);
+    };
+    render::Frame buffers[2];  // their buffers are reused from frame to frame
+    int slot = 0;
+    const Clock::time_point t_all = Clock::now();
+    for (int f : frames) {
+        std::string out;
+        (void)sequence::frame_path(o.output, f, out);
+        const Clock::time_point t0 = Clock::now();
+        if (o.resume && frame_complete(out, f, o.fingerprint, ctx)) {
+            finish(writer.wait());
+            ++skipped;
+            progress.frame(++done, f, 0.0, "complete already");
+            continue;
+        }
+        render::Frame& frame = buffers[slot];
+        const render::RelightSettings s = settings_of(f);
+        Status st = Status::ok();
+        if (replan) st = render::make_plan(photo.rgb, scene, sky, s, ctx, plan, nullptr, &clouds);
+        if (st.is_ok()) st = render::relight(plan, s, ctx, frame);
+        if (!st.is_ok()) {
+            finish(writer.wait());
+            record(f, st, t0);
+            continue;
+        }
+        io::WriteSettings ws;
+        ws.exr_type = io::ExrType::half;
+        ws.metadata = {{"frame", std::to_string(f)},
+                       {"sequence_job", o.fingerprint},
+                       {"sequence_done", "1"},
+                       {"input", fs::path(o.input).filename().string()},
+                       {"sun_elevation_deg", std::to_string(frame.sun_elevation_deg)},
+                       {"sun_azimuth_deg", std::to_string(frame.sun_azimuth_deg)}};
+        io::OutputFormat format;
+        (void)io::output_format_for(out, format);
+        finish(writer.write(f, out, format == io::OutputFormat::exr ? frame.hdr : frame.image, ws));
+        pending_t0 = t0;
+        slot ^= 1;
     }
+    finish(writer.wait());
     const double all_s = std::chrono::duration<double>(Clock::now() - t_all).count();
     if (!o.common.quiet || !failed.empty())
         std::printf("sequence: %d frames: %d written, %d complete already, %d failed; %.2f frames/s (per-photo work "
