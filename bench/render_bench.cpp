@@ -275,7 +275,8 @@ void BM_RelightSequenceFrame1210x907(benchmark::State& state) {
 BENCHMARK(BM_RelightSequenceFrame1210x907)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // A frame of `sunshift sequence` as it runs: the plan made once, the frame rendered and
-// written to a file (8-bit PNG or half EXR, with the sequence's metadata), either in line
+// written to a file (8-bit PNG at zlib level 1 with the Sub filter, or half EXR, with the
+// sequence's metadata), either in line
 // (overlap 0) or through sequence::FrameWriter, frame N encoding while N + 1 renders (1, what
 // the command does). items_per_second is frames/s. Args: photo 0 clear (the example), 1
 // cloudy (palm island, its clouds kept and relit); format 0 PNG, 1 EXR.
@@ -301,6 +302,8 @@ void BM_SequenceFrame1210x907(benchmark::State& state) {
     sequence::FrameWriter writer(ctx);
     io::WriteSettings ws;
     ws.metadata = {{"frame", "0"}, {"sequence_job", "0123456789abcdef"}, {"sequence_done", "1"}};
+    ws.png_level = 1;  // as `sunshift sequence` writes
+    ws.png_fast = true;
     int k = 0;
     bool ok = true;
     for (auto _ : state) {

@@ -337,6 +337,8 @@ int run_sequence(SequenceOptions& o) {
         }
         io::WriteSettings ws;
         ws.exr_type = io::ExrType::half;
+        ws.png_level = 1;  // encoding bounds a sequence's rate (io/settings.h)
+        ws.png_fast = true;
         ws.metadata = {{"frame", std::to_string(f)},
                        {"sequence_job", o.fingerprint},
                        {"sequence_done", "1"},

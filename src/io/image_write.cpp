@@ -179,9 +179,8 @@ Status write_image(const std::string& path, const ImageF& rgb, const ImageF* alp
         case OutputFormat::png:
             spec.attribute("oiio:ColorSpace", "sRGB");
             spec.attribute("oiio:UnassociatedAlpha", 1);
-            // zlib level 3 instead of 6: about twice as fast for 4 % larger files (measured on
-            // the dithered 2400 x 1600 example photo).
-            spec.attribute("png:compressionLevel", 3);
+            spec.attribute("png:compressionLevel", settings.png_level);
+            if (settings.png_fast) spec.attribute("png:filter", 0x10);  // libpng's PNG_FILTER_SUB
             break;
         case OutputFormat::jpeg:
             spec.attribute("oiio:ColorSpace", "sRGB");

@@ -18,6 +18,8 @@ Status validate(const WriteSettings& s) {
     if (s.png_bits != 8 && s.png_bits != 16)
         return Status::invalid_argument("PNG bit depth must be 8 or 16, got " +
                                         std::to_string(s.png_bits));
+    if (s.png_level < 0 || s.png_level > 9)
+        return Status::invalid_argument("PNG compression level must be in [0, 9], got " + std::to_string(s.png_level));
     if (s.jpeg_quality < 1 || s.jpeg_quality > 100)
         return Status::invalid_argument("JPEG quality must be in [1, 100], got " +
                                         std::to_string(s.jpeg_quality));

@@ -113,6 +113,28 @@ TEST_CASE("undithered 8-bit output reproduces 8-bit input codes exactly", "[io][
     REQUIRE(back.rgb == in.rgb);
 }
 
+TEST_CASE("PNG compression settings change the bytes, never the pixels; bad levels are refused", "[io][write]") {
+    test::TempDir dir;
+    io::LoadedImage in;
+    REQUIRE(io::read_image(test::photo("tilted_horizon_uav_clouds_01.jpg").string(), in).is_ok());
+    io::WriteSettings fast;
+    fast.png_level = 1;
+    fast.png_fast = true;
+    REQUIRE(io::write_image((dir / "default.png").string(), in.rgb, nullptr, io::WriteSettings{}).is_ok());
+    REQUIRE(io::write_image((dir / "fast.png").string(), in.rgb, nullptr, fast).is_ok());
+    io::LoadedImage a, b;
+    REQUIRE(io::read_image((dir / "default.png").string(), a).is_ok());
+    REQUIRE(io::read_image((dir / "fast.png").string(), b).is_ok());
+    CHECK(a.rgb == b.rgb);
+    CHECK(fs::file_size(dir / "fast.png") != fs::file_size(dir / "default.png"));
+    for (int level : {-1, 10}) {
+        io::WriteSettings bad;
+        bad.png_level = level;
+        CHECK(io::write_image((dir / "bad.png").string(), in.rgb, nullptr, bad).code() == StatusCode::invalid_argument);
+    }
+    CHECK_FALSE(fs::exists(dir / "bad.png"));
+}
+
 TEST_CASE("dither changes codes by at most one and averages out", "[io][write]") {
     test::TempDir dir;
     // A flat value halfway between two codes: dither must split it between them.

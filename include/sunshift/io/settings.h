@@ -26,6 +26,13 @@ enum class ExrType { half, float32 };
 struct WriteSettings {
     ExrType exr_type = ExrType::half;  ///< EXR: half (default) or 32-bit float
     int png_bits = 8;                  ///< PNG: 8 or 16 bits per sample
+    /// PNG zlib level [0, 9]. 3 rather than zlib's 6: about twice as fast for 4 % larger
+    /// files (the dithered 2400 x 1600 example photo).
+    int png_level = 3;
+    /// PNG: every row with the "Sub" filter instead of libpng choosing one per row. With
+    /// png_level 1 it encodes a 1210 x 807 frame in half the time of the default (70 against
+    /// 150 ms, serial) for 5 % more bytes: what `sequence` uses, where encoding bounds the rate.
+    bool png_fast = false;
     int jpeg_quality = 95;             ///< JPEG quality, [1, 100]
     /// Add triangular (TPDF) dither of +-1 code value before quantising to 8 bits, keyed on
     /// the pixel (rng.h), so smooth skies do not band. 16-bit and float outputs need none.
