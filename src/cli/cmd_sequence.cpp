@@ -157,6 +157,14 @@ int run_sequence(SequenceOptions& o) {
     }
     std::string probe;
     if (int rc = report(sequence::frame_path(o.output, range.first, probe))) return rc;
+    {
+        // The frames' folder is made for them (a render writes one file and refuses a missing
+        // folder, which catches typos; a sequence fills a folder of its own).
+        const fs::path dir = fs::path(probe).parent_path();
+        std::error_code ec;
+        if (!dir.empty()) fs::create_directories(dir, ec);
+        if (ec) return report(Status::io_error(dir.string() + ": cannot create the frames' folder: " + ec.message()));
+    }
     if (int rc = report(io::check_output_path(probe))) return rc;
 
     // The path of the sun.

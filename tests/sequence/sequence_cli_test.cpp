@@ -232,6 +232,11 @@ TEST_CASE("sunshift sequence: a failing frame is reported after the others, exit
     CHECK(r.out.find("4 written, 0 complete already, 1 failed") != std::string::npos);
     CHECK(r.err.find("frames failed: 3") != std::string::npos);
     CHECK(fs::exists(tmp / "s" / "f.0005.png"));
+    // A frames' folder that cannot be made (its parent is a file): an I/O error before any frame.
+    std::ofstream(tmp / "file") << "x";
+    r = test::run_cli(job(photo, "--frames 1-2 -o " + test::quote((tmp / "file" / "f.####.png").string())));
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("cannot create the frames' folder") != std::string::npos);
     for (const char* bad : {"--frames 5-1", "--chunk 4/3", "--task-index 3 --task-count 3", "--key 1:95,0",
                             "--ease bouncy", "--date 2026-06-21 --from 17:00 --to 20:00 --lat 40 --lon 2"}) {
         INFO(bad);
@@ -245,8 +250,7 @@ TEST_CASE("sunshift sequence: a failing frame is reported after the others, exit
 TEST_CASE("sunshift sequence --video and sunshift encode: an H.264 file with every frame", "[sequence][cli][video]") {
     test::TempDir tmp;
     const std::string photo = small_photo(tmp);
-    fs::create_directories(tmp / "v");
-    const std::string pattern = (tmp / "v" / "f.####.png").string();
+    const std::string pattern = (tmp / "v" / "f.####.png").string();  // the folder is made for the frames
     auto r = test::run_cli(job(photo, "--frames 1-6 -o " + test::quote(pattern) + " --video " +
                                           test::quote((tmp / "a.mp4").string()) + " --fps 12"));
     INFO(r.out << r.err);
