@@ -9,11 +9,13 @@
 #   where the drag ends (default 1250 735); KEYS: editor keys pressed before the drag (e.g.
 #   "h l f": every effect), for measuring the latency with them.
 # Exit 77 (ctest: skipped) when Xvfb or xdotool are missing (scripts/setup installs them).
+# With SUNSHIFT_REQUIRE_ALL_TESTS=1 (scripts/test, hence CI, sets it after installing them) a
+# missing tool fails the test instead: a skip there would hide that it never ran.
 set -euo pipefail
 sunshift=$1 photo=$2 out=$3 cache=$4
 sun_x=${5:-1194} sun_y=${6:-663} end_x=${7:-1250} end_y=${8:-735} keys=${9:-}
 for tool in Xvfb xdotool xwd xwdtopnm idiff oiiotool; do
-    command -v "$tool" >/dev/null || { echo "editor test: $tool not installed (run scripts/setup)"; exit 77; }
+    command -v "$tool" >/dev/null || { echo "editor test: $tool not installed (run scripts/setup)"; [ "${SUNSHIFT_REQUIRE_ALL_TESTS:-0}" = 1 ] && exit 1; exit 77; }
 done
 rm -rf "$out"
 mkdir -p "$out"

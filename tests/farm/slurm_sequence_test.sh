@@ -6,12 +6,14 @@
 # started are stopped by PID from a trap.
 # Usage: slurm_sequence_test.sh SUNSHIFT PHOTO NODES PORT
 # Exit 77 (ctest: skipped) without Slurm (scripts/setup installs slurm-wlm and munge).
+# With SUNSHIFT_REQUIRE_ALL_TESTS=1 (scripts/test, hence CI, sets it after installing them) a
+# missing tool fails the test instead: a skip there would hide that it never ran.
 set -euo pipefail
 sunshift=$1 photo=$2 nodes=$3 port=$4
 here=$(cd "$(dirname "$0")" && pwd)
 examples=$(cd "$here/../../examples/slurm" && pwd)
 for tool in slurmctld slurmd munged sbatch squeue idiff oiiotool; do
-    command -v "$tool" >/dev/null || { echo "slurm test: $tool not installed (run scripts/setup)"; exit 77; }
+    command -v "$tool" >/dev/null || { echo "slurm test: $tool not installed (run scripts/setup)"; [ "${SUNSHIFT_REQUIRE_ALL_TESTS:-0}" = 1 ] && exit 1; exit 77; }
 done
 export FARM
 FARM=$(mktemp -d /tmp/sunshift-farm.XXXXXX)
