@@ -17,6 +17,7 @@ add_library(sunshift_lib STATIC
     analysis/cloud_texture.cpp
     analysis/depth.cpp
     analysis/evaluate.cpp
+    analysis/flare_ghosts.cpp
     analysis/display.cpp
     analysis/horizon.cpp
     analysis/sky_border.cpp

@@ -13,6 +13,7 @@ add_executable(sunshift_tests
     analysis/clouds_test.cpp
     analysis/depth_model_test.cpp
     analysis/evaluate_test.cpp
+    analysis/flare_ghosts_test.cpp
     analysis/horizon_test.cpp
     analysis/photos_test.cpp
     analysis/sky_border_test.cpp
@@ -90,6 +91,15 @@ if(NOT IS_DIRECTORY "${SUNSHIFT_PHOTOS_DIR}")
                    "(no folder ${SUNSHIFT_PHOTOS_DIR}; set SUNSHIFT_PHOTOS_DIR to include them)")
     set(_sunshift_test_spec TEST_SPEC "~[collection]")
 endif()
+# A ';' in a TEST_CASE name cuts it in two ctest tests that both fail (below): refused here,
+# at configure time, with the file that holds it.
+get_target_property(_sunshift_test_files sunshift_tests SOURCES)
+foreach(_file IN LISTS _sunshift_test_files)
+    file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/${_file}" _bad REGEX "TEST_CASE\\(\"[^\"]*[;]")
+    if(_bad)
+        message(FATAL_ERROR "tests/${_file}: a TEST_CASE name holds a ';' (ctest would cut it): ${_bad}")
+    endif()
+endforeach()
 # The timeout only guards against hangs: under the sanitizers on a busy 2-core machine the
 # default-size LUT comparison took over 600 s (438 s in Release with the machine shared).
 # --warn NoTests: a ctest test whose name Catch does not match (a ';' in a TEST_CASE name cuts

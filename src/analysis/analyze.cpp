@@ -127,6 +127,10 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
         SUNSHIFT_RETURN_IF_ERROR(detect_sun(display, sc.sky_mask, s.sun, ctx, sc.sun, sc.sun_mask));
     }
     {
+        ScopedTimer t(timings, "Flare ghosts");
+        sc.ghosts = detect_flare_ghosts(linear, sc.sky_alpha, sc.sun, s.sun, ctx);
+    }
+    {
         ScopedTimer t(timings, "Clouds (HYTA)");
         sc.clouds = detect_clouds(display, sc.sky_mask, s.clouds, ctx, sc.cloud_binary);
         correct_clouds_by_texture(display, sc.sky_mask, s.clouds, ctx, sc.cloud_binary, sc.clouds);

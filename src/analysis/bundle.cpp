@@ -78,7 +78,8 @@ json settings_json(const AnalysisSettings& s) {
                 {"click_y", s.sun.click_y}, {"search_radius", s.sun.search_radius},
                 {"fill_fraction", s.sun.fill_fraction}, {"min_seed_luminance", s.sun.min_seed_luminance},
                 {"min_confidence", s.sun.min_confidence}, {"min_falloff", s.sun.min_falloff},
-                {"min_smoothness", s.sun.min_smoothness}};
+                {"min_smoothness", s.sun.min_smoothness}, {"ghosts", s.sun.ghosts},
+                {"min_ghost_score", s.sun.min_ghost_score}};
     j["horizon"] = {{"min_line_support", s.horizon.min_line_support},
                     {"line_tolerance", s.horizon.line_tolerance}, {"max_roll_deg", s.horizon.max_roll_deg},
                     {"loose_line_tolerance", s.horizon.loose_line_tolerance},
@@ -154,6 +155,12 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
                 {"clipped", sc.sun.clipped}, {"clipped_fraction", sc.sun.clipped_fraction},
                 {"confidence", sc.sun.confidence}, {"peak_luminance", sc.sun.peak_luminance},
                 {"falloff", sc.sun.falloff}, {"smoothness", sc.sun.smoothness}};
+    // The flare ghosts: editable (delete one, or all, to keep them in the relit frames).
+    json ghosts = json::array();
+    for (const FlareGhost& g : sc.ghosts)
+        ghosts.push_back({{"x_px", g.x}, {"y_px", g.y}, {"radius_px", g.radius_px}, {"score", g.score},
+                          {"profile", g.profile}});
+    j["sun"]["ghosts"] = ghosts;
     j["horizon"] = {{"theta_deg", sc.horizon.theta_deg}, {"rho_px", sc.horizon.rho_px},
                     {"y_left_px", sc.horizon.y_left_px}, {"y_right_px", sc.horizon.y_right_px},
                     {"method", sc.horizon.method}, {"support", sc.horizon.support},
@@ -259,6 +266,25 @@ Status load_scene(const std::string& dir, Scene& sc, bool check_photo, const Exe
         s.sun.peak_luminance = get_or(su, "peak_luminance", 0.0);
         s.sun.falloff = get_or(su, "falloff", 0.0);
         s.sun.smoothness = get_or(su, "smoothness", -1.0);
+        s.ghosts.clear();
+        if (su.contains("ghosts")) {
+            constexpr std::size_t kProfile = FlareGhost::profile_size();
+            for (const json& gj : su.at("ghosts")) {
+                FlareGhost g;
+                g.x = gj.at("x_px").get<double>();
+                g.y = gj.at("y_px").get<double>();
+                g.radius_px = gj.at("radius_px").get<double>();
+                g.score = get_or(gj, "score", 0.0);
+                g.profile = gj.at("profile").get<std::vector<float>>();
+                if (!(g.radius_px > 0.0) || g.profile.size() != kProfile)
+                    return Status::bad_input(jp.string() + ": a flare ghost needs radius_px > 0 and a profile of " +
+                                             std::to_string(kProfile) + " numbers");
+                for (float v : g.profile)
+                    if (!std::isfinite(v) || v < 0.0f)
+                        return Status::bad_input(jp.string() + ": a flare ghost's profile must be finite and >= 0");
+                s.ghosts.push_back(std::move(g));
+            }
+        }
         // The horizon's crossings are the editable truth; theta, rho and the camera follow.
         const json& ho = j.at("horizon");
         const double yl = ho.at("y_left_px").get<double>(), yr = ho.at("y_right_px").get<double>();

@@ -49,6 +49,8 @@ int run_analyze(AnalyzeOptions& o) {
         else
             std::printf("  sun: none (%s; best candidate confidence %.2f)\n",
                         s.sun.mode == analysis::SunMode::none ? "--no-sun" : "not detected", scene.sun.confidence);
+        for (const analysis::FlareGhost& g : scene.ghosts)
+            std::printf("  flare ghost at (%.0f, %.0f), radius %.0f px, score %.1f\n", g.x, g.y, g.radius_px, g.score);
         std::printf("  horizon: %s (confidence %.2f), theta %.2f deg, y %.1f .. %.1f px; camera roll %.2f, pitch %.2f, vfov %.1f deg (%s)\n",
                     scene.horizon.method.c_str(), scene.horizon.confidence, scene.horizon.theta_deg, scene.horizon.y_left_px,
                     scene.horizon.y_right_px, scene.camera.roll_deg, scene.camera.pitch_deg,

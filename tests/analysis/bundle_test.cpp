@@ -123,6 +123,48 @@ TEST_CASE("scene bundle round trip: edited horizon and maps are honoured", "[ana
     CHECK(back.cloud_mask.at(10, 10, 0) == 1.0f);
 }
 
+TEST_CASE("scene bundle: flare ghosts round trip exactly, and a bad one is refused", "[analysis][bundle][ghosts]") {
+    test::TempDir tmp;
+    Scene sc = analyse_synthetic(tmp / "photo.png", tmp / "scene");
+    FlareGhost g;
+    g.x = 101.25;
+    g.y = 77.5;
+    g.radius_px = 6.75;
+    g.score = 4.5;
+    g.profile.assign(FlareGhost::profile_size(), 0.0f);
+    for (std::size_t i = 0; i + 3 * FlareGhost::kGhostSectors < g.profile.size(); ++i) g.profile[i] = 0.001f * float(i % 97);
+    sc.ghosts = {g};
+    io::LoadedImage img;
+    REQUIRE(io::read_image((tmp / "photo.png").string(), img).is_ok());
+    REQUIRE(save_scene((tmp / "scene").string(), sc, img.rgb).is_ok());
+    Scene back;
+    REQUIRE(load_scene((tmp / "scene").string(), back).is_ok());
+    REQUIRE(back.ghosts.size() == 1);
+    CHECK(back.ghosts[0].x == g.x);
+    CHECK(back.ghosts[0].radius_px == g.radius_px);
+    CHECK(back.ghosts[0].profile == g.profile);
+    // Hand edits: a short profile, a negative value, no radius.
+    nlohmann::json j;
+    { std::ifstream in(tmp / "scene" / "scene.json"); j = nlohmann::json::parse(in); }
+    for (int edit = 0; edit < 3; ++edit) {
+        nlohmann::json e = j;
+        auto& ghost = e["sun"]["ghosts"][0];
+        if (edit == 0) ghost["profile"].erase(0);
+        if (edit == 1) ghost["profile"][5] = -0.5;
+        if (edit == 2) ghost["radius_px"] = 0.0;
+        { std::ofstream out(tmp / "scene" / "scene.json"); out << e.dump(2); }
+        INFO("edit " << edit);
+        const Status st = load_scene((tmp / "scene").string(), back);
+        CHECK(st.code() == StatusCode::bad_input);
+        CHECK(st.message().find("flare ghost") != std::string::npos);
+    }
+    // Deleting the ghosts keeps them in the photo: an empty list loads.
+    j["sun"]["ghosts"] = nlohmann::json::array();
+    { std::ofstream out(tmp / "scene" / "scene.json"); out << j.dump(2); }
+    REQUIRE(load_scene((tmp / "scene").string(), back).is_ok());
+    CHECK(back.ghosts.empty());
+}
+
 TEST_CASE("a relative photo path is stored relative to the bundle: it loads from any working directory", "[analysis][bundle]") {
     test::TempDir tmp;
     fs::create_directories(tmp / "work" / "photos");

@@ -113,7 +113,7 @@ TEST_CASE("undithered 8-bit output reproduces 8-bit input codes exactly", "[io][
     REQUIRE(back.rgb == in.rgb);
 }
 
-TEST_CASE("PNG compression settings change the bytes, never the pixels; bad levels are refused", "[io][write]") {
+TEST_CASE("PNG compression settings change the bytes, never the pixels, and bad levels are refused", "[io][write]") {
     test::TempDir dir;
     io::LoadedImage in;
     REQUIRE(io::read_image(test::photo("tilted_horizon_uav_clouds_01.jpg").string(), in).is_ok());

@@ -577,6 +577,62 @@ TEST_CASE("the photo's glare veil over the foreground: bounded, on the ground ne
     CHECK(near / near_n > 3.0 * far / far_n);
 }
 
+TEST_CASE("the photo's flare ghost leaves the ground once the sun moves, and only then", "[render][glare][ghosts]") {
+    // The example's green ghost on the meadow (analysis/flare_ghosts.cpp): the plan's layer is
+    // bounded by 80 % of the photo on the ground and zero on the sky; at the photo's own sun
+    // nothing changes; with the sun at 30 degrees the disc's colour excess over the ground
+    // around it falls to less than half of what it is with the ghost left in the scene.
+    const Photo& p = example_sun();
+    REQUIRE(p.scene.ghosts.size() == 1);
+    const analysis::FlareGhost& g = p.scene.ghosts[0];
+    Photo kept = p;
+    kept.scene.ghosts.clear();
+    const atmosphere::Sky sky(test::default_luts());
+    RelightPlan plan;
+    REQUIRE(make_plan(p.img.rgb, p.scene, sky, RelightSettings{}, ExecContext(), plan, nullptr, &test::cloud_resources()).is_ok());
+    const MapCrop& layer = plan.data().flare_ghosts;
+    REQUIRE(!layer.values.empty());
+    double peak = 0;
+    for (int j = 0; j < layer.values.height(); ++j)
+        for (int i = 0; i < layer.values.width(); ++i) {
+            const int x = layer.x0 + i, y = layer.y0 + j;
+            const float a = p.scene.sky_alpha.at(x, y, 0);
+            for (int c = 0; c < 3; ++c) {
+                const float v = layer.values.pixel(i, j)[c];
+                REQUIRE(v >= 0.0f);
+                REQUIRE(v <= 0.8f * std::max(0.0f, p.img.rgb.at(x, y, c)) * (1.0f - a) + 1e-6f);
+                peak = std::max(peak, double(v));
+            }
+        }
+    CHECK(peak > 0.05);
+    // At the photo's sun: the same frame with or without the ghost in the scene.
+    CHECK(render_at(p, RelightSettings{}).image == render_at(kept, RelightSettings{}).image);
+    // Moved: the disc's mean colour against the ring 2-2.6 r around it.
+    const RelightSettings noon = test::sun_at(30.0, 15.0, "keep");
+    const auto excess = [&](const Frame& f) {
+        double in[3] = {0, 0, 0}, out[3] = {0, 0, 0}, n_in = 0, n_out = 0;
+        for (int y = int(g.y - 3 * g.radius_px); y <= int(g.y + 3 * g.radius_px); ++y)
+            for (int x = int(g.x - 3 * g.radius_px); x <= int(g.x + 3 * g.radius_px); ++x) {
+                const double d = std::hypot(x + 0.5 - g.x, y + 0.5 - g.y) / g.radius_px;
+                const float* px = f.image.pixel(x, y);
+                if (d < 0.9) {
+                    for (int c = 0; c < 3; ++c) in[c] += px[c];
+                    n_in += 1;
+                } else if (d >= 2.0 && d < 2.6) {
+                    for (int c = 0; c < 3; ++c) out[c] += px[c];
+                    n_out += 1;
+                }
+            }
+        double e = 0;
+        for (int c = 0; c < 3; ++c) e += std::pow(in[c] / n_in - out[c] / n_out, 2);
+        return std::sqrt(e);
+    };
+    const double with_ghost = excess(render_at(kept, noon)), removed = excess(render_at(p, noon));
+    INFO("ghost disc's excess over the ground at 30 deg: " << with_ghost << " kept, " << removed << " removed");
+    CHECK(with_ghost > 0.1);
+    CHECK(removed < 0.5 * with_ghost);
+}
+
 TEST_CASE("a clear sky's sun leaves no white 'cloud' where it was", "[render][glare]") {
     // HYTA calls the white glare beside midday clear's sun cloud (a crescent hugging the
     // clipped fill). Once the sun has set to 10 degrees that "cloud" must go with the halo:

@@ -108,6 +108,12 @@ void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizo
 Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettings& settings,
                   const ExecContext& ctx, SunObservation& obs, ImageF& sun_mask);
 
+/// The lens-flare ghosts of `sun` on the ground of `linear` (see flare_ghosts.cpp); none
+/// without a clipped sun, or with the sun within 2 % of the diagonal from the image centre
+/// (no axis).
+std::vector<FlareGhost> detect_flare_ghosts(const ImageF& linear, const ImageF& sky_alpha, const SunObservation& sun,
+                                            const SunSettings& settings, const ExecContext& ctx);
+
 // --- Clouds (paper 4.5, 5.2.1) ---------------------------------------------------------
 
 /// Minimum cross-entropy threshold (Li & Lee 1993) of a histogram: the bin index k

@@ -42,6 +42,26 @@ struct SunObservation {
     double smoothness = -1.0;
 };
 
+/// A lens-flare ghost of the photo's sun over the foreground (analysis/flare_ghosts.cpp):
+/// light reflected between the lens's surfaces lands as coloured discs and blobs on the line
+/// through the sun and the image centre. It belongs to the photo's sun: once the sun moves,
+/// the render takes it off the ground (and draws the new sun's flare with --flare).
+struct FlareGhost {
+    double x = 0.0, y = 0.0;  ///< centre, pixels
+    double radius_px = 0.0;   ///< radius of its disc
+    double score = 0.0;       ///< its light over the surroundings' texture (detector units)
+    /// Its additive light, linear photo units, per ring of kGhostRingStep radii from the
+    /// centre and per sector of 360 / kGhostSectors degrees (sector 0 centred on +x, counted
+    /// towards +y): index ((ring * kGhostSectors) + sector) * 3 + channel. Non-negative and
+    /// non-increasing outward in each sector, 0 in the last ring. Sectors, because a ghost's
+    /// colours are not rotationally symmetric (a cyan top over an amber bottom).
+    std::vector<float> profile;
+    static constexpr int kGhostRings = 16;
+    static constexpr int kGhostSectors = 8;
+    static constexpr double kGhostRingStep = 0.125;
+    static constexpr std::size_t profile_size() { return std::size_t(kGhostRings) * kGhostSectors * 3; }
+};
+
 /// The horizon as the paper parameterises it, plus the equivalent crossings.
 struct Horizon {
     /// Angle of the line with the image x-axis, degrees, positive when it descends to the
@@ -115,6 +135,7 @@ struct Scene {
     int width = 0, height = 0;  ///< upright size
 
     SunObservation sun;
+    std::vector<FlareGhost> ghosts;  ///< the photo sun's lens-flare ghosts on the ground
     Horizon horizon;
     CameraEstimate camera;
     SkyStats sky;

@@ -43,6 +43,10 @@ struct SunSettings {
     double min_falloff = 0.1;
     /// Least glow smoothness of an automatic candidate (sun.cpp), when it can be tested.
     double min_smoothness = 0.15;
+    /// Look for the sun's lens-flare ghosts on the ground (flare_ghosts.cpp).
+    bool ghosts = true;
+    /// A ghost's light must stand this far above its surroundings' texture (flare_ghosts.cpp).
+    double min_ghost_score = 2.0;
 };
 
 /// Horizon line and camera orientation (paper 4.1, 4.3).

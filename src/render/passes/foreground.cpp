@@ -29,10 +29,12 @@
 // relit; H S1 / S0 (the same haze under the new sun) goes back after the Hunt effect.
 // Before all of this, once the sun has moved (m > 0), the photo's glare veil comes off the
 // foreground: photo - m V, V the plan's glare_foreground (the sky's halo profile over the
-// ground, at most 70 % of a pixel); the glare pass draws the glare again at the new sun.
+// ground, at most 70 % of a pixel), and its lens-flare ghosts: - m F, F the plan's
+// flare_ghosts (analysis/flare_ghosts.cpp); the glare pass draws the glare again at the new
+// sun, the flare pass (--flare) the new sun's ghosts.
 // With shadows (shadows.cpp) each pixel's gain is the global one times its own sun and sky
 // light against the global model's: only the direct sun follows the pixel's visibility.
-//   reads  plan: irradiance0, vis0, sun_power0, foreground_fill, aerial0, glare_foreground,
+//   reads  plan: irradiance0, vis0, sun_power0, foreground_fill, aerial0, glare_foreground, flare_ghosts,
 //          visibility0; buf.visibility (shadows);
 //          moved (sun_placement); the photo, sky alpha,
 //          depth; sun1, vis1, vis_ratio (sun_placement); aerial1 (aerial); the sky rows
@@ -117,17 +119,20 @@ public:
         float* mixed = haze + 3 * n;
         float* gpx = mixed + 3 * n;
         const float* ph = m_photo.row(y) + 3 * x0;  // indexed by x - x0
-        // The photo's glare veil comes off once the sun has moved (plan glare_foreground).
-        const MapCrop& veil = m_plan.glare_foreground;
-        if (m_moved > 0.0f && !veil.values.empty() && y >= veil.y0 && y < veil.y0 + veil.values.height()) {
+        // The photo's glare veil and its lens-flare ghosts come off once the sun has moved
+        // (plan glare_foreground, flare_ghosts).
+        for (const MapCrop* layer : {&m_plan.glare_foreground, &m_plan.flare_ghosts}) {
+            const MapCrop& veil = *layer;
+            if (m_moved <= 0.0f || veil.values.empty() || y < veil.y0 || y >= veil.y0 + veil.values.height())
+                continue;
             const float m = m_moved;
             for (int x = x0; x < x1; ++x) {
                 const int i = x - x0;
                 float* o = mixed + 3 * i;
                 if (veil.contains(x, y)) {
                     const float* v = veil.values.pixel(x - veil.x0, y - veil.y0);
-                    for (int c = 0; c < 3; ++c) o[c] = ph[3 * i + c] - m * v[c];
-                } else {
+                    for (int c = 0; c < 3; ++c) o[c] = std::max(0.0f, ph[3 * i + c] - m * v[c]);
+                } else if (o != ph + 3 * i) {
                     for (int c = 0; c < 3; ++c) o[c] = ph[3 * i + c];
                 }
             }
@@ -233,6 +238,7 @@ public:
                                  {"plan.irradiance0", Varies::photo},
                                  {"plan.foreground_fill", Varies::photo},
                                  {"plan.glare_foreground", Varies::photo},
+                                 {"plan.flare_ghosts", Varies::photo},
                                  {"sun1", Varies::sun},
                                  {"moved", Varies::sun},
                                  {"vis1", Varies::sun},

@@ -201,6 +201,7 @@ analysis::Scene scene_at_scale(const analysis::Scene& sc, int k, const ExecConte
     o.photo_path = sc.photo_path;
     o.photo_hash = sc.photo_hash;
     o.sun = sc.sun;
+    o.ghosts = sc.ghosts;
     o.horizon = sc.horizon;
     o.camera = sc.camera;  // angles: unchanged by scale
     o.sky = sc.sky;
@@ -214,6 +215,11 @@ analysis::Scene scene_at_scale(const analysis::Scene& sc, int k, const ExecConte
     o.sun.y = sc.sun.y * f;
     o.sun.radius_px = sc.sun.radius_px * f;
     o.sun.area_px = std::int64_t(std::llround(double(sc.sun.area_px) * f * f));
+    for (analysis::FlareGhost& g : o.ghosts) {  // the profiles are per radius: unchanged
+        g.x *= f;
+        g.y *= f;
+        g.radius_px *= f;
+    }
     o.horizon.rho_px = sc.horizon.rho_px * f;
     o.horizon.y_left_px = sc.horizon.y_left_px * f;
     o.horizon.y_right_px = sc.horizon.y_right_px * f;
@@ -664,6 +670,63 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
                 const double q = beyond * beyond * inv2;
                 split.at(i, j, 1) = q < 9.0 ? float(split.at(i, j, 0) * std::exp(-q)) : 0.0f;
             }
+    }
+    if (!sc.ghosts.empty()) {
+        ScopedTimer tm(timings, "Plan: flare ghosts");
+        // The photo sun's lens-flare ghosts (analysis/flare_ghosts.cpp) as one layer of
+        // light over the ground: each ghost's ring x sector profile, bilinearly interpolated,
+        // summed, times (1 - alpha), at most 80 % of the pixel (the ground under
+        // a ghost keeps its own light). Taken off the foreground, times the move, with the
+        // glare veil.
+        double bx0 = 1e300, by0 = 1e300, bx1 = -1e300, by1 = -1e300;
+        constexpr int kRings = analysis::FlareGhost::kGhostRings, kSectors = analysis::FlareGhost::kGhostSectors;
+        for (const analysis::FlareGhost& g : sc.ghosts) {
+            const double reach = kRings * analysis::FlareGhost::kGhostRingStep * g.radius_px;
+            bx0 = std::min(bx0, g.x - reach);
+            by0 = std::min(by0, g.y - reach);
+            bx1 = std::max(bx1, g.x + reach);
+            by1 = std::max(by1, g.y + reach);
+        }
+        const int gx0 = std::clamp(int(std::floor(bx0)), 0, w), gx1 = std::clamp(int(std::ceil(bx1)) + 1, 0, w);
+        const int gy0 = std::clamp(int(std::floor(by0)), 0, h), gy1 = std::clamp(int(std::ceil(by1)) + 1, 0, h);
+        if (gx1 > gx0 && gy1 > gy0) {
+            p.flare_ghosts.x0 = gx0;
+            p.flare_ghosts.y0 = gy0;
+            p.flare_ghosts.values = ImageF(gx1 - gx0, gy1 - gy0, 3);
+            parallel_tiles(Roi{gx0, gy0, gx1, gy1}, ctx, [&](const Tile& tile) {
+                for (int y = tile.roi.y0; y < tile.roi.y1; ++y) {
+                float* o = p.flare_ghosts.values.row(y - gy0);
+                for (int x = tile.roi.x0; x < tile.roi.x1; ++x) {
+                    const float a = sc.sky_alpha.empty() ? 0.0f : sc.sky_alpha.at(x, y, 0);
+                    if (a >= 1.0f) continue;
+                    float v[3] = {0.0f, 0.0f, 0.0f};
+                    for (const analysis::FlareGhost& g : sc.ghosts) {
+                        // Bilinear in the ring (centres at (i + 0.5) steps; before the first,
+                        // the first's value) and, around the circle, the sector (centres at
+                        // k 360 / n degrees from +x towards +y).
+                        const double dx = x + 0.5 - g.x, dy = y + 0.5 - g.y;
+                        const double u = std::hypot(dx, dy) / (analysis::FlareGhost::kGhostRingStep * g.radius_px) - 0.5;
+                        if (u >= kRings - 1) continue;
+                        const int i0 = std::max(0, int(std::floor(u)));
+                        const float t = float(std::clamp(u - i0, 0.0, 1.0));
+                        double wa = std::atan2(dy, dx) / (2.0 * std::numbers::pi) * kSectors;
+                        wa -= kSectors * std::floor(wa / kSectors);
+                        const int s0 = std::min(kSectors - 1, int(wa)), s1 = (s0 + 1) % kSectors;
+                        const float ts = float(wa - s0);
+                        const auto at = [&](int ring, int sector, int c) {
+                            return g.profile[std::size_t((ring * kSectors + sector) * 3 + c)];
+                        };
+                        for (int c = 0; c < 3; ++c)
+                            v[c] += (1.0f - t) * ((1.0f - ts) * at(i0, s0, c) + ts * at(i0, s1, c)) +
+                                    t * ((1.0f - ts) * at(i0 + 1, s0, c) + ts * at(i0 + 1, s1, c));
+                    }
+                    float* q = o + 3 * (x - gx0);
+                    for (int c = 0; c < 3; ++c)
+                        q[c] = (1.0f - a) * std::min(v[c], 0.8f * std::max(0.0f, photo.at(x, y, c)));
+                }
+                }
+            });
+        }
     }
     {
         ScopedTimer tm(timings, "Plan: photo log-average");

@@ -131,6 +131,9 @@ struct RelightPlan::Data {
     /// and the sunlit haze in front of a backlit ridge lie on the ground as on the sky; taken
     /// off the foreground (times the move) when the sun moves, at most 70 % of a pixel.
     MapCrop glare_foreground;
+    /// The photo sun's lens-flare ghosts over the ground (3 channels, photo units, on the
+    /// crop that holds them; empty without ghosts): taken off the foreground with the veil.
+    MapCrop flare_ghosts;
     /// Its radial mean profile as a screen layer, G / (1 - B) in [0, 1] (1 on the clipped
     /// core; per channel, bins of glare_bin_px from the sun's centre over sky pixels,
     /// non-increasing): the glare drawn around a moved sun after the tone map, symmetric so
