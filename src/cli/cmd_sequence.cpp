@@ -449,13 +449,17 @@ RunFn add_sequence_command(CLI::App& app) {
                                                      "--resume", "--threads", "--tile-size", "--quiet",
                                                      "--verbose", "--cache-dir", "--output", "--video",
                                                      "--fps", "--codec"};
+        // An option given at its default value counts as not given (the same job as without
+        // it), so only values other than the defaults enter.
         std::string desc = fs::path(o->input).filename().string();
         for (const CLI::Option* opt : cmd->get_options()) {
             bool skip = opt->count() == 0;
             for (const std::string& n : opt->get_lnames()) skip = skip || ignore.count("--" + n) > 0 || n == "help";
             if (skip) continue;
+            const std::vector<std::string>& values = opt->results();
+            if (values.size() == 1 && !opt->get_default_str().empty() && values[0] == opt->get_default_str()) continue;
             desc += "|" + opt->get_name();
-            for (const std::string& r : opt->results()) desc += "=" + r;
+            for (const std::string& r : values) desc += "=" + r;
         }
         o->fingerprint = fnv1a(desc);
         return run_sequence(*o);

@@ -173,6 +173,23 @@ TEST_CASE("sunshift sequence: frames bit for bit across threads, chunks, tasks a
     CHECK(test::same_bits(pixels(tmp / "a" / "f.0006.png"), pixels(tmp / "c" / "f.0006.png")));
 }
 
+TEST_CASE("sunshift sequence: a flag given at its default is the same job, another value another", "[sequence][cli][resume]") {
+    test::TempDir tmp;
+    const std::string photo = small_photo(tmp);
+    const auto job_of = [&](const std::string& extra, const char* name) {
+        const fs::path out = tmp / (std::string(name) + ".#.png");
+        const auto r = test::run_cli(job(photo, "--frames 1 -q -o " + test::quote(out.string()) + " " + extra));
+        REQUIRE(r.exit_code == 0);
+        io::ImageInfo info;
+        REQUIRE(io::read_info((tmp / (std::string(name) + ".1.png")).string(), info).is_ok());
+        return info.sunshift.at("sequence_job");
+    };
+    const std::string plain = job_of("", "a");
+    CHECK(job_of("--ease smooth --exposure 0 --coverage 0.5", "b") == plain);
+    CHECK(job_of("--ease linear", "c") != plain);
+    CHECK(job_of("--exposure 0.5", "d") != plain);
+}
+
 TEST_CASE("sunshift sequence --resume: only frames not complete are rendered again", "[sequence][cli][resume]") {
     test::TempDir tmp;
     const std::string photo = small_photo(tmp);
