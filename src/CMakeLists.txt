@@ -23,6 +23,7 @@ add_library(sunshift_lib STATIC
     analysis/sky_border.cpp
     analysis/sky_extend.cpp
     analysis/sky_path.cpp
+    analysis/haze_band.cpp
     analysis/sky_mask.cpp
     analysis/sun.cpp
     atmosphere/cache.cpp

@@ -19,6 +19,7 @@ add_executable(sunshift_tests
     analysis/sky_border_test.cpp
     analysis/sky_extend_test.cpp
     analysis/sky_path_test.cpp
+    analysis/haze_band_test.cpp
     analysis/sun_test.cpp
     atmosphere/atmosphere_fixture.cpp
     atmosphere/bruneton_test.cpp

@@ -110,6 +110,9 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
             border = refine_border_path(display, border, s.sky, ctx);
             if (border.path_moved_px > 0) sc.horizon = estimate_horizon(border, w, h, s.horizon);
         }
+        // Hazy distant land that the border ran into joins the ground.
+        border = trim_haze_band(display, border, sc.horizon, s.sky, ctx);
+        if (border.haze_px > 0) sc.horizon = estimate_horizon(border, w, h, s.horizon);
         choose_vfov(s.camera, info, sc.camera);
         const std::string source = sc.camera.vfov_source;
         sc.camera = camera_from_horizon(sc.horizon, w, h, sc.camera.vfov_deg);
@@ -121,6 +124,7 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
         sc.sky.extended = border.extended_px;
         sc.sky.cut = border.cut_px;
         sc.sky.path_moved = border.path_moved_px;
+        sc.sky.haze = border.haze_px;
     }
     {
         ScopedTimer t(timings, "Sun");

@@ -82,17 +82,23 @@ TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][e
     REQUIRE(j["images"].size() == 3);
     for (const auto& im : j["images"]) {
         INFO(im["name"]);
-        // Every frame's sky is found well (0.89-0.97 today) and its roll within 8 degrees
-        // (24, 55 and 5 degree rolls: 3.4, 5.8 and 2.0 degrees off today; the 55 degree one
-        // was 55 off before the sky path and the loose line test).
-        CHECK(im["sky_iou"].get<double>() >= 0.87);
+        // Every frame's sky is found well (0.91-0.985 today; 0.89-0.965 before the haze band
+        // joined the ground) and its roll within 8 degrees (24, 55 and 5 degree rolls: 0.2,
+        // 7.4 and 0.1 degrees off today; the 55 degree one was 55 off before the sky path and
+        // the loose line test).
+        CHECK(im["sky_iou"].get<double>() >= 0.90);
         CHECK(im["roll_error_deg"].get<double>() <= 8.0);
         CHECK(im["cloud_accuracy"].is_null());  // no cloud truth in this set
         CHECK(!im["sky_only_split"].get<bool>());
     }
     CHECK(j["summary"]["sky_iou"]["n"] == 3);
-    CHECK(j["summary"]["roll_error_deg"]["median"].get<double>() <= 4.0);
-    CHECK(j["summary"]["sky_iou"]["mean"].get<double>() >= 0.92);
+    CHECK(j["summary"]["roll_error_deg"]["median"].get<double>() <= 1.0);
+    CHECK(j["summary"]["sky_iou"]["mean"].get<double>() >= 0.95);
+    // Without the haze band the hazy hills' band is sky: the mean falls (0.934 against 0.960).
+    const test::RunResult no_haze = test::run_cli("evaluate --json -q --no-sky-haze " + test::quote(dir));
+    REQUIRE(no_haze.exit_code == 0);
+    CHECK(nlohmann::json::parse(no_haze.out)["summary"]["sky_iou"]["mean"].get<double>() <
+          j["summary"]["sky_iou"]["mean"].get<double>() - 0.01);
     // Bad folders: a clear error naming them.
     const test::RunResult bad = test::run_cli("evaluate " + test::quote(dir + "/images"));
     CHECK(bad.exit_code == 2);

@@ -42,6 +42,7 @@ struct SkyBorder {
     /// That line per column (first row that cannot be sky); empty when none was found.
     std::vector<int> barrier;
     std::int64_t path_moved_px = 0;  ///< sum over columns of |row change| by refine_border_path
+    std::int64_t haze_px = 0;        ///< rows trim_haze_band moved the border up by, summed
 };
 
 /// Shen & Wang's border sweep over t in [t_min, t_max] (one pass over the image: see
@@ -64,6 +65,13 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
 /// descend only to the deepest swept row nearby and never below `border.barrier`.
 SkyBorder refine_border_path(const ImageF& display, const SkyBorder& border,
                              const SkySegmentSettings& settings, const ExecContext& ctx);
+
+/// Move the border up over a band of hazy distant land above it (aerial perspective: a
+/// ramp of colours mixing the sky's and the ground's that starts with one step at the true
+/// skyline), where many neighbouring columns show one, within 8 % of the height of
+/// `horizon` (haze_band.cpp).
+SkyBorder trim_haze_band(const ImageF& display, const SkyBorder& border, const Horizon& horizon,
+                         const SkySegmentSettings& settings, const ExecContext& ctx);
 
 /// Whether the horizon estimated from `border` can be relied on: an override, or a line or
 /// skyline below the top 5 % of a border holding at least 15 % of the image as sky (a

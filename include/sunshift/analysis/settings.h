@@ -121,6 +121,9 @@ struct SkySegmentSettings {
     double path_tau = 0.05;    ///< largest step cost, as a fraction of the height in rows x 1 llr
     double path_edge = 3.0;    ///< reward for lying on a vertical grey edge (llr units)
     double path_rise = 2.0;    ///< cost per row of rising above the swept border (llr units)
+    /// Beyond the paper: a band of hazy distant land right above the border (colours on a
+    /// ramp from the sky's to the ground's) joins the ground (haze_band.cpp).
+    bool haze = true;
     /// Soft alpha edge: guided filter (He et al. 2010) of the binary mask with the photo's
     /// luminance as guide; radius in pixels at 1000 px image height (scaled with the image).
     double alpha_radius = 6.0;
