@@ -202,18 +202,26 @@ SkyBorder sweep(const ImageF& display, const SkySegmentSettings& s, const ExecCo
     const int* b = &borders[std::size_t(best) * w];
     // Beyond the paper: the sweep always splits the image, even one without sky. A sky is
     // smooth, so the "sky" side must have a clearly lower mean gradient (un-reset) than the
-    // ground side; otherwise there is no sky.
+    // ground side; otherwise there is no sky. Columns stopped in the top 5 % of the frame
+    // (by the first edge of a cloud there) are left out while three quarters of the columns
+    // remain: their "ground" is mostly sky and says nothing of the ground's texture (the
+    // extension walks them down through the cloud later).
     {
+        int stopped_high = 0;
+        for (int x = 0; x < w; ++x) stopped_high += b[x] < 0.05 * h;
+        const bool skip_high = stopped_high > 0 && stopped_high <= w / 4;
         struct G { double sky = 0, ground = 0, ns = 0, ng = 0; };
         std::vector<G> part(static_cast<std::size_t>(blocks));
         imaging::parallel_ranges(blocks, ctx, [&](int b0, int b1) {
             for (int blk = b0; blk < b1; ++blk) {
                 G g;
-                for (int x = blk * kBlock; x < std::min(w, (blk + 1) * kBlock); ++x)
+                for (int x = blk * kBlock; x < std::min(w, (blk + 1) * kBlock); ++x) {
+                    if (skip_high && b[x] < 0.05 * h) continue;
                     for (int y = 0; y < h; ++y) {
                         const double v = sobel(grey, x, y);
                         if (y < b[x]) { g.sky += v; g.ns += 1; } else { g.ground += v; g.ng += 1; }
                     }
+                }
                 part[std::size_t(blk)] = g;
             }
         });
