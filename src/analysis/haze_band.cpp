@@ -40,9 +40,11 @@
 // columns and a quarter of the width must find one, or the photo keeps its border (clouds
 // low over the sea, a sunlit slope, a lighthouse's edge find one here and there). Then a
 // column's band is the median of the columns within 2.5 % of the width (0 unless half of
-// them found one), or its own where that is within half of the median.
+// them found one), or its own where that is within half of the median; runs of trimmed
+// columns narrower than 10 % of the width are undone (a box of ground in the sky).
 // Full-resolution rows move up by the band's height in rows of f, onto the strongest
-// downward-darkening grey step within one cell.
+// downward-darkening grey step within one cell, and become the border's barrier there (the
+// sky mask's refinement gives nothing below it back to the sky).
 #include <sunshift/analysis/analyze.h>
 
 #include <algorithm>
@@ -62,6 +64,7 @@ constexpr float kBeyondGround = 1.1f;           // dev / |S - G| at most (noise)
 constexpr int kMinBand = 3;                     // working rows
 constexpr double kMinFoundNear = 0.5;           // of the columns near the horizon
 constexpr double kMinFoundWidth = 0.25;         // of the width
+constexpr double kMinRun = 0.10;                // narrowest run of trimmed columns, of the width
 constexpr double kNearHorizon = 0.08;           // of the height, border to horizon line
 
 inline float grey_at(const float* p) { return 0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2]; }
@@ -226,6 +229,17 @@ SkyBorder trim_haze_band(const ImageF& display, const SkyBorder& border, const H
         kept[std::size_t(x)] = (own > 0 && std::abs(own - med) * 2 <= med) ? own : med;
     }
 
+    // A run of trimmed columns narrower than 10 % of the width is a block, not a skyline:
+    // it stays as it was (relit, it would stand out as a box of ground in the sky).
+    const int min_run = std::max(2, int(std::lround(kMinRun * w)));
+    for (int x = 0; x < w;) {
+        if (kept[std::size_t(x)] == 0) { ++x; continue; }
+        int end = x;
+        while (end < w && kept[std::size_t(end)] > 0) ++end;
+        if (end - x < min_run) std::fill(kept.begin() + x, kept.begin() + end, 0);
+        x = end;
+    }
+
     for (int X = 0; X < W; ++X) {
         const int n = kept[std::size_t(X / f)];
         if (n == 0) continue;
@@ -243,6 +257,10 @@ SkyBorder trim_haze_band(const ImageF& display, const SkyBorder& border, const H
         row = std::min(row, old);
         out.haze_px += old - row;
         out.rows[std::size_t(X)] = row;
+        // The band is ground: the sky mask's refinement must not give it back to the sky
+        // (it is smooth and nearly the sky's colour).
+        if (out.barrier.empty()) out.barrier.assign(std::size_t(W), H);
+        out.barrier[std::size_t(X)] = std::min(out.barrier[std::size_t(X)], row);
     }
     return out;
 }
