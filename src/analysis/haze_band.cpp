@@ -42,6 +42,11 @@
 // column's band is the median of the columns within 2.5 % of the width (0 unless half of
 // them found one), or its own where that is within half of the median; runs of trimmed
 // columns narrower than 10 % of the width are undone (a box of ground in the sky).
+// A view rolled by more than 45 degrees is searched along rows instead (its columns cross the
+// band at a slant, stretched and mixed with the sky beside it): the working copy is
+// transposed with the sky side on top, each photo row's border the count of sky cells from
+// that side; the cells found become ground and each column's border rises over those above
+// it (median over 2.5 % of the width each side).
 // Full-resolution rows move up by the band's height in rows of f, onto the strongest
 // downward-darkening grey step within one cell, and become the border's barrier there (the
 // sky mask's refinement gives nothing below it back to the sky).
@@ -156,44 +161,26 @@ int column_band(const std::vector<Rgb>& c, int b, int fit_rows, int max_band, in
     return 0;
 }
 
-}  // namespace
-
-SkyBorder trim_haze_band(const ImageF& display, const SkyBorder& border, const Horizon& horizon,
-                         const SkySegmentSettings& s, const ExecContext& ctx) {
-    const int W = display.width(), H = display.height();
-    SkyBorder out = border;
-    out.haze_px = 0;
-    if (!s.haze || W < 8 || H < 32 || int(border.rows.size()) != W) return out;
-    if (horizon.method != "line" && horizon.method != "skyline" && horizon.method != "override") return out;
-
-    const int f = std::max(1, int(std::ceil(H / 480.0)));
-    const ImageF colour = imaging::downsample(display, f, ctx);
+// The kept band height of each column of a working copy (`colour`, w x h), given its border
+// rows b and the horizon's row per column; all 0 when the photo shows no haze.
+std::vector<int> working_bands(const ImageF& colour, const std::vector<int>& b, const std::vector<double>& horizon_row,
+                               const ExecContext& ctx) {
     const int w = colour.width(), h = colour.height();
     const int fit_rows = std::max(4, int(std::lround(0.04 * h)));
     const int max_band = std::max(kMinBand, int(std::lround(0.10 * h)));
     const int ground_rows = std::max(2, int(std::lround(0.02 * h)));
-
-    // The border at the working scale: the highest row of each cell's columns (a cell the
-    // border crosses is partly ground).
-    std::vector<int> b(std::size_t(w), h);
-    for (int X = 0; X < W; ++X) {
-        int& v = b[std::size_t(X / f)];
-        v = std::min(v, border.rows[std::size_t(X)] / f);
-    }
-
     // Only near the horizon: land far enough for its air to show is seen within a few
     // degrees of it (a border high above it is a cloud's or a tower's edge).
     const int near = std::max(2, int(std::lround(kNearHorizon * h)));
-    const auto horizon_row = [&](int x) {
-        const double X = (x + 0.5) * f;
-        return (horizon.y_left_px + (horizon.y_right_px - horizon.y_left_px) * X / W) / f;
+    const auto searched = [&](int x) {
+        return b[std::size_t(x)] < h && std::fabs(b[std::size_t(x)] - horizon_row[std::size_t(x)]) <= near;
     };
 
     std::vector<int> band(std::size_t(w), 0);
     imaging::parallel_ranges(w, ctx, [&](int x0, int x1) {
         std::vector<Rgb> prof(static_cast<std::size_t>(h));
         for (int x = x0; x < x1; ++x) {
-            if (b[std::size_t(x)] >= h || std::fabs(b[std::size_t(x)] - horizon_row(x)) > near) continue;
+            if (!searched(x)) continue;
             const int xa = std::max(0, x - 1), xb = std::min(w - 1, x + 1);
             for (int y = 0; y < h; ++y) {
                 Rgb& p = prof[std::size_t(y)];
@@ -209,17 +196,18 @@ SkyBorder trim_haze_band(const ImageF& display, const SkyBorder& border, const H
     // skyline. Half the columns whose border is near the horizon, and a quarter of the
     // width, must find a band, or the photo has none (clouds low over the sea, a tower's
     // edge, a sunlit slope find one here and there).
+    std::vector<int> kept(std::size_t(w), 0);
     int near_columns = 0, found = 0;
-    for (int x = 0; x < w; ++x) {
-        if (b[std::size_t(x)] >= h || std::fabs(b[std::size_t(x)] - horizon_row(x)) > near) continue;
-        ++near_columns;
-        found += band[std::size_t(x)] > 0;
-    }
-    if (found < kMinFoundNear * near_columns || found < kMinFoundWidth * w) return out;
+    for (int x = 0; x < w; ++x)
+        if (searched(x)) {
+            ++near_columns;
+            found += band[std::size_t(x)] > 0;
+        }
+    if (found < kMinFoundNear * near_columns || found < kMinFoundWidth * w) return kept;
 
     // Coherence over 2.5 % of the width on each side.
     const int reach = std::max(2, int(std::lround(0.025 * w)));
-    std::vector<int> kept(std::size_t(w), 0), window;
+    std::vector<int> window;
     for (int x = 0; x < w; ++x) {
         window.assign(band.begin() + std::max(0, x - reach), band.begin() + std::min(w, x + reach + 1));
         std::sort(window.begin(), window.end());
@@ -239,7 +227,104 @@ SkyBorder trim_haze_band(const ImageF& display, const SkyBorder& border, const H
         if (end - x < min_run) std::fill(kept.begin() + x, kept.begin() + end, 0);
         x = end;
     }
+    return kept;
+}
 
+// Steeply rolled views (|roll| > 45 degrees): a column crosses the band at a slant, and its
+// ramp is stretched and mixed with the sky beside it. The search then runs along rows, on
+// the working copy transposed so that the sky side is on top: a transposed column is a row
+// of the photo, its border the count of sky cells from the sky side. Returns the working
+// cells that become ground (w x h, row-major).
+std::vector<char> rolled_cells(const ImageF& colour, const std::vector<int>& b, const Horizon& horizon, int f,
+                               int W, const ExecContext& ctx) {
+    const int w = colour.width(), h = colour.height();
+    const bool sky_right = horizon.theta_deg > 0.0;  // the line descends to the right
+    const auto src_x = [&](int yt) { return sky_right ? w - 1 - yt : yt; };
+    ImageF t(h, w, 3);
+    for (int yt = 0; yt < w; ++yt)
+        for (int xt = 0; xt < h; ++xt)
+            for (int k = 0; k < 3; ++k) t.at(xt, yt, k) = colour.at(src_x(yt), xt, k);
+    std::vector<int> bt(std::size_t(h), 0);
+    std::vector<double> ht(std::size_t(h), 0.0);
+    const double slope = (horizon.y_right_px - horizon.y_left_px) / W;
+    for (int y = 0; y < h; ++y) {
+        int n = 0;
+        while (n < w && y < b[std::size_t(src_x(n))]) ++n;
+        bt[std::size_t(y)] = n;
+        const double xh = ((y + 0.5) * f - horizon.y_left_px) / slope / f;  // working column
+        ht[std::size_t(y)] = sky_right ? w - xh : xh;
+    }
+    const std::vector<int> kept = working_bands(t, bt, ht, ctx);
+    std::vector<char> cells(std::size_t(w) * std::size_t(h), 0);
+    for (int y = 0; y < h; ++y)
+        for (int k = 0; k < kept[std::size_t(y)]; ++k) {
+            const int yt = bt[std::size_t(y)] - 1 - k;
+            if (yt >= 0) cells[std::size_t(y) * std::size_t(w) + std::size_t(src_x(yt))] = 1;
+        }
+    return cells;
+}
+
+}  // namespace
+
+SkyBorder trim_haze_band(const ImageF& display, const SkyBorder& border, const Horizon& horizon,
+                         const SkySegmentSettings& s, const ExecContext& ctx) {
+    const int W = display.width(), H = display.height();
+    SkyBorder out = border;
+    out.haze_px = 0;
+    if (!s.haze || W < 8 || H < 32 || int(border.rows.size()) != W) return out;
+    if (horizon.method != "line" && horizon.method != "skyline" && horizon.method != "override") return out;
+
+    const int f = std::max(1, int(std::ceil(H / 480.0)));
+    const ImageF colour = imaging::downsample(display, f, ctx);
+    const int w = colour.width(), h = colour.height();
+
+    // The border at the working scale: the highest row of each cell's columns (a cell the
+    // border crosses is partly ground).
+    std::vector<int> b(std::size_t(w), h);
+    for (int X = 0; X < W; ++X) {
+        int& v = b[std::size_t(X / f)];
+        v = std::min(v, border.rows[std::size_t(X)] / f);
+    }
+
+    // Full-resolution rows per column, from the rows of ground above the border.
+    const auto apply = [&](int X, int row) {
+        const int old = border.rows[std::size_t(X)];
+        row = std::clamp(row, 0, old);
+        out.haze_px += old - row;
+        out.rows[std::size_t(X)] = row;
+        // The band is ground: the sky mask's refinement must not give it back to the sky
+        // (it is smooth and nearly the sky's colour).
+        if (out.barrier.empty()) out.barrier.assign(std::size_t(W), H);
+        out.barrier[std::size_t(X)] = std::min(out.barrier[std::size_t(X)], row);
+    };
+
+    if (std::fabs(horizon.theta_deg) > 45.0) {
+        // Per working column, the cells of ground above its border, then the median over
+        // 2.5 % of the width on each side (a row whose sky run the border interrupted trims
+        // its cells elsewhere and left a sliver of sky standing).
+        const std::vector<char> cells = rolled_cells(colour, b, horizon, f, W, ctx);
+        std::vector<int> up(static_cast<std::size_t>(w), 0), window;
+        const int reach = std::max(2, int(std::lround(0.025 * w)));
+        for (int x = 0; x < w; ++x) {
+            int y = b[std::size_t(x)] - 1;
+            while (y >= 0 && cells[std::size_t(y) * std::size_t(w) + std::size_t(x)]) --y;
+            up[std::size_t(x)] = b[std::size_t(x)] - 1 - y;
+        }
+        for (int X = 0; X < W; ++X) {
+            const int x = X / f;
+            window.assign(up.begin() + std::max(0, x - reach), up.begin() + std::min(w, x + reach + 1));
+            std::nth_element(window.begin(), window.begin() + window.size() / 2, window.end());
+            const int n = window[window.size() / 2];
+            if (n > 0) apply(X, (b[std::size_t(x)] - n) * f);
+        }
+        return out;
+    }
+
+    std::vector<double> horizon_row(static_cast<std::size_t>(w));
+    for (int x = 0; x < w; ++x)
+        horizon_row[std::size_t(x)] =
+            (horizon.y_left_px + (horizon.y_right_px - horizon.y_left_px) * (x + 0.5) * f / W) / f;
+    const std::vector<int> kept = working_bands(colour, b, horizon_row, ctx);
     for (int X = 0; X < W; ++X) {
         const int n = kept[std::size_t(X / f)];
         if (n == 0) continue;
@@ -254,13 +339,7 @@ SkyBorder trim_haze_band(const ImageF& display, const SkyBorder& border, const H
                 if (g > best) { best = g; row = Y; }
             }
         }
-        row = std::min(row, old);
-        out.haze_px += old - row;
-        out.rows[std::size_t(X)] = row;
-        // The band is ground: the sky mask's refinement must not give it back to the sky
-        // (it is smooth and nearly the sky's colour).
-        if (out.barrier.empty()) out.barrier.assign(std::size_t(W), H);
-        out.barrier[std::size_t(X)] = std::min(out.barrier[std::size_t(X)], row);
+        apply(X, row);
     }
     return out;
 }

@@ -142,3 +142,41 @@ TEST_CASE("haze band: only near the horizon, off when disabled, the same for any
     for (int x = 0; x < w; ++x) on += std::abs(one.rows[std::size_t(x)] - (row(x) - 13)) <= 1;
     CHECK(on >= 0.9 * w);
 }
+
+TEST_CASE("haze band: a steeply rolled view (55 degrees) is trimmed to its skyline by the search along rows", "[analysis][sky][haze]") {
+    const int w = 320, h = 320;
+    const double roll = 55.0 * M_PI / 180.0, slope = std::tan(roll), band = 10.0;  // band across the line, px
+    const auto skyline = [&](double x) { return 0.5 * h + slope * (x - 0.5 * w); };
+    // Perpendicular distance below the true skyline (into the land, which lies left of it).
+    const auto depth = [&](int x, int y) { return (y + 0.5 - skyline(x + 0.5)) * std::cos(roll); };
+    const ImageF img = scene(w, h, [&](int x, int y) {
+        const double s = depth(x, y);
+        if (s < 0.0) return 0.0;
+        if (s < band) return 0.15 + 0.5 * s / band;
+        return std::min(1.0, 0.65 + 0.35 * (s - band) / 10.0);
+    });
+    // The swept border inside the ramp, `band` px across the line below the skyline.
+    SkyBorder swept;
+    swept.found = true;
+    for (int x = 0; x < w; ++x)
+        swept.rows.push_back(std::clamp(int(std::lround(skyline(x + 0.5) + band / std::cos(roll))), 0, h));
+    // (the horizon is that border's line)
+    const double below = band / std::cos(roll);
+    const Horizon hz = horizon_from_points(0.0, skyline(0.0) + below, double(w), skyline(w) + below, w, h);
+    REQUIRE(hz.theta_deg > 45.0);
+    const SkyBorder out = trim_haze_band(img, swept, hz, SkySegmentSettings{}, ExecContext());
+    int inside = 0, on = 0, before = 0;
+    for (int x = 0; x < w; ++x) {
+        const double truth = skyline(x + 0.5);
+        if (truth < 8 || truth > h - 8) continue;
+        ++inside;
+        on += std::fabs(out.rows[std::size_t(x)] - truth) <= 4.0;  // 4 px: one cell across a 55 degree edge
+        before += std::fabs(swept.rows[std::size_t(x)] - truth) <= 4.0;
+    }
+    REQUIRE(inside > 100);
+    CHECK(before == 0);
+    CHECK(on >= 0.8 * inside);
+    // Threads change nothing on this path either.
+    CHECK(trim_haze_band(img, swept, hz, SkySegmentSettings{}, ExecContext(ExecSettings{1, 16, 0})).rows ==
+          trim_haze_band(img, swept, hz, SkySegmentSettings{}, ExecContext(ExecSettings{2, 64, 0})).rows);
+}
