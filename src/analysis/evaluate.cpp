@@ -44,7 +44,8 @@ HorizonError horizon_error(const Line& e, const Line& t, int width, int height) 
     double d = std::fabs(e.roll_deg() - t.roll_deg());
     d = std::fmod(d, 180.0);
     r.roll_deg = std::min(d, 180.0 - d);
-    r.mid_height = std::fabs(e.y_at(0.5 * width) - t.y_at(0.5 * width)) / std::max(1, height);
+    r.mid_height_signed = (e.y_at(0.5 * width) - t.y_at(0.5 * width)) / std::max(1, height);
+    r.mid_height = std::fabs(r.mid_height_signed);
     return r;
 }
 

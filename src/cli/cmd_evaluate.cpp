@@ -134,13 +134,14 @@ int run_evaluate(EvaluateOptions& o) {
         scores.push_back(sc);
     }
 
-    std::vector<double> iou, roll, mid, cloud, ms;
+    std::vector<double> iou, roll, mid, offset, cloud, ms;
     int splits = 0;
     for (const auto& s : scores) {
         if (s.sky_iou) iou.push_back(*s.sky_iou);
         if (s.horizon) {
             roll.push_back(s.horizon->roll_deg);
             mid.push_back(s.horizon->mid_height);
+            offset.push_back(s.horizon->mid_height_signed);
         }
         if (s.cloud_accuracy) cloud.push_back(*s.cloud_accuracy);
         ms.push_back(s.analysis_ms);
@@ -156,12 +157,14 @@ int run_evaluate(EvaluateOptions& o) {
                                    {"sky_iou", opt(s.sky_iou)},
                                    {"roll_error_deg", s.horizon ? nlohmann::ordered_json(s.horizon->roll_deg) : nullptr},
                                    {"mid_height_error", s.horizon ? nlohmann::ordered_json(s.horizon->mid_height) : nullptr},
+                                   {"mid_height_offset", s.horizon ? nlohmann::ordered_json(s.horizon->mid_height_signed) : nullptr},
                                    {"cloud_accuracy", opt(s.cloud_accuracy)},
                                    {"sky_only_split", s.sky_only_split},
                                    {"analysis_ms", s.analysis_ms}});
         j["summary"] = {{"sky_iou", summary_json(analysis::summarise(iou))},
                         {"roll_error_deg", summary_json(analysis::summarise(roll))},
                         {"mid_height_error", summary_json(analysis::summarise(mid))},
+                        {"mid_height_offset", summary_json(analysis::summarise(offset))},
                         {"cloud_accuracy", summary_json(analysis::summarise(cloud))},
                         {"analysis_ms", summary_json(analysis::summarise(ms))},
                         {"sky_only_split", splits}};
@@ -174,15 +177,15 @@ int run_evaluate(EvaluateOptions& o) {
         std::snprintf(b, sizeof b, fmt, *v);
         return std::string(b);
     };
-    std::printf("%-52s %7s %8s %8s %7s %8s\n", "image", "sky IoU", "roll err", "mid err", "cloud", "ms");
+    std::printf("%-52s %7s %8s %8s %7s %8s\n", "image", "sky IoU", "roll err", "mid off", "cloud", "ms");
     for (const auto& s : scores) {
         std::optional<double> r, m;
         if (s.horizon) {
             r = s.horizon->roll_deg;
-            m = 100.0 * s.horizon->mid_height;
+            m = 100.0 * s.horizon->mid_height_signed;
         }
         std::printf("%-52s %7s %8s %7s%% %7s %8.0f%s\n", s.name.substr(0, 52).c_str(), cell(s.sky_iou, "%7.3f").c_str(),
-                    cell(r, "%8.2f").c_str(), cell(m, "%7.2f").c_str(), cell(s.cloud_accuracy, "%7.3f").c_str(),
+                    cell(r, "%8.2f").c_str(), cell(m, "%+7.2f").c_str(), cell(s.cloud_accuracy, "%7.3f").c_str(),
                     s.analysis_ms, s.sky_only_split ? "  (sky-only photo split)" : "");
     }
     const auto line = [](const char* what, const analysis::Summary& s, double k) {
@@ -193,6 +196,7 @@ int run_evaluate(EvaluateOptions& o) {
     line("sky IoU", analysis::summarise(iou), 1.0);
     line("roll error (deg)", analysis::summarise(roll), 1.0);
     line("mid-height error (%)", analysis::summarise(mid), 100.0);
+    line("mid-height offset (%)", analysis::summarise(offset), 100.0);  // + = estimate below the truth
     line("cloud accuracy", analysis::summarise(cloud), 1.0);
     line("analysis (ms)", analysis::summarise(ms), 1.0);
     if (splits) std::printf("sky-only photos split into sky and ground: %d\n", splits);

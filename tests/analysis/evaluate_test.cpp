@@ -44,6 +44,8 @@ TEST_CASE("horizon errors: roll as lines (modulo 180 degrees), height at the cen
     e = horizon_error(lower, level, 400, 300);
     CHECK(e.roll_deg == 0.0);
     CHECK(e.mid_height == Approx(0.1));
+    CHECK(e.mid_height_signed == Approx(0.1));  // the estimate lies below the truth
+    CHECK(horizon_error(level, lower, 400, 300).mid_height_signed == Approx(-0.1));
     // -80 and +80 degrees are 20 degrees apart as lines.
     Line a, b;
     a.slope = std::tan(-80.0 * 3.14159265358979 / 180.0);

@@ -39,10 +39,12 @@ Line horizon_line(const Scene& scene);
 
 /// Errors of an estimated horizon against the true one on a width x height image: the
 /// difference of their roll angles (degrees, in [0, 90]) and of their heights at the centre
-/// column as a fraction of the height.
+/// column as a fraction of the height, unsigned and signed (positive: the estimate lies below
+/// the truth, i.e. too little sky; a set's mean shows a bias the unsigned errors hide).
 struct HorizonError {
     double roll_deg = 0.0;
     double mid_height = 0.0;
+    double mid_height_signed = 0.0;
 };
 HorizonError horizon_error(const Line& estimate, const Line& truth, int width, int height);
 
