@@ -38,7 +38,8 @@
 // above it is a cloud's or a tower's edge.
 // The band is a property of the air, so it spans the distant skyline: half of the searched
 // columns and a quarter of the width must find one, or the photo keeps its border (clouds
-// low over the sea, a sunlit slope, a lighthouse's edge find one here and there). Then a
+// low over the sea, a sunlit slope, a lighthouse's edge find one here and there). Bands over
+// 2.5 times the photo's median band are dropped (their top is a cloud's edge). Then a
 // column's band is the median of the columns within 2.5 % of the width (0 unless half of
 // them found one), or its own where that is within half of the median; runs of trimmed
 // columns narrower than 10 % of the width are undone (a box of ground in the sky).
@@ -69,6 +70,7 @@ constexpr float kBeyondGround = 1.1f;           // dev / |S - G| at most (noise)
 constexpr int kMinBand = 3;                     // working rows
 constexpr double kMinFoundNear = 0.5;           // of the columns near the horizon
 constexpr double kMinFoundWidth = 0.25;         // of the width
+constexpr double kMaxBandOverTypical = 2.5;     // a band this much above the median is no haze
 constexpr double kMinRun = 0.10;                // narrowest run of trimmed columns, of the width
 constexpr double kNearHorizon = 0.08;           // of the height, border to horizon line
 
@@ -204,6 +206,18 @@ std::vector<int> working_bands(const ImageF& colour, const std::vector<int>& b, 
             found += band[std::size_t(x)] > 0;
         }
     if (found < kMinFoundNear * near_columns || found < kMinFoundWidth * w) return kept;
+
+    // The band's height follows the distance of the far land, which changes slowly along a
+    // skyline: a column whose band is more than 2.5 times the photo's median band found its
+    // top on something else (a cloud's lower edge above the haze; relit, a box cut out of
+    // the sky).
+    std::vector<int> heights;
+    for (int v : band)
+        if (v > 0) heights.push_back(v);
+    std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+    const double typical = heights[heights.size() / 2];
+    for (int& v : band)
+        if (v > kMaxBandOverTypical * typical) v = 0;
 
     // Coherence over 2.5 % of the width on each side.
     const int reach = std::max(2, int(std::lround(0.025 * w)));

@@ -84,9 +84,9 @@ TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][e
     REQUIRE(j["images"].size() == 3);
     for (const auto& im : j["images"]) {
         INFO(im["name"]);
-        // Every frame's sky is found well (0.91-0.985 today; 0.89-0.965 before the haze band
+        // Every frame's sky is found well (0.91-0.99 today; 0.89-0.965 before the haze band
         // joined the ground) and its roll within 8 degrees (24, 55 and 5 degree rolls: 0.2,
-        // 7.4 and 0.1 degrees off today; the 55 degree one was 55 off before the sky path and
+        // 7.0 and 0.3 degrees off today; the 55 degree one was 55 off before the sky path and
         // the loose line test).
         CHECK(im["sky_iou"].get<double>() >= 0.90);
         CHECK(im["roll_error_deg"].get<double>() <= 8.0);
@@ -96,7 +96,7 @@ TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][e
     CHECK(j["summary"]["sky_iou"]["n"] == 3);
     CHECK(j["summary"]["roll_error_deg"]["median"].get<double>() <= 1.0);
     CHECK(j["summary"]["sky_iou"]["mean"].get<double>() >= 0.95);
-    // Without the haze band the hazy hills' band is sky: the mean falls (0.934 against 0.960).
+    // Without the haze band the hazy hills' band is sky: the mean falls (0.934 against 0.963).
     const test::RunResult no_haze = test::run_cli("evaluate --json -q --no-sky-haze " + test::quote(dir));
     REQUIRE(no_haze.exit_code == 0);
     CHECK(nlohmann::json::parse(no_haze.out)["summary"]["sky_iou"]["mean"].get<double>() <
