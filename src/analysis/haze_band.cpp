@@ -80,6 +80,14 @@ struct Rgb {
     float v[3] = {0, 0, 0};
 };
 
+// Median of v over [x - reach, x + reach] clipped to v; `scratch` is reused.
+int median_around(const std::vector<int>& v, int x, int reach, std::vector<int>& scratch) {
+    const int n = int(v.size());
+    scratch.assign(v.begin() + std::max(0, x - reach), v.begin() + std::min(n, x + reach + 1));
+    std::nth_element(scratch.begin(), scratch.begin() + scratch.size() / 2, scratch.end());
+    return scratch[scratch.size() / 2];
+}
+
 // Height of the haze band above row b of one column profile (rows 0..h-1), 0 if none.
 int column_band(const std::vector<Rgb>& c, int b, int fit_rows, int max_band, int ground_rows) {
     const int h = int(c.size());
@@ -223,9 +231,7 @@ std::vector<int> working_bands(const ImageF& colour, const std::vector<int>& b, 
     const int reach = std::max(2, int(std::lround(0.025 * w)));
     std::vector<int> window;
     for (int x = 0; x < w; ++x) {
-        window.assign(band.begin() + std::max(0, x - reach), band.begin() + std::min(w, x + reach + 1));
-        std::sort(window.begin(), window.end());
-        const int med = window[window.size() / 2];  // 0 unless half the window has a band
+        const int med = median_around(band, x, reach, window);  // 0 unless half the window has a band
         if (med == 0) continue;
         const int own = band[std::size_t(x)];
         kept[std::size_t(x)] = (own > 0 && std::abs(own - med) * 2 <= med) ? own : med;
@@ -324,12 +330,11 @@ SkyBorder trim_haze_band(const ImageF& display, const SkyBorder& border, const H
             while (y >= 0 && cells[std::size_t(y) * std::size_t(w) + std::size_t(x)]) --y;
             up[std::size_t(x)] = b[std::size_t(x)] - 1 - y;
         }
+        std::vector<int> rise(static_cast<std::size_t>(w));
+        for (int x = 0; x < w; ++x) rise[std::size_t(x)] = median_around(up, x, reach, window);
         for (int X = 0; X < W; ++X) {
             const int x = X / f;
-            window.assign(up.begin() + std::max(0, x - reach), up.begin() + std::min(w, x + reach + 1));
-            std::nth_element(window.begin(), window.begin() + window.size() / 2, window.end());
-            const int n = window[window.size() / 2];
-            if (n > 0) apply(X, (b[std::size_t(x)] - n) * f);
+            if (rise[std::size_t(x)] > 0) apply(X, (b[std::size_t(x)] - rise[std::size_t(x)]) * f);
         }
         return out;
     }
