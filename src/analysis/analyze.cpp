@@ -24,6 +24,8 @@ Status validate(const AnalysisSettings& s) {
     SUNSHIFT_RETURN_IF_ERROR(range("horizon line support", s.horizon.min_line_support, 0.01, 1.0));
     SUNSHIFT_RETURN_IF_ERROR(range("horizon line tolerance", s.horizon.line_tolerance, 1e-4, 0.2));
     SUNSHIFT_RETURN_IF_ERROR(range("horizon max roll", s.horizon.max_roll_deg, 0.0, 89.0));
+    SUNSHIFT_RETURN_IF_ERROR(range("horizon medium line tolerance", s.horizon.medium_line_tolerance, 1e-4, 0.2));
+    SUNSHIFT_RETURN_IF_ERROR(range("horizon medium line support", s.horizon.medium_line_support, 0.01, 1.0));
     SUNSHIFT_RETURN_IF_ERROR(range("horizon loose line tolerance", s.horizon.loose_line_tolerance, 1e-4, 0.2));
     SUNSHIFT_RETURN_IF_ERROR(range("horizon loose line support", s.horizon.loose_line_support, 0.01, 1.0));
     SUNSHIFT_RETURN_IF_ERROR(range("sky path lambda", s.sky.path_lambda, 0.0, 100.0));

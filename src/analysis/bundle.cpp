@@ -82,6 +82,8 @@ json settings_json(const AnalysisSettings& s) {
                 {"min_ghost_score", s.sun.min_ghost_score}};
     j["horizon"] = {{"min_line_support", s.horizon.min_line_support},
                     {"line_tolerance", s.horizon.line_tolerance}, {"max_roll_deg", s.horizon.max_roll_deg},
+                    {"medium_line_tolerance", s.horizon.medium_line_tolerance},
+                    {"medium_line_support", s.horizon.medium_line_support},
                     {"loose_line_tolerance", s.horizon.loose_line_tolerance},
                     {"loose_line_support", s.horizon.loose_line_support}};
     j["sky"] = {{"t_min", s.sky.t_min}, {"t_max", s.sky.t_max}, {"t_step", s.sky.t_step},

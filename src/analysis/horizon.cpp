@@ -6,15 +6,16 @@
 //     tilted UAV view), that line is the horizon. Found by an exhaustive two-point search
 //     over 64 evenly spaced border samples (deterministic; no random sampling), scored by
 //     inliers over all columns, then refit by least squares on the inliers; a tight
-//     tolerance first, then a loose one that needs more support.
+//     tolerance first, then a medium and a loose one that need more support (the loose one
+//     a clearly rolled line too).
 //  2. "skyline": otherwise the border is a skyline of mountains, trees or buildings, which
 //     stands above the true horizon. The camera is assumed level (roll 0, as most landscape
 //     photos are) and the horizon put through the lowest sky the border reaches (its 90th
 //     percentile row over the columns
 //     where it ends inside the image), the lowest place it can be without hiding visible sky below it.
 //  3. no sky: at the top edge ("none"); all sky: at the bottom edge ("sky_only").
-// Each carries a confidence in [0, 1]: override 1; a line 0.5 + 0.5 support (the loose
-// test's 0.4 + 0.3 support); a skyline 0.4 (its roll is assumed); sky only 0.1 (a guess:
+// Each carries a confidence in [0, 1]: override 1; a line 0.5 + 0.5 support (the medium
+// test's 0.45 + 0.4 support, the loose test's 0.4 + 0.3 support); a skyline 0.4 (its roll is assumed); sky only 0.1 (a guess:
 // render puts the sun by elevation, and a user can give --horizon); none 0.
 // An override (two points, or angle + height) replaces all of this.
 //
@@ -154,9 +155,20 @@ Horizon estimate_horizon(const SkyBorder& border, int width, int height,
     };
     int best_inliers = -1;
     double best_a = 0.0, best_c = 0.0;
+    // Three tests, from tight to loose; the looser a test, the more of the frame it must hold
+    // (or the more rolled it must be), and the lower the confidence it gives.
+    int test = 0;  // 0 tight, 1 medium, 2 loose
     bool line = fit(s.line_tolerance * height, s.min_line_support, best_inliers, best_a, best_c);
-    const bool tight = line;
     if (!line) {
+        // A plain's far edge seen slightly rolled (hedges, field edges: a few pixels of bumps)
+        // misses the tight band but lies within twice it almost everywhere; a mountain or
+        // tree skyline that happens to slope does not (at most two thirds of the shared
+        // skyline photos' columns). This test takes rolls under the loose test's minimum.
+        test = 1;
+        line = fit(s.medium_line_tolerance * height, s.medium_line_support, best_inliers, best_a, best_c);
+    }
+    if (!line) {
+        test = 2;
         // The loose test only for a clearly rolled line: a bumpy skyline fitted within a few
         // degrees of level is as likely a tree line on a level ground (the level skyline
         // rule is then as close).
@@ -168,7 +180,8 @@ Horizon estimate_horizon(const SkyBorder& border, int width, int height,
         Horizon h = horizon_from_points(0.0, best_c, double(width), best_a * width + best_c, width, height);
         h.method = "line";
         h.support = double(best_inliers) / width;
-        h.confidence = (tight ? 0.5 : 0.4) + (tight ? 0.5 : 0.3) * std::min(1.0, h.support);
+        constexpr double kBase[3] = {0.5, 0.45, 0.4}, kGain[3] = {0.5, 0.4, 0.3};
+        h.confidence = kBase[test] + kGain[test] * std::min(1.0, h.support);
         return h;
     }
     // 2. Irregular skyline: level, through the lowest sky (95th percentile of the border).

@@ -83,6 +83,38 @@ TEST_CASE("a bumpy rolled tree line (50 degrees, +-2 % of the height) is a line 
     CHECK(hr.theta_deg == 0.0);
 }
 
+TEST_CASE("a slightly rolled plain's edge (3-8 degrees, +-1 % of the height) is a line, a sloping tree skyline is not", "[analysis][horizon]") {
+    // Hedges and field edges a few kilometres off: too bumpy for the tight band (0.6 % of the
+    // height), inside the medium one (1.25 %) everywhere, and rolled less than the loose
+    // test's minimum (8 degrees). Two UAV dev frames (-6.7 and 7.8 degrees) were levelled.
+    const int w = 480, h = 480;
+    for (const double deg : {-6.7, 3.0, 7.8}) {
+        INFO("theta " << deg);
+        const double a = std::tan(deg * M_PI / 180.0);
+        const SkyBorder b = border_from(w, [&](double x) { return 280.0 + a * (x - 240.0) + 4.5 * std::sin(x / 5.0); });
+        HorizonSettings tight_only;
+        tight_only.medium_line_support = 1.0;
+        tight_only.medium_line_tolerance = 1e-4;
+        CHECK(estimate_horizon(b, w, h, tight_only).method == "skyline");  // the tight test alone levels it
+        const Horizon hz = estimate_horizon(b, w, h, HorizonSettings{});
+        CHECK(hz.method == "line");
+        CHECK(hz.theta_deg == Approx(deg).margin(0.5));
+        CHECK(0.5 * (hz.y_left_px + hz.y_right_px) == Approx(280.0).margin(2.0));
+        CHECK(hz.confidence < 0.86);  // below a tight line's 0.5 + 0.5 support
+        CHECK(hz.confidence > 0.8);
+    }
+    // Trees on a gentle slope: irregular crowns up to 5 % of the height on a 5-degree rise
+    // stay a level skyline (the medium band holds too few columns, the loose one is rolled
+    // too little).
+    const double a5 = std::tan(5.0 * M_PI / 180.0);
+    const SkyBorder trees = border_from(w, [&](double x) {
+        return 260.0 + a5 * (x - 240.0) - 14.0 * std::fabs(std::sin(x / 23.0)) - 10.0 * std::fabs(std::sin(x / 9.3));
+    });
+    const Horizon ht = estimate_horizon(trees, w, h, HorizonSettings{});
+    CHECK(ht.method == "skyline");
+    CHECK(ht.theta_deg == 0.0);
+}
+
 TEST_CASE("an irregular skyline gives a level horizon through its lowest sky", "[analysis][horizon]") {
     const int w = 640, h = 480;
     const SkyBorder b = border_from(w, [](double x) { return 150.0 + 60.0 * std::fabs(std::sin(x / 50.0)); });

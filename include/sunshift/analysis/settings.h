@@ -66,7 +66,13 @@ struct HorizonSettings {
     /// Largest |roll| (degrees) the line fit may return; steeper lines are skylines. 60: a
     /// banking UAV; 35 (before) missed the 43-48 degree frames of the UAV ground truth.
     double max_roll_deg = 60.0;
-    /// Second, looser line test (a bumpy tree line or field edge seen rolled): tolerance as
+    /// Second line test, for a plain's edge a few kilometres off (a bumpy field or hedge line
+    /// seen by a slightly rolled camera): twice the tolerance, but it must hold this fraction
+    /// of the line's in-image columns. Any roll. The shared landscape skylines reach at most
+    /// 0.67 at this tolerance, the rolled UAV plains 0.85-0.92.
+    double medium_line_tolerance = 0.0125;
+    double medium_line_support = 0.8;
+    /// Third, looser line test (a bumpy tree line or field edge seen rolled): tolerance as
     /// a fraction of the height, and the fraction of the line's in-image columns it must hold.
     double loose_line_tolerance = 0.025;
     double loose_line_support = 0.8;
