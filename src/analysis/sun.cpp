@@ -16,7 +16,7 @@
 // size (a sun or its glare covers 0.001 % to 3 % of the frame; large white clouds do not
 // stay round and filled), halved for blobs touching the frame. Candidates at or above
 // min_confidence are tried best first (at most five): a candidate's brightest pixel seeds
-// the same fill as a click, and the first that passes the glow test below is the sun (a
+// the same fill as a click, and the first that passes the glow, smoothness and core colour tests below is the sun (a
 // runner-up must also fill a round region of some size).
 //
 // Glow test (automatic only). A clipped blob is as often a glint (the sun's reflection on a
@@ -40,6 +40,18 @@
 // the drop must reach min_smoothness (0.15), when 8 or more rays can be tested. On the
 // shared photos the real suns score 0.20-1 (or cannot be tested); two lit cumulus tops score
 // 0.05 and 0.11 and are rejected; a third and a UAV's bright haze (0.50-0.52) are not.
+//
+// Core colour test (automatic only). The sun is some 10^5 times brighter than the sky
+// around it, and its light is white to red (Rayleigh extinction takes the blue out first):
+// wherever its disc is seen, even through a cloud that leaves the disc visible, it
+// saturates the sensor, and the red channel saturates with or before the others. A bright
+// region whose red channel stays below clip_level everywhere is not the sun: the brightest
+// part of a white cumulus lit by the blue sky (blue clipped, red at 0.95: the shared rocky
+// mountain's false sun), or of an overcast's haze (no channel clipped). On the shared
+// photos all 11 real suns have red-clipped pixels in their fill (1 of 4 to 50 000); the
+// rejected: that cumulus and 6 of the 19 false suns of the UAV ground truth's overcast
+// frames. A linear HDR photo's sun, above 1, clips in the display encoding. (A sunset disc
+// exposed below clipping would be missed; it is rare in JPEGs, and a click finds it.)
 #include <sunshift/analysis/analyze.h>
 
 #include <algorithm>
@@ -217,6 +229,17 @@ double glow_smoothness(const ImageF& display, const ImageF& sky_mask, bool use_m
     return tested >= 8 ? double(smooth) / tested : -1.0;
 }
 
+// The core colour test of the file comment: does any pixel of the fill have its red channel
+// at the clip level?
+bool red_clipped(const ImageF& display, const ImageF& mask, double clip_level) {
+    for (int y = 0; y < display.height(); ++y) {
+        const float* m = mask.row(y);
+        for (int x = 0; x < display.width(); ++x)
+            if (m[x] > 0.5f && display.pixel(x, y)[0] >= float(clip_level)) return true;
+    }
+    return false;
+}
+
 }  // namespace
 
 Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettings& s,
@@ -338,7 +361,8 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
                    fill_roundness(cand_mask, bx - reach, by - reach, bx + reach + 1, by + reach + 1) >= 0.5;
         };
         const bool smooth = cand.smoothness < 0.0 || cand.smoothness >= s.min_smoothness;
-        if (cand.falloff >= s.min_falloff && smooth && (c == 0 || runner_up_ok())) {
+        if (cand.falloff >= s.min_falloff && smooth && red_clipped(display, cand_mask, s.clip_level) &&
+            (c == 0 || runner_up_ok())) {
             obs = cand;
             sun_mask = std::move(cand_mask);
             obs.source = "auto";

@@ -129,6 +129,47 @@ TEST_CASE("automatic detection: a clipped glint with no glow around it is no sun
     CHECK(o.falloff == 1.0);
 }
 
+TEST_CASE("automatic detection: a glowing bright core whose red channel never clips is no sun", "[analysis][sun]") {
+    // The same glowing disc three times: white and clipped (the sun), warm with red clipped
+    // and blue at 0.86 (a low sun), and bluish white with blue clipped but red at 0.95 (the
+    // brightest part of a cumulus lit by the blue sky): only the last is rejected.
+    const ImageF sun = sky_with_sun(400, 300, 200.0, 120.0, 10.0);
+    ImageF warm = sun, cloud = sun;
+    for (int y = 0; y < 300; ++y)
+        for (int x = 0; x < 400; ++x) {
+            if (std::hypot(x + 0.5 - 200.0, y + 0.5 - 120.0) > 10.0) continue;
+            float* w = warm.pixel(x, y);
+            w[0] = 1.0f; w[1] = 0.97f; w[2] = 0.86f;
+            float* c = cloud.pixel(x, y);
+            c[0] = 0.95f; c[1] = 0.96f; c[2] = 1.0f;
+        }
+    const ImageF sky(400, 300, 1, 1.0f);
+    SunObservation o;
+    ImageF mask;
+    REQUIRE(detect_sun(sun, sky, SunSettings{}, ExecContext(), o, mask).is_ok());
+    CHECK(o.present);
+    REQUIRE(detect_sun(warm, sky, SunSettings{}, ExecContext(), o, mask).is_ok());
+    CHECK(o.present);
+    CHECK(o.x == Approx(200.0).margin(1.0));
+    REQUIRE(detect_sun(cloud, sky, SunSettings{}, ExecContext(), o, mask).is_ok());
+    CHECK(!o.present);
+    CHECK(o.confidence >= 0.5);  // its shape is a sun's, and it glows
+    CHECK(o.falloff >= 0.1);
+    for (float v : mask.data()) REQUIRE(v == 0.0f);
+    // With a clip level under its red (0.95) it counts as clipped and is the sun.
+    SunSettings low_clip;
+    low_clip.clip_level = 0.94;
+    REQUIRE(detect_sun(cloud, sky, low_clip, ExecContext(), o, mask).is_ok());
+    CHECK(o.present);
+    // A click takes it all the same.
+    SunSettings click;
+    click.mode = SunMode::click;
+    click.click_x = 200;
+    click.click_y = 120;
+    REQUIRE(detect_sun(cloud, sky, click, ExecContext(), o, mask).is_ok());
+    CHECK(o.present);
+}
+
 TEST_CASE("bad clicks: outside the image, or far from any bright blob", "[analysis][sun][bad]") {
     const ImageF img = sky_with_sun(400, 300, 100.0, 100.0, 10.0);
     SunObservation o;
