@@ -26,6 +26,7 @@ add_library(sunshift_lib STATIC
     analysis/haze_band.cpp
     analysis/sky_mask.cpp
     analysis/sun.cpp
+    analysis/sun_radiance.cpp
     atmosphere/cache.cpp
     atmosphere/luts.cpp
     atmosphere/model.cpp

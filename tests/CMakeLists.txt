@@ -21,6 +21,7 @@ add_executable(sunshift_tests
     analysis/sky_path_test.cpp
     analysis/haze_band_test.cpp
     analysis/sun_test.cpp
+    analysis/sun_radiance_test.cpp
     atmosphere/atmosphere_fixture.cpp
     atmosphere/bruneton_test.cpp
     atmosphere/cache_test.cpp

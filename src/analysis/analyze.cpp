@@ -56,6 +56,9 @@ Status validate(const AnalysisSettings& s) {
         return Status::invalid_argument("cloud noise octaves must be in [1, 8]");
     SUNSHIFT_RETURN_IF_ERROR(range("sun min falloff", s.sun.min_falloff, -1.0, 1.0));
     SUNSHIFT_RETURN_IF_ERROR(range("sun min smoothness", s.sun.min_smoothness, 0.0, 1.0));
+    SUNSHIFT_RETURN_IF_ERROR(range("sun HDR min peak", s.sun.hdr_min_peak, 1.0, 1e9));
+    SUNSHIFT_RETURN_IF_ERROR(range("sun HDR min ratio", s.sun.hdr_min_ratio, 1.0, 1e9));
+    SUNSHIFT_RETURN_IF_ERROR(range("sun HDR fill fraction", s.sun.hdr_fill_fraction, 1e-6, 1.0));
     SUNSHIFT_RETURN_IF_ERROR(range("cloud texture factor", s.clouds.texture_factor, 1.01, 100.0));
     SUNSHIFT_RETURN_IF_ERROR(range("depth camera height", s.depth.camera_height_m, 0.01, 10000.0));
     SUNSHIFT_RETURN_IF_ERROR(range("depth max distance", s.depth.max_distance_m, 10.0, 1e7));
@@ -130,7 +133,10 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
     }
     {
         ScopedTimer t(timings, "Sun");
-        SUNSHIFT_RETURN_IF_ERROR(detect_sun(display, sc.sky_mask, s.sun, ctx, sc.sun, sc.sun_mask));
+        // An HDR photo's radiance decides; an 8-bit one's (or a click, or --no-sun) goes to the
+        // display-referred detector.
+        if (s.sun.mode != SunMode::automatic || !detect_sun_radiance(linear, sc.sky_mask, s.sun, sc.sun, sc.sun_mask))
+            SUNSHIFT_RETURN_IF_ERROR(detect_sun(display, sc.sky_mask, s.sun, ctx, sc.sun, sc.sun_mask));
     }
     {
         ScopedTimer t(timings, "Flare ghosts");

@@ -79,6 +79,8 @@ json settings_json(const AnalysisSettings& s) {
                 {"fill_fraction", s.sun.fill_fraction}, {"min_seed_luminance", s.sun.min_seed_luminance},
                 {"min_confidence", s.sun.min_confidence}, {"min_falloff", s.sun.min_falloff},
                 {"min_smoothness", s.sun.min_smoothness}, {"ghosts", s.sun.ghosts},
+                {"hdr_min_peak", s.sun.hdr_min_peak}, {"hdr_min_ratio", s.sun.hdr_min_ratio},
+                {"hdr_fill_fraction", s.sun.hdr_fill_fraction},
                 {"min_ghost_score", s.sun.min_ghost_score}};
     j["horizon"] = {{"min_line_support", s.horizon.min_line_support},
                     {"line_tolerance", s.horizon.line_tolerance}, {"max_roll_deg", s.horizon.max_roll_deg},
@@ -156,7 +158,8 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
                 {"y_px", sc.sun.y}, {"radius_px", sc.sun.radius_px}, {"area_px", sc.sun.area_px},
                 {"clipped", sc.sun.clipped}, {"clipped_fraction", sc.sun.clipped_fraction},
                 {"confidence", sc.sun.confidence}, {"peak_luminance", sc.sun.peak_luminance},
-                {"falloff", sc.sun.falloff}, {"smoothness", sc.sun.smoothness}};
+                {"falloff", sc.sun.falloff}, {"smoothness", sc.sun.smoothness},
+                {"radiance_ratio", sc.sun.radiance_ratio}};
     // The flare ghosts: editable (delete one, or all, to keep them in the relit frames).
     json ghosts = json::array();
     for (const FlareGhost& g : sc.ghosts)
@@ -268,6 +271,7 @@ Status load_scene(const std::string& dir, Scene& sc, bool check_photo, const Exe
         s.sun.peak_luminance = get_or(su, "peak_luminance", 0.0);
         s.sun.falloff = get_or(su, "falloff", 0.0);
         s.sun.smoothness = get_or(su, "smoothness", -1.0);
+        s.sun.radiance_ratio = get_or(su, "radiance_ratio", 0.0);
         s.ghosts.clear();
         if (su.contains("ghosts")) {
             constexpr std::size_t kProfile = FlareGhost::profile_size();

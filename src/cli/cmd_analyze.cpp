@@ -49,6 +49,9 @@ int run_analyze(AnalyzeOptions& o) {
         else
             std::printf("  sun: none (%s; best candidate confidence %.2f)\n",
                         s.sun.mode == analysis::SunMode::none ? "--no-sun" : "not detected", scene.sun.confidence);
+        if (scene.sun.radiance_ratio > 0.0)
+            std::printf("  sun: decided by the HDR photo's radiance: sky peak %.0f times its median (a sun from %.0f)\n",
+                        scene.sun.radiance_ratio, s.sun.hdr_min_ratio);
         for (const analysis::FlareGhost& g : scene.ghosts)
             std::printf("  flare ghost at (%.0f, %.0f), radius %.0f px, score %.1f\n", g.x, g.y, g.radius_px, g.score);
         std::printf("  horizon: %s (confidence %.2f), theta %.2f deg, y %.1f .. %.1f px; camera roll %.2f, pitch %.2f, vfov %.1f deg (%s)\n",

@@ -116,6 +116,12 @@ void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizo
 Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettings& settings,
                   const ExecContext& ctx, SunObservation& obs, ImageF& sun_mask);
 
+/// The sun of a linear HDR photo by its radiance (sun_radiance.cpp), for automatic
+/// detection: false (nothing decided, use detect_sun) when the sky holds no radiance above
+/// settings.hdr_min_peak; otherwise fills `obs` (present or not) and `sun_mask`.
+bool detect_sun_radiance(const ImageF& linear, const ImageF& sky_mask, const SunSettings& settings,
+                         SunObservation& obs, ImageF& sun_mask);
+
 /// The lens-flare ghosts of `sun` on the ground of `linear` (see flare_ghosts.cpp); none
 /// without a clipped sun, or with the sun within 2 % of the diagonal from the image centre
 /// (no axis).

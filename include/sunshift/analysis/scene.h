@@ -40,6 +40,9 @@ struct SunObservation {
     /// rays from the candidate whose glow falls without a single large step (a cloud's edge);
     /// 1 for a click.
     double smoothness = -1.0;
+    /// HDR photos (sun_radiance.cpp): the sky's peak linear luminance over its median; 0 when
+    /// the photo holds no radiance above display white (8-bit) or the sun was clicked.
+    double radiance_ratio = 0.0;
 };
 
 /// A lens-flare ghost of the photo's sun over the foreground (analysis/flare_ghosts.cpp):

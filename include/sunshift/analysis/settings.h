@@ -43,6 +43,13 @@ struct SunSettings {
     double min_falloff = 0.1;
     /// Least glow smoothness of an automatic candidate (sun.cpp), when it can be tested.
     double min_smoothness = 0.15;
+    /// HDR photos (sun_radiance.cpp): a sky with radiance above this (linear; display white
+    /// is 1) is decided by radiance; the sun is there when its peak reaches hdr_min_ratio
+    /// times the sky's median, and its mask holds the connected pixels at hdr_fill_fraction
+    /// of the peak or more.
+    double hdr_min_peak = 1.5;
+    double hdr_min_ratio = 200.0;
+    double hdr_fill_fraction = 0.01;
     /// Look for the sun's lens-flare ghosts on the ground (flare_ghosts.cpp).
     bool ghosts = true;
     /// A ghost's light must stand this far above its surroundings' texture (flare_ghosts.cpp).
