@@ -52,6 +52,22 @@
 // rejected: that cumulus and 6 of the 19 false suns of the UAV ground truth's overcast
 // frames. A linear HDR photo's sun, above 1, clips in the display encoding. (A sunset disc
 // exposed below clipping would be missed; it is rare in JPEGs, and a click finds it.)
+//
+// Where the sun is (automatic only). The fill's centroid is the sun only when the fill is
+// its disc: in an over-exposed sky the fill (96 % of a clipped peak) is a plateau of glare,
+// haze and lit cloud that its seed, the first clipped pixel in scan order, leaves far from
+// the sun (the shared photos' fills were 0.09-0.31 of the width off the suns their sources
+// give). The glare is brightest where the sun is, so the sun is sought as the maximum of the
+// sky's luminance blurred at 1 % of the diagonal (sky only; the ground counts as dark,
+// so the maximum does not sit on a ridge), climbing from the fill's own blurred maximum
+// through pixels at 95 % of it or more, within 10 % of the diagonal of it (a brighter
+// cloud farther off is not the sun's). The blur runs on a box-averaged copy of at most
+// 512 pixels a side (1/4 - 1/8 of a 12 MP photo; the position is that copy's pixel, at
+// most 0.2 % of the diagonal off). The accepted candidate is then filled again from the
+// brightest photo pixel in that copy's pixel, and the sun put at the maximum. On the shared
+// photos' ten suns the median distance to the source's position fell from 0.135 to 0.03 of
+// the width (mean 0.144 to 0.06); two stay where they were (a sun outside the top edge,
+// a sun behind a cumulus' top in a drawing).
 #include <sunshift/analysis/analyze.h>
 
 #include <algorithm>
@@ -229,6 +245,83 @@ double glow_smoothness(const ImageF& display, const ImageF& sky_mask, bool use_m
     return tested >= 8 ? double(smooth) / tested : -1.0;
 }
 
+// Where the sun is (file comment): the maximum of the sky's blurred luminance reached from
+// the fill's blurred maximum; returns a full-resolution pixel (the brightest display pixel of
+// the small copy's pixel found).
+std::pair<int, int> locate_sun(const ImageF& display, const ImageF& sky_mask, bool use_mask,
+                               const ImageF& fill) {
+    const int w = display.width(), h = display.height();
+    const int k = std::max(1, (std::max(w, h) + 511) / 512);
+    const int sw = (w + k - 1) / k, sh = (h + k - 1) / k;
+    // Box average of sky luminance (ground 0) and of the fill, k x k blocks.
+    cv::Mat L(sh, sw, CV_32F, cv::Scalar(0)), F(sh, sw, CV_32F, cv::Scalar(0));
+    for (int y = 0; y < h; ++y) {
+        const float* f = fill.row(y);
+        for (int x = 0; x < w; ++x) {
+            const bool sky = !use_mask || sky_mask.at(x, y, 0) > 0.5f;
+            if (sky) L.at<float>(y / k, x / k) += luma(display.pixel(x, y));
+            if (f[x] > 0.5f) F.at<float>(y / k, x / k) += 1.0f;
+        }
+    }
+    for (int j = 0; j < sh; ++j)
+        for (int i = 0; i < sw; ++i) {
+            const float n = float((std::min(h, (j + 1) * k) - j * k) * (std::min(w, (i + 1) * k) - i * k));
+            L.at<float>(j, i) /= n;
+        }
+    const double sdiag = std::hypot(double(sw), double(sh));
+    cv::GaussianBlur(L, L, cv::Size(0, 0), std::max(0.5, 0.01 * sdiag), 0, cv::BORDER_CONSTANT);
+    // The fill's blurred maximum (first in scan order on ties).
+    float top = -1.0f;
+    int fx = 0, fy = 0;
+    for (int j = 0; j < sh; ++j)
+        for (int i = 0; i < sw; ++i)
+            if (F.at<float>(j, i) > 0.0f && L.at<float>(j, i) > top) {
+                top = L.at<float>(j, i);
+                fx = i;
+                fy = j;
+            }
+    // Climb: the largest value connected to it at >= 95 % of it, within 10 % of the diagonal.
+    const float level = 0.95f * top;
+    const double reach = 0.1 * sdiag;
+    cv::Mat seen(sh, sw, CV_8U, cv::Scalar(0));
+    std::vector<std::pair<int, int>> stack{{fx, fy}};
+    seen.at<std::uint8_t>(fy, fx) = 1;
+    float best = top;
+    int bx = fx, by = fy;
+    while (!stack.empty()) {
+        const auto [i, j] = stack.back();
+        stack.pop_back();
+        const float v = L.at<float>(j, i);
+        if (v > best || (v == best && (j < by || (j == by && i < bx)))) {  // ties: first in scan order
+            best = v;
+            bx = i;
+            by = j;
+        }
+        for (int dj = -1; dj <= 1; ++dj)
+            for (int di = -1; di <= 1; ++di) {
+                const int ni = i + di, nj = j + dj;
+                if (ni < 0 || nj < 0 || ni >= sw || nj >= sh || seen.at<std::uint8_t>(nj, ni)) continue;
+                if (L.at<float>(nj, ni) < level || std::hypot(double(ni - fx), double(nj - fy)) > reach) continue;
+                seen.at<std::uint8_t>(nj, ni) = 1;
+                stack.emplace_back(ni, nj);
+            }
+    }
+    // The brightest sky pixel of that block.
+    int px = std::min(w - 1, bx * k + k / 2), py = std::min(h - 1, by * k + k / 2);
+    float peak = -1.0f;
+    for (int y = by * k; y < std::min(h, (by + 1) * k); ++y)
+        for (int x = bx * k; x < std::min(w, (bx + 1) * k); ++x) {
+            if (use_mask && sky_mask.at(x, y, 0) <= 0.5f) continue;
+            const float l = luma(display.pixel(x, y));
+            if (l > peak) {
+                peak = l;
+                px = x;
+                py = y;
+            }
+        }
+    return {px, py};
+}
+
 // The core colour test of the file comment: does any pixel of the fill have its red channel
 // at the clip level?
 bool red_clipped(const ImageF& display, const ImageF& mask, double clip_level) {
@@ -363,8 +456,19 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
         const bool smooth = cand.smoothness < 0.0 || cand.smoothness >= s.min_smoothness;
         if (cand.falloff >= s.min_falloff && smooth && red_clipped(display, cand_mask, s.clip_level) &&
             (c == 0 || runner_up_ok())) {
-            obs = cand;
-            sun_mask = std::move(cand_mask);
+            // The sun where its glare peaks (file comment), its mask the fill from there; the
+            // tests' figures stay the candidate's.
+            const auto [sx, sy] = locate_sun(display, sky_mask, use_mask, cand_mask);
+            SunObservation at;
+            ImageF at_mask;
+            fill_from_seed(display, sx, sy, s, at, at_mask);
+            at.x = sx + 0.5;
+            at.y = sy + 0.5;
+            at.confidence = cand.confidence;
+            at.falloff = cand.falloff;
+            at.smoothness = cand.smoothness;
+            obs = at;
+            sun_mask = std::move(at_mask);
             obs.source = "auto";
             return Status::ok();
         }

@@ -112,9 +112,21 @@ TEST_CASE("real photos: a sun outscored by a brighter blob on shape is still fou
     const Scene sc = analyse("sun_glare_bright_clouds_mountain_lake_01.jpg");
     REQUIRE(sc.sun.present);
     CHECK(sc.sun.source == "auto");
-    CHECK(sc.sun.x / sc.width == Approx(0.30).margin(0.05));
-    CHECK(sc.sun.y / sc.height == Approx(0.13).margin(0.05));
+    // Its source puts the sun just above the top edge at x 0.42: the glare's peak is found
+    // within 0.12 of the width of it, in the top fifth (the fill's centroid was at 0.30).
+    CHECK(sc.sun.x / sc.width == Approx(0.42).margin(0.12));
+    CHECK(sc.sun.y / sc.height < 0.2);
     CHECK(sc.sun.falloff >= 0.1);
+}
+
+TEST_CASE("real photos: the sun is put where its glare peaks, not at the centre of the clipped plateau", "[analysis][photos][sun]") {
+    // Midday over a city: the sun-star at (0.50, 0.14) per its source, inside a clipped glare
+    // that a fill of 96 % of the peak follows down into the haze (its centroid was at 0.38,
+    // 0.34, 0.23 of the width off).
+    const Scene sc = analyse("sun_visible_midday_clear_01.jpg");
+    REQUIRE(sc.sun.present);
+    CHECK(std::hypot(sc.sun.x / sc.width - 0.50, sc.sun.y / sc.height - 0.14) < 0.07);
+    CHECK(sc.sun_mask.at(int(sc.sun.x), int(sc.sun.y), 0) == 1.0f);  // the mask holds the sun
 }
 
 TEST_CASE("real photos: a lit cumulus top is no sun: its brightness ends at the cloud's edge", "[analysis][photos][sun]") {
