@@ -244,6 +244,21 @@ TEST_CASE("analysis is bit-identical for 1 and 2 threads and any tile size", "[a
     CHECK(a.horizon.rho_px == b.horizon.rho_px);
 }
 
+TEST_CASE("the sun's detection and position are bit-identical for 1 and 2 threads and any tile size", "[analysis][determinism][sun]") {
+    // A photo whose sun is found and then moved to where its glare peaks.
+    io::LoadedImage img;
+    REQUIRE(io::read_image(test::photo("sun_glare_bright_clouds_mountain_lake_01.jpg").string(), img).is_ok());
+    Scene a, b;
+    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(ExecSettings{1, 64, 3}), a).is_ok());
+    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(ExecSettings{2, 24, 3}), b).is_ok());
+    REQUIRE(a.sun.present);
+    CHECK(a.sun.x == b.sun.x);
+    CHECK(a.sun.y == b.sun.y);
+    CHECK(a.sun.radius_px == b.sun.radius_px);
+    CHECK(a.sun.falloff == b.sun.falloff);
+    CHECK(a.sun_mask == b.sun_mask);
+}
+
 namespace {
 void write_depth(const fs::path& p, int w, int h, float value, bool with_nan = false) {
     auto out = OIIO::ImageOutput::create("openexr");
