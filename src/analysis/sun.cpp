@@ -65,9 +65,10 @@
 // 512 pixels a side (1/4 - 1/8 of a 12 MP photo; the position is that copy's pixel, at
 // most 0.2 % of the diagonal off). The accepted candidate is then filled again from the
 // brightest photo pixel in that copy's pixel, and the sun put at the maximum. On the shared
-// photos' ten suns the median distance to the source's position fell from 0.135 to 0.03 of
-// the width (mean 0.144 to 0.06); two stay where they were (a sun outside the top edge,
-// a sun behind a cumulus' top in a drawing).
+// photos' ten suns the distance to the position their sources give fell from a median of
+// 0.135 to 0.033 of the frame (mean 0.144 to 0.057); two stay far off: a sun just outside
+// the top edge (0.18: its glare's peak inside the frame is taken) and a glare behind trees
+// on the frozen lake (0.14).
 #include <sunshift/analysis/analyze.h>
 
 #include <algorithm>
@@ -76,6 +77,8 @@
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
+
+#include "analysis/sun_fill.h"
 
 namespace sunshift::analysis {
 namespace {
@@ -88,37 +91,9 @@ void fill_from_seed(const ImageF& display, int sx, int sy, const SunSettings& s,
     const float peak = luma(display.pixel(sx, sy));
     const float level = float(s.fill_fraction) * peak;
     const double max_r = 0.1 * std::hypot(double(w), double(h));
-    cv::Mat m(h, w, CV_8U, cv::Scalar(0));
-    std::vector<std::pair<int, int>> stack{{sx, sy}};
-    m.at<std::uint8_t>(sy, sx) = 255;
-    while (!stack.empty()) {
-        const auto [x, y] = stack.back();
-        stack.pop_back();
-        for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-                const int nx = x + dx, ny = y + dy;
-                if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-                std::uint8_t& v = m.at<std::uint8_t>(ny, nx);
-                if (v) continue;
-                if (std::hypot(double(nx - sx), double(ny - sy)) > max_r) continue;
-                if (luma(display.pixel(nx, ny)) < level) continue;
-                v = 255;
-                stack.emplace_back(nx, ny);
-            }
-    }
-    // Closing (radius 2) then hole fill: background not reachable from the mask's bounding
-    // box border is a hole.
-    const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
-    cv::morphologyEx(m, m, cv::MORPH_CLOSE, k);
-    const cv::Rect box = cv::boundingRect(m);
-    cv::Mat sub = m(box).clone();
-    cv::Mat padded;
-    cv::copyMakeBorder(sub, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-    cv::floodFill(padded, cv::Point(0, 0), cv::Scalar(128));
-    for (int y = 0; y < sub.rows; ++y)
-        for (int x = 0; x < sub.cols; ++x)
-            if (padded.at<std::uint8_t>(y + 1, x + 1) == 0) sub.at<std::uint8_t>(y, x) = 255;
-    sub.copyTo(m(box));
+    cv::Rect box;
+    const cv::Mat m = fill_region(w, h, sx, sy, max_r,
+                                  [&](int x, int y) { return luma(display.pixel(x, y)) >= level; }, box);
 
     sun_mask = ImageF(w, h, 1, 0.0f);
     double sx_sum = 0, sy_sum = 0;

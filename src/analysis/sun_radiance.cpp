@@ -27,6 +27,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "analysis/sun_fill.h"
+
 namespace sunshift::analysis {
 namespace {
 
@@ -72,34 +74,14 @@ bool detect_sun_radiance(const ImageF& linear, const ImageF& sky_mask, const Sun
     // The fill around the peak.
     const double level = std::max(s.hdr_fill_fraction * peak, 30.0 * median);
     const double max_r = 0.1 * std::hypot(double(w), double(h));
-    cv::Mat m(h, w, CV_8U, cv::Scalar(0));
-    std::vector<std::pair<int, int>> stack{{px, py}};
-    m.at<std::uint8_t>(py, px) = 255;
-    while (!stack.empty()) {
-        const auto [x, y] = stack.back();
-        stack.pop_back();
-        for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-                const int nx = x + dx, ny = y + dy;
-                if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-                std::uint8_t& v = m.at<std::uint8_t>(ny, nx);
-                if (v || std::hypot(double(nx - px), double(ny - py)) > max_r) continue;
-                if (luminance(linear.pixel(nx, ny)) < level) continue;
-                v = 255;
-                stack.emplace_back(nx, ny);
-            }
-    }
-    const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5));
-    cv::morphologyEx(m, m, cv::MORPH_CLOSE, k);
-    const cv::Rect box = cv::boundingRect(m);
-    cv::Mat padded;
-    cv::copyMakeBorder(m(box), padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-    cv::floodFill(padded, cv::Point(0, 0), cv::Scalar(128));
+    cv::Rect box;
+    const cv::Mat m = fill_region(w, h, px, py, max_r,
+                                  [&](int x, int y) { return luminance(linear.pixel(x, y)) >= level; }, box);
     double sx = 0, sy = 0;
     std::int64_t area = 0, clipped = 0;
     for (int y = box.y; y < box.y + box.height; ++y)
         for (int x = box.x; x < box.x + box.width; ++x) {
-            if (padded.at<std::uint8_t>(y - box.y + 1, x - box.x + 1) == 128) continue;  // outside
+            if (!m.at<std::uint8_t>(y, x)) continue;
             sun_mask.at(x, y, 0) = 1.0f;
             sx += x + 0.5;
             sy += y + 0.5;
