@@ -560,12 +560,16 @@ TEST_CASE("the photo's glare veil over the foreground: bounded, on the ground ne
             const int x = veil.x0 + i, y = veil.y0 + j;
             const float* v = veil.values.pixel(i, j);
             const float a = alpha.at(x, y, 0);
+            // The bound eases to 0 over the halo's taper (6 to 8 sun radii, 0.75 R to R):
+            // no edge at R.
+            const double d = std::hypot(x + 0.5 - p.scene.sun.x, y + 0.5 - p.scene.sun.y);
+            const double u = std::clamp((r - d) / (0.25 * r), 0.0, 1.0);
+            const float taper = float(u * u * (3.0 - 2.0 * u));
             for (int c = 0; c < 3; ++c) {
                 REQUIRE(v[c] >= 0.0f);
-                REQUIRE(v[c] <= 0.7f * std::max(0.0f, p.img.rgb.at(x, y, c)) * (1.0f - a) + 1e-6f);
+                REQUIRE(v[c] <= 0.7f * taper * std::max(0.0f, p.img.rgb.at(x, y, c)) * (1.0f - a) + 1e-5f);
             }
             if (a > 0.01f) continue;
-            const double d = std::hypot(x + 0.5 - p.scene.sun.x, y + 0.5 - p.scene.sun.y);
             const double l = luminance(v);
             if (d < 0.25 * r) { near += l; near_n += 1; }
             if (d > 0.75 * r) { far += l; far_n += 1; }
@@ -575,6 +579,13 @@ TEST_CASE("the photo's glare veil over the foreground: bounded, on the ground ne
     INFO("mean veil near the sun " << near / near_n << ", far " << far / far_n);
     CHECK(near / near_n > 0.01);
     CHECK(near / near_n > 3.0 * far / far_n);
+    // The same sun found by an HDR photo's radiance: what rings it is the sky's aureole, not
+    // the camera's veil, and the ground keeps all of its light.
+    analysis::Scene hdr = p.scene;
+    hdr.sun.radiance_ratio = 500.0;
+    RelightPlan hdr_plan;
+    REQUIRE(make_plan(p.img.rgb, hdr, sky, RelightSettings{}, ExecContext(), hdr_plan, nullptr, &test::cloud_resources()).is_ok());
+    for (float v : hdr_plan.data().glare_foreground.values.data()) REQUIRE(v == 0.0f);
 }
 
 TEST_CASE("the photo's flare ghost leaves the ground once the sun moves, and only then", "[render][glare][ghosts]") {

@@ -604,14 +604,22 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
                     g[0] = g[1] = g[2] = 0.0f;
                     const float a = alpha.at(x, y, 0);
                     // The veil over the foreground: the halo's ring value, at most 70 % of
-                    // the pixel (the ground under it keeps its own light).
+                    // the pixel (the ground under it keeps its own light), that bound eased to
+                    // 0 with the halo's taper (6 r to R): an HDR photo's aureole, thousands of
+                    // times the ground, is over the bound up to R and took 70 % off a disc of
+                    // ground with a hard edge at R. None over an HDR photo's ground (its sun
+                    // found by radiance): what rings its sun there is the sky's own aureole,
+                    // recorded, not the camera's veil, and the ground under it is unveiled.
                     float* gf = of + 3 * (x - gx0);
                     gf[0] = gf[1] = gf[2] = 0.0f;
-                    const int fbin = a < 1.0f ? ring_of(x, y) : -1;
-                    if (fbin >= 0)
+                    const int fbin = a < 1.0f && sc.sun.radiance_ratio <= 0.0 ? ring_of(x, y) : -1;
+                    if (fbin >= 0) {
+                        const double u = std::clamp((r_out - dist(x, y)) / (r_out - r_taper), 0.0, 1.0);
+                        const float bound = 0.7f * float(u * u * (3.0 - 2.0 * u));
                         for (int c = 0; c < 3; ++c)
                             gf[c] = (1.0f - a) * std::min(halo[std::size_t(fbin) * 3 + std::size_t(c)],
-                                                          0.7f * std::max(0.0f, photo.at(x, y, c)));
+                                                          bound * std::max(0.0f, photo.at(x, y, c)));
+                    }
                     const int bin = a > 0.0f ? ring_of(x, y) : -1;
                     if (bin < 0) continue;
                     float bg[3];
