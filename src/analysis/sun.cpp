@@ -85,8 +85,10 @@ namespace {
 
 inline float luma(const float* p) { return 0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2]; }
 
+// Also counts, in *red_clipped, the fill's pixels whose red channel is at the clip level
+// (the core colour test of the file comment).
 void fill_from_seed(const ImageF& display, int sx, int sy, const SunSettings& s,
-                    SunObservation& obs, ImageF& sun_mask) {
+                    SunObservation& obs, ImageF& sun_mask, std::int64_t* red_clipped = nullptr) {
     const int w = display.width(), h = display.height();
     const float peak = luma(display.pixel(sx, sy));
     const float level = float(s.fill_fraction) * peak;
@@ -97,7 +99,7 @@ void fill_from_seed(const ImageF& display, int sx, int sy, const SunSettings& s,
 
     sun_mask = ImageF(w, h, 1, 0.0f);
     double sx_sum = 0, sy_sum = 0;
-    std::int64_t area = 0, clipped = 0;
+    std::int64_t area = 0, clipped = 0, red = 0;
     float brightest = 0.0f;
     for (int y = box.y; y < box.y + box.height; ++y)
         for (int x = box.x; x < box.x + box.width; ++x) {
@@ -108,6 +110,7 @@ void fill_from_seed(const ImageF& display, int sx, int sy, const SunSettings& s,
             ++area;
             const float* p = display.pixel(x, y);
             if (std::max({p[0], p[1], p[2]}) >= float(s.clip_level)) ++clipped;
+            if (p[0] >= float(s.clip_level)) ++red;
             brightest = std::max(brightest, luma(p));
         }
     obs.present = true;
@@ -118,6 +121,7 @@ void fill_from_seed(const ImageF& display, int sx, int sy, const SunSettings& s,
     obs.clipped_fraction = double(clipped) / double(area);
     obs.clipped = obs.clipped_fraction > 0.5;
     obs.peak_luminance = brightest;
+    if (red_clipped) *red_clipped = red;
 }
 
 // The glow test of the file comment: the lower of the two scales' scores, or 0 when the
@@ -297,17 +301,6 @@ std::pair<int, int> locate_sun(const ImageF& display, const ImageF& sky_mask, bo
     return {px, py};
 }
 
-// The core colour test of the file comment: does any pixel of the fill have its red channel
-// at the clip level?
-bool red_clipped(const ImageF& display, const ImageF& mask, double clip_level) {
-    for (int y = 0; y < display.height(); ++y) {
-        const float* m = mask.row(y);
-        for (int x = 0; x < display.width(); ++x)
-            if (m[x] > 0.5f && display.pixel(x, y)[0] >= float(clip_level)) return true;
-    }
-    return false;
-}
-
 }  // namespace
 
 Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettings& s,
@@ -413,7 +406,8 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
                 }
         SunObservation cand;
         ImageF cand_mask;
-        fill_from_seed(display, bx, by, s, cand, cand_mask);
+        std::int64_t red = 0;
+        fill_from_seed(display, bx, by, s, cand, cand_mask, &red);
         cand.confidence = ranked[c].first;
         cand.falloff = glow_falloff(display, sky_mask, use_mask, cand.x, cand.y, cand.radius_px);
         if (c == 0) first_falloff = cand.falloff;
@@ -429,7 +423,7 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
                    fill_roundness(cand_mask, bx - reach, by - reach, bx + reach + 1, by + reach + 1) >= 0.5;
         };
         const bool smooth = cand.smoothness < 0.0 || cand.smoothness >= s.min_smoothness;
-        if (cand.falloff >= s.min_falloff && smooth && red_clipped(display, cand_mask, s.clip_level) &&
+        if (cand.falloff >= s.min_falloff && smooth && red > 0 &&
             (c == 0 || runner_up_ok())) {
             // The sun where its glare peaks (file comment), its mask the fill from there; the
             // tests' figures stay the candidate's.
