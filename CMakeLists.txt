@@ -35,6 +35,7 @@ if(SUNSHIFT_BUILD_BENCH)
 endif()
 if(SUNSHIFT_BUILD_EXAMPLES)
     add_subdirectory(examples)
+    add_subdirectory(tools)
 endif()
 
 include(sunshift_install)

@@ -29,6 +29,16 @@ double mask_agreement(const ImageF& a, const ImageF& b, const ImageF& within) {
     return counted == 0 ? 1.0 : double(agree) / double(counted);
 }
 
+ImageF scored_pixels(const ImageF& truth, const ImageF& within) {
+    ImageF out(truth.width(), truth.height(), 1, 0.0f);
+    for (std::size_t i = 0; i < out.data().size(); ++i) {
+        const float t = truth.data()[i];
+        const bool in = within.empty() || (i < within.data().size() && within.data()[i] > 0.5f);
+        out.data()[i] = in && (t <= 0.25f || t >= 0.75f) ? 1.0f : 0.0f;
+    }
+    return out;
+}
+
 double Line::roll_deg() const { return std::atan(slope) * 180.0 / std::numbers::pi; }
 
 Line horizon_line(const Scene& sc) {

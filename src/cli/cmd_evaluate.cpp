@@ -35,7 +35,8 @@ struct EvaluateOptions {
     int limit = 0;
 };
 
-// A ground-truth mask as 1 (in) / 0, thresholded at half of the display range.
+// A ground-truth mask as its display-encoded grey in [0, 1]: the scores threshold it at 0.5,
+// and a cloud mask's mid-grey (128) means "unscored" (analysis::scored_pixels).
 Status read_mask(const fs::path& p, ImageF& mask, const ExecContext& ctx) {
     io::LoadedImage img;
     SUNSHIFT_RETURN_IF_ERROR(io::read_image(p.string(), img, {}, ctx));
@@ -44,7 +45,7 @@ Status read_mask(const fs::path& p, ImageF& mask, const ExecContext& ctx) {
     for (int y = 0; y < mask.height(); ++y)
         for (int x = 0; x < mask.width(); ++x) {
             const double l = luminance(img.rgb.pixel(x, y));
-            mask.at(x, y, 0) = (display ? linear_to_srgb(l) : l) > 0.5 ? 1.0f : 0.0f;
+            mask.at(x, y, 0) = float(std::clamp(display ? linear_to_srgb(l) : l, 0.0, 1.0));
         }
     return Status::ok();
 }
@@ -128,7 +129,8 @@ int run_evaluate(EvaluateOptions& o) {
             if (int rc = report(read_mask(root / "masks_cloud" / (stem + ".png"), cloud_truth, ctx))) return rc;
             if (cloud_truth.width() != scene.width || cloud_truth.height() != scene.height)
                 return report(Status::bad_input((root / "masks_cloud" / (stem + ".png")).string() + ": not the photo's size"));
-            sc.cloud_accuracy = analysis::mask_agreement(scene.cloud_binary, cloud_truth, sky_truth);
+            sc.cloud_accuracy =
+                analysis::mask_agreement(scene.cloud_binary, cloud_truth, analysis::scored_pixels(cloud_truth, sky_truth));
         }
         if (!o.common.quiet && !o.json) std::fprintf(stderr, "evaluate: %zu/%zu %s\n", k + 1, files.size(), sc.name.c_str());
         scores.push_back(sc);
@@ -210,7 +212,7 @@ RunFn add_evaluate_command(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand(
         "evaluate",
         "Score the analysis against a ground-truth folder: images/, masks_sky/ (255 = sky), masks_cloud/ "
-        "(255 = cloud), label.csv (filename,slope,offset: horizon y = slope x + offset x height)");
+        "(255 = cloud, 128 = unscored), label.csv (filename,slope,offset: horizon y = slope x + offset x height)");
     cmd->add_option("dir", o->dir, "Ground-truth folder")->required();
     cmd->add_flag("--json", o->json, "Print JSON instead of the table");
     cmd->add_option("--limit", o->limit, "Score only the first N photos (by name)");

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -29,6 +30,28 @@ TEST_CASE("mask IoU and agreement of known shapes", "[analysis][evaluate]") {
     CHECK(mask_agreement(a, b) == Approx(0.3));
     CHECK(mask_agreement(a, b, within) == Approx(0.3));
     CHECK(mask_agreement(a, a, within) == 1.0);
+}
+
+TEST_CASE("a three-level truth mask scores only its black and white pixels", "[analysis][evaluate]") {
+    // truth: columns 0-3 clear (0), 4-5 unscored (mid-grey), 6-9 cloud (1); within: rows 0-2.
+    ImageF truth(10, 4, 1, 0.0f), within(10, 4, 1, 0.0f), estimate(10, 4, 1, 0.0f);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 10; ++x) {
+            truth.at(x, y, 0) = x < 4 ? 0.0f : x < 6 ? 128.0f / 255.0f : 1.0f;
+            within.at(x, y, 0) = y < 3 ? 1.0f : 0.0f;
+            estimate.at(x, y, 0) = x >= 3 ? 1.0f : 0.0f;  // wrong at column 3 and in the grey band
+        }
+    const ImageF scored = scored_pixels(truth, within);
+    double n = 0;
+    for (float v : scored.data()) n += v;
+    CHECK(n == 8 * 3);
+    CHECK(scored.at(4, 0, 0) == 0.0f);
+    CHECK(scored.at(0, 3, 0) == 0.0f);
+    CHECK(scored_pixels(truth).at(0, 3, 0) == 1.0f);
+    // Column 3 is the one scored error of 8 per row; the grey band's disagreement is not counted.
+    CHECK(mask_agreement(estimate, truth, scored) == Approx(7.0 / 8.0));
+    // Unmasked, the grey (128/255 > 0.5) would count as cloud: 9 of 10 agree.
+    CHECK(mask_agreement(estimate, truth, within) == Approx(9.0 / 10.0));
 }
 
 TEST_CASE("horizon errors: roll as lines (modulo 180 degrees), height at the centre column", "[analysis][evaluate]") {
@@ -105,4 +128,41 @@ TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][e
     const test::RunResult bad = test::run_cli("evaluate " + test::quote(dir + "/images"));
     CHECK(bad.exit_code == 2);
     CHECK(bad.err.find("no images/ folder") != std::string::npos);
+}
+
+TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis][evaluate][cli]") {
+    // Six hand-checked cloud masks (tests/data/groundtruth/clouds/README.md). Today: glare
+    // 0.980, lighthouse 0.926, kite 0.826, palm island 0.727 (its cumulus blocks are called
+    // ground by the sky mask), the rays' dark deck 0.357 and the dusk cumulus 0.346 (HYTA
+    // calls dark grey-blue cloud clear; the dusk photo is also split into sky and ground).
+    const std::string dir = (std::filesystem::path(SUNSHIFT_TEST_SOURCE_DIR) / "data" / "groundtruth" / "clouds").string();
+    const test::RunResult r = test::run_cli("evaluate --json -q " + test::quote(dir));
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    REQUIRE(j["images"].size() == 6);
+    std::map<std::string, double> acc;
+    std::map<std::string, bool> split;
+    for (const auto& im : j["images"]) {
+        REQUIRE(!im["cloud_accuracy"].is_null());
+        acc[im["name"].get<std::string>()] = im["cloud_accuracy"].get<double>();
+        split[im["name"].get<std::string>()] = im["sky_only_split"].get<bool>();
+    }
+    CHECK(acc["sky_only_sun_glare_behind_cumulus_01.jpg"] >= 0.95);
+    CHECK(acc["scattered_clouds_lighthouse_sea_01.jpg"] >= 0.88);
+    CHECK(acc["sky_only_cirrus_cumulus_kite_01.jpg"] >= 0.78);
+    CHECK(acc["cumulus_sea_palm_island_01.jpg"] >= 0.65);
+    CHECK(!split["sky_only_sun_glare_behind_cumulus_01.jpg"]);
+    CHECK(!split["sky_only_cirrus_cumulus_kite_01.jpg"]);
+    CHECK(!split["sky_only_sun_behind_clouds_rays_01.jpg"]);
+    CHECK(j["summary"]["cloud_accuracy"]["n"] == 6);
+    CHECK(j["summary"]["sky_iou"]["n"] == 4);  // the two landscapes have no sky mask
+    // The texture correction where it helps: the lighthouse's small low-contrast cumulus
+    // (0.926 with it, 0.825 without). It costs the kite (0.826 against 0.903: faint cirrus the
+    // truth calls clear) and the glare photo (0.980 against 0.998: sensor noise at the rims).
+    const test::RunResult plain = test::run_cli("evaluate --json -q --no-cloud-texture " + test::quote(dir));
+    REQUIRE(plain.exit_code == 0);
+    for (const auto& im : nlohmann::json::parse(plain.out)["images"])
+        if (im["name"] == "scattered_clouds_lighthouse_sea_01.jpg")
+            CHECK(im["cloud_accuracy"].get<double>() < acc["scattered_clouds_lighthouse_sea_01.jpg"] - 0.05);
 }

@@ -27,6 +27,12 @@ double mask_iou(const ImageF& a, const ImageF& b);
 /// where `within` > 0.5 (every pixel when `within` is empty). No pixel counted: 1.
 double mask_agreement(const ImageF& a, const ImageF& b, const ImageF& within = {});
 
+/// The pixels a three-level truth mask scores: 1 where `truth` is at most 0.25 or at least
+/// 0.75 (0 or 1 after thresholding at 0.5) and `within` > 0.5 (or `within` is empty), 0
+/// where it is mid-grey (an annotator's "unscored": thin or ambiguous cloud, an object in the
+/// sky, the ground of a landscape) or outside `within`.
+ImageF scored_pixels(const ImageF& truth, const ImageF& within = {});
+
 /// A straight horizon: y = slope x + intercept (pixels, y down).
 struct Line {
     double slope = 0.0, intercept_px = 0.0;
