@@ -15,6 +15,7 @@ add_library(sunshift_lib STATIC
     analysis/bundle.cpp
     analysis/clouds.cpp
     analysis/cloud_texture.cpp
+    analysis/cloud_shade.cpp
     analysis/depth.cpp
     analysis/evaluate.cpp
     analysis/flare_ghosts.cpp

@@ -60,6 +60,8 @@ Status validate(const AnalysisSettings& s) {
     SUNSHIFT_RETURN_IF_ERROR(range("sun HDR min ratio", s.sun.hdr_min_ratio, 1.0, 1e9));
     SUNSHIFT_RETURN_IF_ERROR(range("sun HDR fill fraction", s.sun.hdr_fill_fraction, 1e-6, 1.0));
     SUNSHIFT_RETURN_IF_ERROR(range("cloud texture factor", s.clouds.texture_factor, 1.01, 100.0));
+    SUNSHIFT_RETURN_IF_ERROR(range("cloud shade ratio", s.clouds.shade_ratio, 0.01, 0.99));
+    SUNSHIFT_RETURN_IF_ERROR(range("cloud shade edge", s.clouds.shade_edge, 0.01, 1e6));
     SUNSHIFT_RETURN_IF_ERROR(range("depth camera height", s.depth.camera_height_m, 0.01, 10000.0));
     SUNSHIFT_RETURN_IF_ERROR(range("depth max distance", s.depth.max_distance_m, 10.0, 1e7));
     if (!(s.depth.f_end > 0 && s.depth.f_end < s.depth.c_start && s.depth.c_start <= s.depth.c_end &&
@@ -146,6 +148,7 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
         ScopedTimer t(timings, "Clouds (HYTA)");
         sc.clouds = detect_clouds(display, sc.sky_mask, s.clouds, ctx, sc.cloud_binary);
         correct_clouds_by_texture(display, sc.sky_mask, s.clouds, ctx, sc.cloud_binary, sc.clouds);
+        correct_clouds_by_shade(display, sc.sky_mask, s.clouds, ctx, sc.cloud_binary, sc.clouds);
         // The sun is white (lambda_N ~ 0) but is not a cloud.
         for (std::size_t i = 0; i < sc.cloud_binary.size(); ++i)
             if (sc.sun_mask.data()[i] > 0.5f) sc.cloud_binary.data()[i] = 0.0f;

@@ -100,7 +100,8 @@ json settings_json(const AnalysisSettings& s) {
     j["clouds"] = {{"unimodal_std", s.clouds.unimodal_std}, {"unimodal_tau", s.clouds.unimodal_tau},
                    {"histogram_bins", s.clouds.histogram_bins}, {"blur_sigma", s.clouds.blur_sigma},
                    {"noise_scale", s.clouds.noise_scale}, {"noise_octaves", s.clouds.noise_octaves},
-                   {"texture", s.clouds.texture}, {"texture_factor", s.clouds.texture_factor}};
+                   {"texture", s.clouds.texture}, {"texture_factor", s.clouds.texture_factor},
+                   {"shade", s.clouds.shade}, {"shade_ratio", s.clouds.shade_ratio}, {"shade_edge", s.clouds.shade_edge}};
     if (s.clouds.threshold) j["clouds"]["threshold"] = *s.clouds.threshold;
     const char* kinds[] = {"metric", "inverse", "relative"};
     const char* sources[] = {"classical", "file", "model"};
@@ -180,7 +181,9 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
     j["clouds"] = {{"threshold", sc.clouds.threshold}, {"method", sc.clouds.method},
                    {"ratio_std", sc.clouds.ratio_std}, {"cloud_fraction", sc.clouds.cloud_fraction},
                    {"texture_applied", sc.clouds.texture_applied}, {"clear_texture", sc.clouds.clear_texture},
-                   {"texture_to_cloud", sc.clouds.to_cloud_px}};
+                   {"texture_to_cloud", sc.clouds.to_cloud_px}, {"shade_applied", sc.clouds.shade_applied},
+                   {"shade_contrast", sc.clouds.shade_contrast}, {"shade_edge", sc.clouds.shade_edge},
+                   {"shade_to_cloud", sc.clouds.shade_to_cloud_px}};
     j["depth"] = {{"source", sc.depth_info.source}, {"near_m", sc.depth_info.near_m}, {"far_m", sc.depth_info.far_m}};
     j["statistics"] = {{"sky_mean_rgb", sc.stats.sky_mean}, {"foreground_mean_rgb", sc.stats.foreground_mean},
                        {"sky_lab_mean", sc.stats.sky_lab_mean}, {"sky_lab_std", sc.stats.sky_lab_std},
@@ -319,6 +322,10 @@ Status load_scene(const std::string& dir, Scene& sc, bool check_photo, const Exe
             s.clouds.texture_applied = get_or(c, "texture_applied", false);
             s.clouds.clear_texture = get_or(c, "clear_texture", 0.0);
             s.clouds.to_cloud_px = get_or<std::int64_t>(c, "texture_to_cloud", 0);
+            s.clouds.shade_applied = get_or(c, "shade_applied", false);
+            s.clouds.shade_contrast = get_or(c, "shade_contrast", 0.0);
+            s.clouds.shade_edge = get_or(c, "shade_edge", 0.0);
+            s.clouds.shade_to_cloud_px = get_or<std::int64_t>(c, "shade_to_cloud", 0);
         }
         if (j.contains("statistics")) {
             const json& st = j["statistics"];

@@ -37,6 +37,8 @@ void add_analysis_options(CLI::App& cmd_ref, AnalysisOptions& o) {
         ->each([&o](const std::string&) { o.cloud_threshold_given = true; });
     cmd->add_flag("--no-cloud-texture", o.no_cloud_texture,
                   "Clouds by HYTA's colour test only (no texture correction: textured grey-blue sky is cloud)");
+    cmd->add_flag("--no-cloud-shade", o.no_cloud_shade,
+                  "No shade correction (otherwise sky far darker in blue than the clear sky beside it, across a sharp edge, is cloud: shaded bases, dark decks)");
     cmd->add_option("--depth", o.settings.depth.file, "Depth map to use (any format OIIO reads)");
     cmd->add_option("--depth-kind", o.depth_kind, "What --depth/--depth-model values are")
         ->check(CLI::IsMember({"metric", "inverse", "relative"}));
@@ -51,7 +53,7 @@ void add_analysis_options(CLI::App& cmd_ref, AnalysisOptions& o) {
 }
 
 bool analysis_options_given(const CLI::App& cmd) {
-    for (const char* name : {"--sun", "--no-sun", "--horizon", "--horizon-angle", "--horizon-height", "--vfov", "--sky-blue-reset", "--sky-median", "--sky-gamma", "--no-sky-refine", "--no-sky-extend", "--no-sky-path", "--no-sky-haze", "--no-ghosts", "--cloud-threshold", "--no-cloud-texture", "--depth", "--depth-kind", "--depth-model", "--depth-model-size", "--camera-height", "--max-megapixels"})
+    for (const char* name : {"--sun", "--no-sun", "--horizon", "--horizon-angle", "--horizon-height", "--vfov", "--sky-blue-reset", "--sky-median", "--sky-gamma", "--no-sky-refine", "--no-sky-extend", "--no-sky-path", "--no-sky-haze", "--no-ghosts", "--cloud-threshold", "--no-cloud-texture", "--no-cloud-shade", "--depth", "--depth-kind", "--depth-model", "--depth-model-size", "--camera-height", "--max-megapixels"})
         if (cmd.count(name) > 0) return true;
     return false;
 }
@@ -82,6 +84,7 @@ Status resolve_analysis(AnalysisOptions& o) {
     if (o.no_ghosts) s.sun.ghosts = false;
     if (o.cloud_threshold_given) s.clouds.threshold = o.cloud_threshold;
     if (o.no_cloud_texture) s.clouds.texture = false;
+    if (o.no_cloud_shade) s.clouds.shade = false;
     if (!s.depth.file.empty() && !s.depth.model.empty())
         return Status::invalid_argument("--depth and --depth-model exclude each other");
     if (!s.depth.file.empty()) s.depth.source = analysis::DepthSource::file;

@@ -26,6 +26,7 @@ struct AnalysisOptions {
     double cloud_threshold = 0.0;
     bool cloud_threshold_given = false;
     bool no_cloud_texture = false;
+    bool no_cloud_shade = false;
     std::string depth_kind;
     io::ReadSettings read;
     analysis::AnalysisSettings settings;

@@ -161,3 +161,87 @@ TEST_CASE("texture correction: textured grey-blue cloud that HYTA calls clear be
     CHECK(!st3.texture_applied);
     for (float v : all.data()) REQUIRE(v == 1.0f);
 }
+
+namespace {
+// A 200 x 120 sky, display-encoded, B / R 1.6 everywhere (HYTA: all clear). `kind`:
+//  0: a smooth vertical gradient of blue 150 -> 210, and a smooth dark grey-blue cloud disc
+//     (blue 60, as blue as the sky relative to red) with a sharp 2-pixel edge;
+//  1: the same sky darkening smoothly from 210 to 40 (a twilight gradient of a larger
+//     contrast, no edge);
+//  2: a deep saturated blue (blue 120, R 40) with a whitish aureole (blue 240, R 200) in a
+//     sharp-edged disc: the dark side is the more saturated one.
+ImageF shade_sky(int kind) {
+    ImageF img(200, 120, 3);
+    for (int y = 0; y < 120; ++y)
+        for (int x = 0; x < 200; ++x) {
+            double b = 150.0 + 0.5 * y, r = b / 1.6;
+            const double d = std::hypot(x - 120.0, y - 60.0);
+            const double in = std::clamp((30.0 - d) / 2.0 + 0.5, 0.0, 1.0);
+            if (kind == 0) {
+                b = (1 - in) * b + in * 60.0;
+                r = b / 1.25;
+            } else if (kind == 1) {
+                b = 210.0 - 170.0 * x / 199.0;
+                r = b / 1.6;
+            } else {
+                b = (1 - in) * 120.0 + in * 240.0;
+                r = (1 - in) * 40.0 + in * 200.0;
+            }
+            float* p = img.pixel(x, y);
+            p[0] = float(std::round(r) / 255.0);
+            p[1] = float(std::round(0.5 * (r + b)) / 255.0);
+            p[2] = float(std::round(b) / 255.0);
+        }
+    return img;
+}
+}  // namespace
+
+TEST_CASE("shade correction: a dark cloud as blue as the sky becomes cloud and smooth or saturated dark sky does not", "[analysis][clouds]") {
+    // The correction runs on what HYTA left clear: here all of the sky.
+    const ImageF sky_mask(200, 120, 1, 1.0f);
+    const ExecContext ctx;
+    const auto cloud_in = [](const ImageF& b, bool inside) {
+        int n = 0, c = 0;
+        for (int y = 0; y < 120; ++y)
+            for (int x = 0; x < 200; ++x) {
+                const double d = std::hypot(x - 120.0, y - 60.0);
+                if (inside ? d < 26.0 : d > 34.0) ++n, c += b.at(x, y, 0) > 0.5f;
+            }
+        return double(c) / n;
+    };
+    // 0: the disc becomes cloud and nothing else does.
+    ImageF img = shade_sky(0), bin(200, 120, 1, 0.0f);
+    CloudStats st;
+    correct_clouds_by_shade(img, sky_mask, CloudSettings{}, ctx, bin, st);
+    CHECK(st.shade_applied);
+    CHECK(st.shade_contrast > 2.5);
+    CHECK(st.shade_edge > 4.0);
+    CHECK(cloud_in(bin, true) > 0.99);
+    CHECK(cloud_in(bin, false) < 0.01);
+    CHECK(st.shade_to_cloud_px > 0);
+    CHECK(st.cloud_fraction == Approx(double(st.shade_to_cloud_px) / (200.0 * 120.0)).margin(1e-9));
+    // Off by the flag; nothing to do in an all-cloud sky.
+    CloudSettings off;
+    off.shade = false;
+    ImageF untouched(200, 120, 1, 0.0f);
+    CloudStats st_off;
+    correct_clouds_by_shade(img, sky_mask, off, ctx, untouched, st_off);
+    CHECK(!st_off.shade_applied);
+    CHECK(cloud_in(untouched, true) == 0.0);
+    ImageF all(200, 120, 1, 1.0f);
+    CloudStats st_all;
+    correct_clouds_by_shade(img, sky_mask, CloudSettings{}, ctx, all, st_all);
+    CHECK(!st_all.shade_applied);
+    // 1 and 2: as large a contrast, but smooth, or dark only by being deeper blue: unchanged.
+    for (int kind : {1, 2}) {
+        INFO("kind " << kind);
+        img = shade_sky(kind);
+        ImageF b(200, 120, 1, 0.0f);
+        CloudStats s2;
+        correct_clouds_by_shade(img, sky_mask, CloudSettings{}, ctx, b, s2);
+        CHECK(s2.shade_contrast > 2.5);
+        CHECK(!s2.shade_applied);
+        CHECK(cloud_in(b, true) == 0.0);
+        CHECK(cloud_in(b, false) == 0.0);
+    }
+}

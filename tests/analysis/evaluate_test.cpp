@@ -132,9 +132,10 @@ TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][e
 
 TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis][evaluate][cli]") {
     // Six hand-checked cloud masks (tests/data/groundtruth/clouds/README.md). Today: glare
-    // 0.980, lighthouse 0.926, kite 0.826, palm island 0.727 (its cumulus blocks are called
-    // ground by the sky mask), the rays' dark deck 0.357 and the dusk cumulus 0.346 (HYTA
-    // calls dark grey-blue cloud clear; the dusk photo is also split into sky and ground).
+    // 0.980, lighthouse 0.926, kite 0.826, the rays' dark deck 0.744 (0.357 before the shade
+    // correction), palm island 0.727 (its cumulus blocks are called ground by the sky mask)
+    // and the dusk cumulus 0.346 (split into sky and ground at this size, its dark cumulus
+    // called ground).
     const std::string dir = (std::filesystem::path(SUNSHIFT_TEST_SOURCE_DIR) / "data" / "groundtruth" / "clouds").string();
     const test::RunResult r = test::run_cli("evaluate --json -q " + test::quote(dir));
     INFO(r.err);
@@ -152,6 +153,7 @@ TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis]
     CHECK(acc["scattered_clouds_lighthouse_sea_01.jpg"] >= 0.88);
     CHECK(acc["sky_only_cirrus_cumulus_kite_01.jpg"] >= 0.78);
     CHECK(acc["cumulus_sea_palm_island_01.jpg"] >= 0.65);
+    CHECK(acc["sky_only_sun_behind_clouds_rays_01.jpg"] >= 0.65);
     CHECK(!split["sky_only_sun_glare_behind_cumulus_01.jpg"]);
     CHECK(!split["sky_only_cirrus_cumulus_kite_01.jpg"]);
     CHECK(!split["sky_only_sun_behind_clouds_rays_01.jpg"]);
@@ -165,4 +167,10 @@ TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis]
     for (const auto& im : nlohmann::json::parse(plain.out)["images"])
         if (im["name"] == "scattered_clouds_lighthouse_sea_01.jpg")
             CHECK(im["cloud_accuracy"].get<double>() < acc["scattered_clouds_lighthouse_sea_01.jpg"] - 0.05);
+    // The shade correction: the rays' dark deck, as blue as the sky, is clear sky without it.
+    const test::RunResult no_shade = test::run_cli("evaluate --json -q --no-cloud-shade " + test::quote(dir));
+    REQUIRE(no_shade.exit_code == 0);
+    for (const auto& im : nlohmann::json::parse(no_shade.out)["images"])
+        if (im["name"] == "sky_only_sun_behind_clouds_rays_01.jpg")
+            CHECK(im["cloud_accuracy"].get<double>() < acc["sky_only_sun_behind_clouds_rays_01.jpg"] - 0.2);
 }

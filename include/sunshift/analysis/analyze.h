@@ -149,6 +149,13 @@ void correct_clouds_by_texture(const ImageF& display, const ImageF& sky_mask,
                                const CloudSettings& settings, const ExecContext& ctx,
                                ImageF& cloud_binary, CloudStats& stats);
 
+/// Shade correction (beyond the paper; see cloud_shade.cpp): the darker of two populations of
+/// the clear sky's blue, far darker, no more saturated and sharply bounded, is cloud (shaded
+/// bases, dark decks, dusk cumulus). Updates the shade fields and cloud_fraction of `stats`.
+void correct_clouds_by_shade(const ImageF& display, const ImageF& sky_mask,
+                             const CloudSettings& settings, const ExecContext& ctx,
+                             ImageF& cloud_binary, CloudStats& stats);
+
 /// The soft cloud mask of 5.2.1: M + (G * M - M) * noise, G a large Gaussian, noise a seeded
 /// Perlin texture in [0, 1], limited to the sky alpha.
 ImageF soft_cloud_mask(const ImageF& cloud_binary, const ImageF& sky_alpha,

@@ -113,6 +113,10 @@ struct CloudStats {
     bool texture_applied = false;   ///< the texture correction ran (enough clear sky)
     double clear_texture = 0.0;     ///< T_clear: clear sky's texture floor (8-bit units)
     std::int64_t to_cloud_px = 0;   ///< textured "clear" pixels made cloud
+    bool shade_applied = false;     ///< the shade correction found dark cloud
+    double shade_contrast = 0.0;    ///< bright / dark class mean blue of the clear sky
+    double shade_edge = 0.0;        ///< median |grad ln B| x height at the classes' boundary
+    std::int64_t shade_to_cloud_px = 0;  ///< dark "clear" pixels made cloud
 };
 
 /// Colour statistics for recolouring (paper 6.1, 6.2), linear Rec.709.

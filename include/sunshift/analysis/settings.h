@@ -161,6 +161,12 @@ struct CloudSettings {
     /// A clear pixel is cloud when its texture exceeds this multiple of the clear sky's
     /// texture floor (and the floor + 1.5 8-bit levels). > 1
     double texture_factor = 3.0;
+    /// Shade correction (cloud_shade.cpp): the clear sky's darker blue class is cloud when
+    /// its mean blue is at most shade_ratio of the brighter class's and their boundary is at
+    /// least shade_edge sharp (ln B per frame height). --no-cloud-shade turns it off.
+    bool shade = true;
+    double shade_ratio = 0.4;   ///< in (0, 1)
+    double shade_edge = 4.0;    ///< > 0
 };
 
 /// Where the depth comes from (paper 4.2; our classical default needs no model).
