@@ -20,7 +20,11 @@
 //
 // Each column walks down from its border: sky-like cells extend the sky, runs of other
 // cells up to a gap (2 % of the height; cloud edges are thin lines of texture) are
-// crossed, a longer run ends it. Smooth water is the danger, so the walks are bounded:
+// crossed, a longer run ends it. Bright near-neutral cells (luminance above the ground's
+// 95th percentile and 1.2 times the sky's median, chroma under 30 %) do not count toward
+// the run: a sunlit cumulus top is as textured as the ground at the pixel scale over a
+// fifth of the cloud's height and stopped every walk at the sweep's border (the palm
+// island's cumulus stayed ground, as blocks). They extend nothing by themselves. Smooth water is the danger, so the walks are bounded:
 //  - by a trusted horizon of the unextended border (horizon_trusted);
 //  - by a shore: a near-level straight line that at least 40 % of the columns cross when
 //    walking from the top (Hough votes over slope and intercept). The mask adds no sky
@@ -109,7 +113,7 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     }
 
     // Reference texture levels.
-    std::vector<float> sky_t, ground_t, top_t, sky_l, top_l;
+    std::vector<float> sky_t, ground_t, top_t, sky_l, top_l, ground_l;
     const auto lum_of = [](const float* p) { return 0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2]; };
     for (int r = 0; r < ch; ++r)
         for (int c = 0; c < cw; ++c) {
@@ -118,7 +122,10 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
                 sky_t.push_back(v);
                 sky_l.push_back(lum_of(colour.pixel(c, r)));
             }
-            if (r >= ch - ch / 4) ground_t.push_back(v);
+            if (r >= ch - ch / 4) {
+                ground_t.push_back(v);
+                ground_l.push_back(lum_of(colour.pixel(c, r)));
+            }
             if (r < std::max(1, ch / 10)) {
                 top_t.push_back(v);
                 top_l.push_back(lum_of(colour.pixel(c, r)));
@@ -135,6 +142,14 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     // Bright neutral cells (cumulus tops, bumpy at the pixel scale) are allowed more.
     const double tau_white = std::max(t_sky + 2.4 * s.extend_texture * (t_ground - t_sky), kSmoothFloor);
     out.extend_tau = tau;
+    // Brighter than the ground ever is (its 95th percentile) and than the sky's median by a
+    // fifth: a sunlit cumulus top, as textured as the ground at the pixel scale.
+    double ground_p95 = 1.0;
+    if (!ground_l.empty()) {
+        std::nth_element(ground_l.begin(), ground_l.begin() + std::ptrdiff_t(0.95 * double(ground_l.size() - 1)), ground_l.end());
+        ground_p95 = ground_l[std::size_t(0.95 * double(ground_l.size() - 1))];
+    }
+    const double bright = std::max(ground_p95, 1.2 * (have_sky ? median_of(sky_l) : median_of(top_l))) + 0.03;
 
     const auto sky_like = [&](int c, int r) {
         const float* p = colour.pixel(c, r);
@@ -144,6 +159,15 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
         if (texture.at(c, r, 0) >= (white ? tau_white : tau)) return false;
         if (lum < dark) return false;                           // silhouette
         return !detail::is_green(p[0], p[1], p[2]);  // vegetation
+    };
+    // Cells a walk crosses without their counting toward the run that ends it (nor extending
+    // the sky by themselves): bright, near-neutral cells (chroma under 30 %; lit cumulus is
+    // yellowish white at a low sun), the textured sunlit tops of cumulus that stopped the
+    // sweep. A walk still needs sky-like cells past them to go on.
+    const auto bright_cloud = [&](int c, int r) {
+        const float* p = colour.pixel(c, r);
+        const float mx = std::max({p[0], p[1], p[2]}), mn = std::min({p[0], p[1], p[2]});
+        return lum_of(p) > bright && mx - mn < 0.3f * mx && !detail::is_green(p[0], p[1], p[2]);
     };
     const int gap = std::max(2, int(std::lround(s.extend_gap * ch)));
     // One column's walk from its border down to `limit(c)` (exclusive): the row after the
@@ -156,7 +180,7 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
                 if (run > 0 && last >= r0 && crossed) crossed->push_back(r - (run + 1) / 2);
                 last = r;
                 run = 0;
-            } else if (++run > gap) {
+            } else if (!bright_cloud(c, r) && ++run > gap) {
                 break;
             }
         }

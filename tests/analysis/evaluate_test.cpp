@@ -132,9 +132,9 @@ TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][e
 
 TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis][evaluate][cli]") {
     // Six hand-checked cloud masks (tests/data/groundtruth/clouds/README.md). Today: glare
-    // 0.980, lighthouse 0.926, kite 0.826, the rays' dark deck 0.744 (0.357 before the shade
-    // correction), palm island 0.727 (its cumulus blocks are called ground by the sky mask)
-    // and the dusk cumulus 0.346 (split into sky and ground at this size, its dark cumulus
+    // 0.980, lighthouse 0.926, palm island 0.915 (0.727 while the sky mask called its
+    // cumulus blocks ground), kite 0.826, the rays' dark deck 0.744 (0.357 before the shade
+    // correction) and the dusk cumulus 0.346 (split into sky and ground at this size, its dark cumulus
     // called ground).
     const std::string dir = (std::filesystem::path(SUNSHIFT_TEST_SOURCE_DIR) / "data" / "groundtruth" / "clouds").string();
     const test::RunResult r = test::run_cli("evaluate --json -q " + test::quote(dir));
@@ -152,7 +152,7 @@ TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis]
     CHECK(acc["sky_only_sun_glare_behind_cumulus_01.jpg"] >= 0.95);
     CHECK(acc["scattered_clouds_lighthouse_sea_01.jpg"] >= 0.88);
     CHECK(acc["sky_only_cirrus_cumulus_kite_01.jpg"] >= 0.78);
-    CHECK(acc["cumulus_sea_palm_island_01.jpg"] >= 0.65);
+    CHECK(acc["cumulus_sea_palm_island_01.jpg"] >= 0.85);
     CHECK(acc["sky_only_sun_behind_clouds_rays_01.jpg"] >= 0.65);
     CHECK(!split["sky_only_sun_glare_behind_cumulus_01.jpg"]);
     CHECK(!split["sky_only_cirrus_cumulus_kite_01.jpg"]);

@@ -90,10 +90,12 @@ TEST_CASE("edit session: the preview is close to the full frame, the upsample cl
     INFO("quarter vs downsampled full " << small_all << " dB; full size: bilinear fg " << bil_fg << " sky " << bil_sky
                                         << " all " << bil_all << ", guided fg " << gui_fg << " sky " << gui_sky
                                         << " all " << gui_all);
-    // Measured: 28.8 dB at 1/4 size; at full size bilinear 27.6 dB (foreground 31.4), guided
-    // 28.2 dB (foreground 34.5). What is left is the clouds marched at 1/16 of the rays.
+    // Measured: 32.1 dB at 1/4 size; at full size bilinear 29.9 dB (foreground 31.2), guided
+    // 30.5 dB (foreground 32.5). What is left is the clouds marched at 1/16 of the rays.
+    // (Before the sky took in the cumulus blocks the analysis had called ground, those smooth
+    // blocks were foreground: 31.4 -> 34.5 dB there.)
     CHECK(small_all > 27.0);
-    CHECK(gui_fg > bil_fg + 2.0);    // the foreground's texture is the photo's own
+    CHECK(gui_fg > bil_fg + 1.0);    // the foreground's texture is the photo's own
     CHECK(gui_sky > bil_sky - 0.2);  // the sky no worse
     CHECK(gui_all > 27.0);
     WARN("preview PSNR: quarter " << small_all << " dB; upsampled: bilinear " << bil_all << " dB, guided " << gui_all

@@ -103,9 +103,13 @@ TEST_CASE("a setting sun darkens the foreground and reddens the sky, monotonical
     const Photo& p = palm_island();
     // Monotone down to the horizon; after sunset (-2 deg) the sky turns bluer again (ozone,
     // as in real twilight) but stays redder than at 50 degrees, and the ground keeps darkening.
+    // The photo's clouds are removed: its cumulus reach down to 2 degrees above the sea, and
+    // a sun behind them at 6 degrees lights the ground less than one below them at 2 (a cloud
+    // over the sun dims the foreground's light: clouds_test), which is no fault of the atmosphere.
     double last_fg = 1e9, last_rb = 0.0, noon_rb = 0.0;
     for (const double el : {50.0, 30.0, 15.0, 6.0, 2.0, 0.0, -2.0}) {
         RelightSettings s;
+        s.clouds.mode = "remove";
         s.sun.placement = SunPlacement::angles;
         s.sun.elevation_deg = el;
         s.sun.azimuth_deg = 10.0;

@@ -51,8 +51,11 @@ public:
         }
         f.el1 = el1;
         f.az1 = az1;
-        f.sun1 = direction_from_az_el(az1, el1);
-        f.angle_deg = std::acos(std::clamp(glm::dot(p.sun0, f.sun1), -1.0, 1.0)) / kDeg;
+        // The original sun is the plan's own direction, not its round trip through azimuth
+        // and elevation (which is off by ~1e-8 and so "moves" the sun by 1e-6 degrees).
+        f.sun1 = s.placement == SunPlacement::original ? p.sun0 : direction_from_az_el(az1, el1);
+        // atan2(|a x b|, a . b): exact near 0 where acos(a . b) loses half the digits.
+        f.angle_deg = std::atan2(glm::length(glm::cross(p.sun0, f.sun1)), glm::dot(p.sun0, f.sun1)) / kDeg;
         // The photo's own sun, glare and halo leave only once the sun has really moved:
         // m = 0 unmoved .. 1 from 1 degree on (an unmoved sun gives the photo back).
         f.moved = std::clamp(f.angle_deg / 1.0, 0.0, 1.0);
