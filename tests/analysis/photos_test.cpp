@@ -259,6 +259,21 @@ TEST_CASE("the sun's detection and position are bit-identical for 1 and 2 thread
     CHECK(a.sun_mask == b.sun_mask);
 }
 
+TEST_CASE("the shade correction's clouds are bit-identical for 1 and 2 threads and any tile size", "[analysis][determinism][clouds]") {
+    // The sunset behind a ridge: its dark clouds are found by the shade correction.
+    io::LoadedImage img;
+    REQUIRE(io::read_image(test::photo("sunset_sun_behind_ridge_clouds_01.jpg").string(), img).is_ok());
+    Scene a, b;
+    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(ExecSettings{1, 64, 3}), a).is_ok());
+    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(ExecSettings{2, 24, 3}), b).is_ok());
+    REQUIRE(a.clouds.shade_applied);
+    CHECK(a.clouds.shade_to_cloud_px > 0);
+    CHECK(a.clouds.shade_contrast == b.clouds.shade_contrast);
+    CHECK(a.clouds.shade_edge == b.clouds.shade_edge);
+    CHECK(a.clouds.shade_to_cloud_px == b.clouds.shade_to_cloud_px);
+    CHECK(a.cloud_binary == b.cloud_binary);
+}
+
 namespace {
 void write_depth(const fs::path& p, int w, int h, float value, bool with_nan = false) {
     auto out = OIIO::ImageOutput::create("openexr");
