@@ -164,13 +164,15 @@ TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis]
     // truth calls clear) and the glare photo (0.980 against 0.998: sensor noise at the rims).
     const test::RunResult plain = test::run_cli("evaluate --json -q --no-cloud-texture " + test::quote(dir));
     REQUIRE(plain.exit_code == 0);
-    for (const auto& im : nlohmann::json::parse(plain.out)["images"])
+    const auto plain_j = nlohmann::json::parse(plain.out);  // named: the loop must not outlive it
+    for (const auto& im : plain_j["images"])
         if (im["name"] == "scattered_clouds_lighthouse_sea_01.jpg")
             CHECK(im["cloud_accuracy"].get<double>() < acc["scattered_clouds_lighthouse_sea_01.jpg"] - 0.05);
     // The shade correction: the rays' dark deck, as blue as the sky, is clear sky without it.
     const test::RunResult no_shade = test::run_cli("evaluate --json -q --no-cloud-shade " + test::quote(dir));
     REQUIRE(no_shade.exit_code == 0);
-    for (const auto& im : nlohmann::json::parse(no_shade.out)["images"])
+    const auto no_shade_j = nlohmann::json::parse(no_shade.out);
+    for (const auto& im : no_shade_j["images"])
         if (im["name"] == "sky_only_sun_behind_clouds_rays_01.jpg")
             CHECK(im["cloud_accuracy"].get<double>() < acc["sky_only_sun_behind_clouds_rays_01.jpg"] - 0.2);
 }
