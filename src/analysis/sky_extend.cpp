@@ -24,7 +24,8 @@
 // 95th percentile and 1.2 times the sky's median, chroma under 30 %) do not count toward
 // the run: a sunlit cumulus top is as textured as the ground at the pixel scale over a
 // fifth of the cloud's height and stopped every walk at the sweep's border (the palm
-// island's cumulus stayed ground, as blocks). They extend nothing by themselves. Smooth water is the danger, so the walks are bounded:
+// island's cumulus stayed ground, as blocks). They extend nothing by themselves.
+// Smooth water is the danger, so the walks are bounded:
 //  - by a trusted horizon of the unextended border (horizon_trusted);
 //  - by a shore: a near-level straight line that at least 40 % of the columns cross when
 //    walking from the top (Hough votes over slope and intercept). The mask adds no sky
@@ -55,6 +56,14 @@ double median_of(std::vector<float> v) {
     if (v.empty()) return 0.0;
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
+}
+
+// The value at rank q (n - 1) of v (nearest rank below); `fallback` for an empty v.
+double quantile_of(std::vector<float> v, double q, double fallback) {
+    if (v.empty()) return fallback;
+    const std::size_t k = std::size_t(q * double(v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
+    return v[k];
 }
 
 }  // namespace
@@ -144,11 +153,7 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     out.extend_tau = tau;
     // Brighter than the ground ever is (its 95th percentile) and than the sky's median by a
     // fifth: a sunlit cumulus top, as textured as the ground at the pixel scale.
-    double ground_p95 = 1.0;
-    if (!ground_l.empty()) {
-        std::nth_element(ground_l.begin(), ground_l.begin() + std::ptrdiff_t(0.95 * double(ground_l.size() - 1)), ground_l.end());
-        ground_p95 = ground_l[std::size_t(0.95 * double(ground_l.size() - 1))];
-    }
+    const double ground_p95 = quantile_of(ground_l, 0.95, 1.0);
     const double bright = std::max(ground_p95, 1.2 * (have_sky ? median_of(sky_l) : median_of(top_l))) + 0.03;
 
     const auto sky_like = [&](int c, int r) {

@@ -229,12 +229,20 @@ TEST_CASE("real photos: a grey-scale photo is analysed", "[analysis][photos][bad
     CHECK(sc.clouds.ratio_std <= 0.03);
 }
 
-TEST_CASE("analysis is bit-identical for 1 and 2 threads and any tile size", "[analysis][determinism]") {
+namespace {
+// A shipped photo analysed twice: one thread with 64-pixel tiles, and two threads with
+// `tile` pixel tiles (seed 3 both times).
+void analyse_twice(const char* name, int tile, Scene& a, Scene& b) {
     io::LoadedImage img;
-    REQUIRE(io::read_image(test::photo("cumulus_sea_palm_island_01.png").string(), img).is_ok());
-    Scene a, b;
+    REQUIRE(io::read_image(test::photo(name).string(), img).is_ok());
     REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(ExecSettings{1, 64, 3}), a).is_ok());
-    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(ExecSettings{2, 16, 3}), b).is_ok());
+    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(ExecSettings{2, tile, 3}), b).is_ok());
+}
+}  // namespace
+
+TEST_CASE("analysis is bit-identical for 1 and 2 threads and any tile size", "[analysis][determinism]") {
+    Scene a, b;
+    analyse_twice("cumulus_sea_palm_island_01.png", 16, a, b);
     CHECK(a.sky_mask == b.sky_mask);
     CHECK(a.sky_alpha == b.sky_alpha);
     CHECK(a.cloud_mask == b.cloud_mask);
@@ -246,11 +254,8 @@ TEST_CASE("analysis is bit-identical for 1 and 2 threads and any tile size", "[a
 
 TEST_CASE("the sun's detection and position are bit-identical for 1 and 2 threads and any tile size", "[analysis][determinism][sun]") {
     // A photo whose sun is found and then moved to where its glare peaks.
-    io::LoadedImage img;
-    REQUIRE(io::read_image(test::photo("sun_glare_bright_clouds_mountain_lake_01.jpg").string(), img).is_ok());
     Scene a, b;
-    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(ExecSettings{1, 64, 3}), a).is_ok());
-    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(ExecSettings{2, 24, 3}), b).is_ok());
+    analyse_twice("sun_glare_bright_clouds_mountain_lake_01.jpg", 24, a, b);
     REQUIRE(a.sun.present);
     CHECK(a.sun.x == b.sun.x);
     CHECK(a.sun.y == b.sun.y);
@@ -261,11 +266,8 @@ TEST_CASE("the sun's detection and position are bit-identical for 1 and 2 thread
 
 TEST_CASE("the shade correction's clouds are bit-identical for 1 and 2 threads and any tile size", "[analysis][determinism][clouds]") {
     // The sunset behind a ridge: its dark clouds are found by the shade correction.
-    io::LoadedImage img;
-    REQUIRE(io::read_image(test::photo("sunset_sun_behind_ridge_clouds_01.jpg").string(), img).is_ok());
     Scene a, b;
-    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(ExecSettings{1, 64, 3}), a).is_ok());
-    REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(ExecSettings{2, 24, 3}), b).is_ok());
+    analyse_twice("sunset_sun_behind_ridge_clouds_01.jpg", 24, a, b);
     REQUIRE(a.clouds.shade_applied);
     CHECK(a.clouds.shade_to_cloud_px > 0);
     CHECK(a.clouds.shade_contrast == b.clouds.shade_contrast);
