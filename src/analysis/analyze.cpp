@@ -106,11 +106,12 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
         ScopedTimer t(timings, "Horizon + camera");
         // Cloud that stopped the sweep early joins the sky. The horizon, which the border
         // decides, is found again unless the first one was trusted (and then limited the
-        // extension) and no reflection was cut away.
+        // extension) and no reflection was cut away. A skyline above ground that is cloud is
+        // not trusted (extend_sky_border walks past it).
         sc.horizon = estimate_horizon(border, w, h, s.horizon);
         const bool trusted = horizon_trusted(border, sc.horizon, h);
         border = extend_sky_border(display, border, sc.horizon, s.sky, s.horizon.max_roll_deg, ctx);
-        if ((!trusted && border.extended_px > 0) || border.cut_px > 0)
+        if (((!trusted || border.cloud_below) && border.extended_px > 0) || border.cut_px > 0)
             sc.horizon = estimate_horizon(border, w, h, s.horizon);
         // The border as one path over all columns; the horizon follows it.
         if (s.sky.refine) {
@@ -132,6 +133,7 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
         sc.sky.cut = border.cut_px;
         sc.sky.path_moved = border.path_moved_px;
         sc.sky.haze = border.haze_px;
+        sc.sky.cloud_ground = border.cloud_below;
     }
     {
         ScopedTimer t(timings, "Sun");

@@ -177,7 +177,8 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
                 {"sky_fraction", sc.sky.sky_fraction}, {"status", sc.sky.status},
                 {"refined_to_ground", sc.sky.refined_to_ground}, {"refined_to_sky", sc.sky.refined_to_sky},
                 {"extended", sc.sky.extended}, {"cut", sc.sky.cut},
-                {"path_moved", sc.sky.path_moved}, {"haze_trimmed", sc.sky.haze}};
+                {"path_moved", sc.sky.path_moved}, {"haze_trimmed", sc.sky.haze},
+                {"cloud_ground", sc.sky.cloud_ground}};
     j["clouds"] = {{"threshold", sc.clouds.threshold}, {"method", sc.clouds.method},
                    {"ratio_std", sc.clouds.ratio_std}, {"cloud_fraction", sc.clouds.cloud_fraction},
                    {"texture_applied", sc.clouds.texture_applied}, {"clear_texture", sc.clouds.clear_texture},

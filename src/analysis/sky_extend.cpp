@@ -16,7 +16,12 @@
 // of a JPEG-smooth sky, so an all-sky or motion-blurred photo still has sky-like cells.
 // Bright neutral cells (cumulus tops, bumpy at the pixel scale) may reach 2.4 k. Never
 // sky-like: vegetation (green above red and blue) and silhouettes (darker than 45 % of the
-// sky's median luminance).
+// sky's median luminance), unless the "ground" is cloud: the bottom quarter smoother than
+// the sky above the border (T_ground < T_sky) and a tenth or more of the cells below the
+// border brighter than the sky's median. Land is textured at the pixel scale or, at dusk
+// and in fog, darker than the sky; dark cumulus banks at dusk are neither (sunlit tops
+// and gaps of clear sky among them), and their silhouettes stopped every walk (a sky-only
+// photo split into sky and "ground").
 //
 // Each column walks down from its border: sky-like cells extend the sky, runs of other
 // cells up to a gap (2 % of the height; cloud edges are thin lines of texture) are
@@ -143,8 +148,26 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     const bool have_sky = sky_t.size() > std::size_t(cw * ch / 50);
     const double t_ground = median_of(ground_t);
     const double t_sky = have_sky ? median_of(sky_t) : median_of(top_t);
-    // Silhouettes: darker than 45 % of the sky's median (display units), or near black.
-    const double dark = std::max(0.06, 0.45 * (have_sky ? median_of(sky_l) : median_of(top_l)));
+    const double sky_median = have_sky ? median_of(sky_l) : median_of(top_l);
+    // The ground is cloud: its bottom quarter smoother than the sky (or the top rows), and a
+    // tenth of what lies below the border brighter than the sky's median (not a dusk
+    // silhouette nor fog over dark water, which are darker). On the shared photos this
+    // holds for the dusk cumulus alone; the nearest others are fog over a lake (3 % brighter)
+    // and a backlit meadow (6 %, green).
+    bool cloud_below = false;
+    if (t_ground < t_sky) {
+        std::int64_t below = 0, brighter = 0;
+        for (int c = 0; c < cw; ++c)
+            for (int r = cell_border[std::size_t(c)]; r < ch; ++r) {
+                ++below;
+                brighter += lum_of(colour.pixel(c, r)) > sky_median;
+            }
+        cloud_below = below > 0 && 10 * brighter >= below;
+    }
+    out.cloud_below = cloud_below;
+    // Silhouettes: darker than 45 % of the sky's median (display units), or near black; none
+    // when the ground is cloud.
+    const double dark = cloud_below ? -1.0 : std::max(0.06, 0.45 * sky_median);
     // JPEG-smooth sky measures 1-3 here whatever the ground: the floor keeps an all-sky or a
     // motion-blurred photo (no texture contrast) from stopping every walk at once.
     const double tau = std::max(t_sky + s.extend_texture * (t_ground - t_sky), kSmoothFloor);
@@ -154,16 +177,20 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     // Brighter than the ground ever is (its 95th percentile) and than the sky's median by a
     // fifth: a sunlit cumulus top, as textured as the ground at the pixel scale.
     const double ground_p95 = quantile_of(ground_l, 0.95, 1.0);
-    const double bright = std::max(ground_p95, 1.2 * (have_sky ? median_of(sky_l) : median_of(top_l))) + 0.03;
+    const double bright = std::max(ground_p95, 1.2 * sky_median) + 0.03;
 
+    const auto green = [&](int c, int r) {
+        const float* p = colour.pixel(c, r);
+        return detail::is_green(p[0], p[1], p[2]);
+    };
     const auto sky_like = [&](int c, int r) {
         const float* p = colour.pixel(c, r);
         const float lum = lum_of(p);
         const float mx = std::max({p[0], p[1], p[2]}), mn = std::min({p[0], p[1], p[2]});
         const bool white = lum > 0.6f && mx - mn < 0.2f * mx;
         if (texture.at(c, r, 0) >= (white ? tau_white : tau)) return false;
-        if (lum < dark) return false;                           // silhouette
-        return !detail::is_green(p[0], p[1], p[2]);  // vegetation
+        if (lum < dark) return false;  // silhouette
+        return !green(c, r);           // vegetation
     };
     // Cells a walk crosses without their counting toward the run that ends it (nor extending
     // the sky by themselves): bright, near-neutral cells (chroma under 30 %; lit cumulus is
@@ -172,9 +199,12 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     const auto bright_cloud = [&](int c, int r) {
         const float* p = colour.pixel(c, r);
         const float mx = std::max({p[0], p[1], p[2]}), mn = std::min({p[0], p[1], p[2]});
-        return lum_of(p) > bright && mx - mn < 0.3f * mx && !detail::is_green(p[0], p[1], p[2]);
+        return lum_of(p) > bright && mx - mn < 0.3f * mx && !green(c, r);
     };
-    const int gap = std::max(2, int(std::lround(s.extend_gap * ch)));
+    // Over cloud, textured runs (the thick soft edges of dark cumulus, their lit tops) never
+    // end a walk; vegetation does, and the limits below (a shore, a trusted straight
+    // horizon) still hold.
+    const int gap = cloud_below ? ch : std::max(2, int(std::lround(s.extend_gap * ch)));
     // One column's walk from its border down to `limit(c)` (exclusive): the row after the
     // last sky-like cell. `crossed` receives the middle rows of the textured runs crossed.
     const auto walk = [&](int c, int from, int limit, std::vector<int>* crossed) {
@@ -187,6 +217,8 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
                 run = 0;
             } else if (!bright_cloud(c, r) && ++run > gap) {
                 break;
+            } else if (cloud_below && green(c, r)) {
+                break;  // vegetation is never cloud
             }
         }
         return last + 1;
@@ -228,7 +260,8 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     // A horizon the sweep's border gives with confidence also ends every walk: tidal flats,
     // beaches and a bay at dusk are as smooth as cloud.
     std::vector<int> limit(static_cast<std::size_t>(cw), ch);
-    if (horizon_trusted(border, horizon, h)) {
+    // A skyline over ground that is cloud is a cloud bank's top edge: not trusted.
+    if (horizon_trusted(border, horizon, h) && !(cloud_below && horizon.method == "skyline")) {
         const double t = horizon.theta_deg * std::numbers::pi / 180.0;
         for (int c = 0; c < cw; ++c) {
             const double x = (c + 0.5) * f;
@@ -270,6 +303,9 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     if (open_columns < 0.7 * cw)
         for (int c = 0; c < cw; ++c)
             if (ext[std::size_t(c)] >= ch) ext[std::size_t(c)] = cell_border[std::size_t(c)];
+    // Cloud below, and most walks found no ground under it: a photo of sky only. The columns
+    // that a lit, saturated cloud top stopped are sky as well.
+    if (cloud_below && open_columns >= 0.7 * cw) std::fill(ext.begin(), ext.end(), ch);
     const int half = std::max(2, cw / 100);
     std::vector<int> window, depth(static_cast<std::size_t>(cw));
     for (int c = 0; c < cw; ++c) {
@@ -312,13 +348,12 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
         while (end > from && !sky_like(c, end - 1)) --end;
         if (end <= from) continue;
         int rough = 0;
-        bool green = false;
-        for (int r = from; r < end && !green; ++r) {
-            const float* p = colour.pixel(c, r);
-            green = detail::is_green(p[0], p[1], p[2]);
+        bool vegetation = false;
+        for (int r = from; r < end && !vegetation; ++r) {
+            vegetation = green(c, r);
             rough += texture.at(c, r, 0) >= t_ground;
         }
-        if (green || 4 * rough > end - from) continue;
+        if (vegetation || 4 * rough > end - from) continue;
         // ... or the shallower side stands higher than this column's ground: walk on.
         const int on = walk(c, end, limit[std::size_t(c)], nullptr);
         filled[std::size_t(c)] = on >= ch && open_columns < 0.7 * cw ? end : std::max(end, on);

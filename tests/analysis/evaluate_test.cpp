@@ -133,9 +133,9 @@ TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][e
 TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis][evaluate][cli]") {
     // Six hand-checked cloud masks (tests/data/groundtruth/clouds/README.md). Today: glare
     // 0.980, lighthouse 0.926, palm island 0.915 (0.727 while the sky mask called its
-    // cumulus blocks ground), kite 0.826, the rays' dark deck 0.744 (0.357 before the shade
-    // correction) and the dusk cumulus 0.346 (split into sky and ground at this size, its dark cumulus
-    // called ground).
+    // cumulus blocks ground), kite 0.826, the dusk cumulus 0.816 (0.346 while its dark banks
+    // were ground: sky_extend.cpp's cloud_below) and the rays' dark deck 0.744 (0.357 before
+    // the shade correction).
     const std::string dir = (std::filesystem::path(SUNSHIFT_TEST_SOURCE_DIR) / "data" / "groundtruth" / "clouds").string();
     const test::RunResult r = test::run_cli("evaluate --json -q " + test::quote(dir));
     INFO(r.err);
@@ -154,6 +154,8 @@ TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis]
     CHECK(acc["sky_only_cirrus_cumulus_kite_01.jpg"] >= 0.78);
     CHECK(acc["cumulus_sea_palm_island_01.jpg"] >= 0.85);
     CHECK(acc["sky_only_sun_behind_clouds_rays_01.jpg"] >= 0.65);
+    CHECK(acc["sky_only_dusk_cumulus_01.jpg"] >= 0.75);
+    CHECK(!split["sky_only_dusk_cumulus_01.jpg"]);
     CHECK(!split["sky_only_sun_glare_behind_cumulus_01.jpg"]);
     CHECK(!split["sky_only_cirrus_cumulus_kite_01.jpg"]);
     CHECK(!split["sky_only_sun_behind_clouds_rays_01.jpg"]);

@@ -72,10 +72,8 @@ TEST_CASE("the shared collection: sky fraction, horizon and roll are sensible", 
         {"sun_visible_partly_cloudy_sea_rocks_01.jpg", 0.35, 0.60, 0.40, 0.60, 2.0},
         {"dawn_snow_peaks_dark_sky_01.jpg", 0.45, 0.75, 0.55, 0.85, 3.0},
         // Cloud that stops the sweep (sky_extend.cpp): orange and grey sunset clouds over a
-        // lake (the sweep alone: 7 % sky), a dusk sky of dark cumulus only (the sweep
-        // alone: no sky).
+        // lake (the sweep alone: 7 % sky).
         {"sunset_clouds_lake_boats_01.jpg", 0.25, 0.45, 0.25, 0.45, 2.0},
-        {"sky_only_dusk_cumulus_01.jpg", 0.65, 0.98, 0.60, 1.00, 2.0},
         // A lake mirroring a twilight sky under a thin straight shore: the sweep took part of
         // the reflection (horizon at 0.91); the shore line cuts it back.
         {"twilight_clear_lake_reflection_01.jpg", 0.58, 0.72, 0.58, 0.72, 2.0},
@@ -367,7 +365,9 @@ TEST_CASE("the shared collection: photos of sky only are not split into sky and 
         {"sky_only_cirrus_cumulus_kite_01.jpg", 0.98},
         {"sky_only_sun_behind_clouds_rays_01.jpg", 0.98},
         {"sky_only_sun_glare_behind_cumulus_01.jpg", 0.98},
-        {"sky_only_dusk_cumulus_01.jpg", 0.85},  // its darkest cumulus, bottom right, is still ground
+        // Dark cumulus banks at dusk, smoother than the sky and lit in parts (sky_extend.cpp's
+        // cloud_below; the sweep alone: no sky, then 90 % with a ground strip).
+        {"sky_only_dusk_cumulus_01.jpg", 0.98},
     };
     for (const auto& [name, least] : cases) {
         INFO(name);
@@ -376,6 +376,7 @@ TEST_CASE("the shared collection: photos of sky only are not split into sky and 
         Scene sc;
         REQUIRE(analyze(img.rgb, img.info, AnalysisSettings{}, ExecContext(), sc).is_ok());
         CHECK(sc.sky.sky_fraction >= least);
+        CHECK(sc.horizon.method == "sky_only");  // a guess below the frame, low confidence
     }
 }
 

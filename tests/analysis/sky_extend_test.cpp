@@ -157,3 +157,75 @@ TEST_CASE("sky extension: columns a dark cloud stops between walking columns are
     CHECK(close >= 0.9 * n);
     CHECK(deep == 0);
 }
+
+namespace {
+
+// A dusk sky of dark cumulus only: a smooth grey-blue sky above row ~70, below it dark smooth
+// cloud banks (a silhouette to the walks: darker than 45 % of the sky) down to the bottom,
+// with gaps of clear sky brighter than the sky above (it brightens toward the horizon) and
+// warm sunlit tops when `lit` is set. Without them the banks are a smooth dark ground (fog
+// over dark water, a dusk silhouette) and stay ground. The noise grows with the value, as
+// in a JPEG, whose dark areas are the flattest.
+ImageF dusk_banks(int w, int h, bool lit) {
+    ImageF img(w, h, 3);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double v = 0.012 * noise(x, y, 13);
+            const double t = double(y) / h;
+            const double sky[3] = {0.30 + 0.25 * t, 0.33 + 0.25 * t, 0.42 + 0.2 * t};
+            const double top = 70.0 + 8.0 * std::sin(x / 19.0);
+            // Cloud density: 1 inside the banks, falling to 0 in the gaps over a few pixels.
+            double d = 0.0;
+            if (y >= top) {
+                const double field = std::sin(x / 23.0) * std::cos(y / 17.0) + 0.6 * std::sin((x + 2 * y) / 31.0);
+                d = lit ? std::clamp(0.5 + 6.0 * (0.8 - field), 0.0, 1.0) : 1.0;
+                d = std::min(d, std::clamp((y - top) / 4.0, 0.0, 1.0) + (lit ? 0.0 : 1.0));
+            }
+            double c[3] = {0.10, 0.10, 0.13};
+            if (lit && d > 0.5 && std::sin(x / 29.0 + y / 41.0) > 0.8) {  // warm lit tops
+                c[0] = 0.75;
+                c[1] = 0.52;
+                c[2] = 0.40;
+            }
+            const double rgb[3] = {sky[0] + d * (c[0] - sky[0]), sky[1] + d * (c[1] - sky[1]),
+                                   sky[2] + d * (c[2] - sky[2])};
+            const double n = v * (rgb[0] + rgb[1] + rgb[2]) / 3.0;
+            set(img, x, y, rgb[0] + n, rgb[1] + n, rgb[2] + n);
+        }
+    return img;
+}
+
+}  // namespace
+
+TEST_CASE("sky extension: a dusk sky of dark cumulus is all sky but a smooth dark ground stays ground", "[analysis][sky]") {
+    const int w = 320, h = 240;
+    const ExecContext ctx(ExecSettings{2, 64, 0});
+    const SkySegmentSettings s;
+    const auto extended = [&](const ImageF& img) {
+        const SkyBorder sweep = find_sky_border(img, s, ctx);
+        return extend_sky_border(img, sweep, estimate_horizon(sweep, w, h, HorizonSettings{}), s, 35.0, ctx);
+    };
+    const auto open_columns = [&](const SkyBorder& b) {
+        int n = 0;
+        for (int r : b.rows) n += r >= h;
+        return n;
+    };
+    const SkyBorder banks = extended(dusk_banks(w, h, true));
+    INFO(open_columns(banks) << " of " << w << " columns sky to the bottom");
+    CHECK(banks.cloud_below);
+    CHECK(open_columns(banks) >= 0.98 * w);
+
+    // The sweep calls the banks alone all sky or none (no smooth sky above a textured ground):
+    // the extension is given their top edge as the border, and no horizon.
+    const ImageF dark = dusk_banks(w, h, false);
+    SkyBorder edge;
+    for (int x = 0; x < w; ++x) edge.rows.push_back(int(std::ceil(70.0 + 8.0 * std::sin((x + 0.5) / 19.0))));
+    edge.found = true;
+    const SkyBorder ground = extend_sky_border(dark, edge, Horizon{}, s, 35.0, ctx);
+    CHECK(!ground.cloud_below);
+    int max_row = 0;
+    for (int r : ground.rows) max_row = std::max(max_row, r);
+    CHECK(max_row <= 70 + 8 + 4);  // the banks' top edge
+    // Given the same top edge, the lit banks are cloud again.
+    CHECK(extend_sky_border(dusk_banks(w, h, true), edge, Horizon{}, s, 35.0, ctx).cloud_below);
+}
