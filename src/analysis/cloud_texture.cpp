@@ -6,8 +6,11 @@
 // relight replaces them by rendered clear sky and the clouds thin out or vanish. Clear sky
 // is smooth at every small scale (its colour changes over tens of degrees; only sensor
 // noise and JPEG blocking are left), clouds are not. With T the local mean of
-// |dg/dx| + |dg/dy| (g the 8-bit display grey; only pairs of sky pixels count, so the
-// skyline adds nothing) over a window of radius r = h / 150 (at least 2):
+// |dg/dx| + |dg/dy| (g the 8-bit display grey) over a window of radius r = h / 150 (at
+// least 2), where only pairs of sky pixels that HYTA calls clear count: the skyline adds
+// nothing, nor does the edge of a cloud HYTA found (counted, it made a rim of false cloud
+// r pixels wide around every cloud: cloud truth 0.868 -> 0.873 without it, the clear sky
+// around the glare photo's cumulus 0.980 -> 0.993):
 //  - T_clear, the 25th percentile of T over HYTA's clear pixels, is the sky's own noise
 //    floor whatever the exposure or the JPEG quality;
 //  - a clear pixel whose T exceeds max(k T_clear, T_clear + 1.5) is cloud (k =
@@ -31,7 +34,7 @@ void correct_clouds_by_texture(const ImageF& display, const ImageF& sky_mask, co
                                const ExecContext& ctx, ImageF& cloud_binary, CloudStats& st) {
     const int w = display.width(), h = display.height();
     if (!s.texture || w < 3 || h < 3) return;
-    // Gradient of sky-sky pairs (8-bit units) and its validity.
+    // Gradient of pairs of clear sky pixels (8-bit units) and its validity.
     ImageF grad(w, h, 1, 0.0f), valid(w, h, 1, 0.0f);
     const auto grey = [&](int x, int y) {
         const float* p = display.pixel(x, y);
@@ -42,6 +45,9 @@ void correct_clouds_by_texture(const ImageF& display, const ImageF& sky_mask, co
             for (int x = 0; x + 1 < w; ++x) {
                 if (sky_mask.at(x, y, 0) < 0.5f || sky_mask.at(x + 1, y, 0) < 0.5f ||
                     sky_mask.at(x, y + 1, 0) < 0.5f)
+                    continue;
+                if (cloud_binary.at(x, y, 0) > 0.5f || cloud_binary.at(x + 1, y, 0) > 0.5f ||
+                    cloud_binary.at(x, y + 1, 0) > 0.5f)
                     continue;
                 const float g = grey(x, y);
                 grad.at(x, y, 0) = std::fabs(grey(x + 1, y) - g) + std::fabs(grey(x, y + 1) - g);

@@ -132,9 +132,9 @@ TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][e
 
 TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis][evaluate][cli]") {
     // Six hand-checked cloud masks (tests/data/groundtruth/clouds/README.md). Today: glare
-    // 0.980, lighthouse 0.926, palm island 0.915 (0.727 while the sky mask called its
-    // cumulus blocks ground), kite 0.826, the dusk cumulus 0.816 (0.346 while its dark banks
-    // were ground: sky_extend.cpp's cloud_below) and the rays' dark deck 0.744 (0.357 before
+    // 0.993, lighthouse 0.926, palm island 0.917 (0.727 while the sky mask called its
+    // cumulus blocks ground), kite 0.835, the dusk cumulus 0.818 (0.346 while its dark banks
+    // were ground: sky_extend.cpp's cloud_below) and the rays' dark deck 0.749 (0.357 before
     // the shade correction).
     const std::string dir = (std::filesystem::path(SUNSHIFT_TEST_SOURCE_DIR) / "data" / "groundtruth" / "clouds").string();
     const test::RunResult r = test::run_cli("evaluate --json -q " + test::quote(dir));
@@ -162,8 +162,8 @@ TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis]
     CHECK(j["summary"]["cloud_accuracy"]["n"] == 6);
     CHECK(j["summary"]["sky_iou"]["n"] == 4);  // the two landscapes have no sky mask
     // The texture correction where it helps: the lighthouse's small low-contrast cumulus
-    // (0.926 with it, 0.825 without). It costs the kite (0.826 against 0.903: faint cirrus the
-    // truth calls clear) and the glare photo (0.980 against 0.998: sensor noise at the rims).
+    // (0.926 with it, 0.825 without). It costs the kite (0.835 against 0.903: faint cirrus the
+    // truth calls clear) and the glare photo (0.993 against 0.998: sensor noise).
     const test::RunResult plain = test::run_cli("evaluate --json -q --no-cloud-texture " + test::quote(dir));
     REQUIRE(plain.exit_code == 0);
     const auto plain_j = nlohmann::json::parse(plain.out);  // named: the loop must not outlive it
