@@ -35,7 +35,9 @@
 //  - by a shore: a near-level straight line that at least 40 % of the columns cross when
 //    walking from the top (Hough votes over slope and intercept). The mask adds no sky
 //    below it, and where the sweep's own sky reaches far below it (an eighth of the
-//    height, in 5 % of the columns: a reflection) that sky is cut back to it;
+//    height, in 5 % of the columns: a reflection) that sky is cut back to it. Where no
+//    line is crossed, a level line where 40 % of those walks stop is a shore when the
+//    sweep's sky reaches as far below it (a horizon band thicker than the gap);
 //  - by ground: a walk that reaches the image bottom found none, and its column keeps its
 //    border unless 70 % of the columns do so (a photo of sky only).
 // A median over 2 % of the width removes single deep columns (a smooth pole); a 1-D
@@ -224,9 +226,13 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
         return last + 1;
     };
 
-    // Pass 1, no limit: where are the thin textured lines the walks cross?
-    std::vector<std::vector<int>> crossings(static_cast<std::size_t>(cw));
-    for (int c = 0; c < cw; ++c) walk(c, 0, ch, &crossings[std::size_t(c)]);
+    // Pass 1, no limit: where are the thin textured lines the walks cross, and where do the
+    // walks stop?
+    std::vector<std::vector<int>> crossings(static_cast<std::size_t>(cw)), stops(static_cast<std::size_t>(cw));
+    for (int c = 0; c < cw; ++c) {
+        const int stop = walk(c, 0, ch, &crossings[std::size_t(c)]);
+        if (stop < ch) stops[std::size_t(c)].push_back(stop);
+    }
 
     // A straight line crossed by many columns is a shore or the sea's horizon with water
     // below, as smooth as a cloud and never sky: Hough votes over slopes within the
@@ -236,27 +242,64 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     // both sides is more often a cable or a contrail than a shore.
     const double max_slope = std::tan(std::min(max_roll_deg, 10.0) * std::numbers::pi / 180.0);
     const int slopes = 1 + 2 * int(std::ceil(max_slope * cw / 2.0));  // 2 cells per step over the width
-    std::vector<int> votes(std::size_t(slopes) * std::size_t(ch + 2), 0), stamp(votes.size(), -1);
     const auto slope_of = [&](int k) { return slopes > 1 ? max_slope * (2.0 * k / (slopes - 1) - 1.0) : 0.0; };
-    for (int c = 0; c < cw; ++c)
-        for (int r : crossings[std::size_t(c)])
-            for (int k = 0; k < slopes; ++k) {
-                const int b = int(std::lround(r - slope_of(k) * (c - 0.5 * cw)));
-                for (int d = -1; d <= 1; ++d) {
-                    if (b + d < 0 || b + d >= ch) continue;
-                    const std::size_t i = std::size_t(k) * (ch + 2) + std::size_t(b + d);
-                    if (stamp[i] != c) {
-                        stamp[i] = c;
-                        ++votes[i];
+    // The best-supported line through the given rows (index slope * (ch + 2) + intercept, -1
+    // if none has barrier_support of the columns) and its votes. Not in the top 5 % of the
+    // image: a frame line or a scan edge is crossed everywhere.
+    const auto best_line = [&](const std::vector<std::vector<int>>& rows, int& support) {
+        std::vector<int> votes(std::size_t(slopes) * std::size_t(ch + 2), 0), stamp(votes.size(), -1);
+        for (int c = 0; c < cw; ++c)
+            for (int r : rows[std::size_t(c)])
+                for (int k = 0; k < slopes; ++k) {
+                    const int b = int(std::lround(r - slope_of(k) * (c - 0.5 * cw)));
+                    for (int d = -1; d <= 1; ++d) {
+                        if (b + d < 0 || b + d >= ch) continue;
+                        const std::size_t i = std::size_t(k) * (ch + 2) + std::size_t(b + d);
+                        if (stamp[i] != c) {
+                            stamp[i] = c;
+                            ++votes[i];
+                        }
                     }
                 }
-            }
-    int best = -1;
-    // Not in the top 5 % of the image: a frame line or a scan edge is crossed everywhere.
-    for (std::size_t i = 0; i < votes.size(); ++i)
-        if (int(i % std::size_t(ch + 2)) >= ch / 20 && votes[i] >= s.barrier_support * cw &&
-            (best < 0 || votes[i] > votes[std::size_t(best)]))
-            best = int(i);
+        int best = -1;
+        for (std::size_t i = 0; i < votes.size(); ++i)
+            if (int(i % std::size_t(ch + 2)) >= ch / 20 && votes[i] >= s.barrier_support * cw &&
+                (best < 0 || votes[i] > votes[std::size_t(best)]))
+                best = int(i);
+        support = best >= 0 ? votes[std::size_t(best)] : 0;
+        return best;
+    };
+    // Row of line `best` in cell column c, minus one (the last row that may be sky).
+    const auto line_row = [&](int best, int c) {
+        const double a = slope_of(best / (ch + 2));
+        const int b = best % (ch + 2);
+        return std::clamp(int(std::lround(b + a * (c - 0.5 * cw))) - 1, 0, ch);
+    };
+    // The sweep's sky below a line is a reflection when it reaches deep: an eighth of the
+    // height, in 5 % of the columns or more. (A level ridge of haze is crossed the same way;
+    // the sun's glare dipping a little below it is no lake.)
+    const auto reflected = [&](int best) {
+        int deep = 0;
+        for (int c = 0; c < cw; ++c) deep += cell_border[std::size_t(c)] > line_row(best, c) + ch / 8;
+        return deep >= 0.05 * cw;
+    };
+    int support = 0;
+    int best = best_line(crossings, support);
+    bool cut = best >= 0 && reflected(best);
+    // Where no line is crossed, a level line where 40 % of the walks stop is a shore too when
+    // the sweep's sky reaches deep below it: a horizon band of distant trees and their
+    // reflection, textured over more than the gap at a small size (a twilight lake at 640 px
+    // wide), whose sweep ran through it where the blue reset hid its gradients. Without a
+    // reflection below it, such a line is only where the ground begins and is not used.
+    if (best < 0) {
+        int stop_support = 0;
+        const int stop_line = best_line(stops, stop_support);
+        if (stop_line >= 0 && reflected(stop_line)) {
+            best = stop_line;
+            support = stop_support;
+            cut = true;
+        }
+    }
     // A horizon the sweep's border gives with confidence also ends every walk: tidal flats,
     // beaches and a bay at dusk are as smooth as cloud.
     std::vector<int> limit(static_cast<std::size_t>(cw), ch);
@@ -270,22 +313,12 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
         }
     }
     std::vector<int> shore(static_cast<std::size_t>(cw), ch);
-    bool cut = false;
     if (best >= 0) {
-        const double a = slope_of(best / (ch + 2));
-        const int b = best % (ch + 2);
-        int deep = 0;
         for (int c = 0; c < cw; ++c) {
-            const int line = std::clamp(int(std::lround(b + a * (c - 0.5 * cw))) - 1, 0, ch);
-            shore[std::size_t(c)] = line;
-            limit[std::size_t(c)] = std::min(limit[std::size_t(c)], line);
-            deep += cell_border[std::size_t(c)] > line + ch / 8;
+            shore[std::size_t(c)] = line_row(best, c);
+            limit[std::size_t(c)] = std::min(limit[std::size_t(c)], shore[std::size_t(c)]);
         }
-        // The sweep's sky below the line is a reflection when it reaches deep: an eighth of
-        // the height, in 5 % of the columns or more. (A level ridge of haze is crossed the
-        // same way; the sun's glare dipping a little below it is no lake.)
-        cut = deep >= 0.05 * cw;
-        out.barrier_votes = votes[std::size_t(best)];
+        out.barrier_votes = support;
     }
 
     // Pass 2 within the barrier; a median over 2 % of the width (at least 5 cells) so that a

@@ -229,3 +229,44 @@ TEST_CASE("sky extension: a dusk sky of dark cumulus is all sky but a smooth dar
     // Given the same top edge, the lit banks are cloud again.
     CHECK(extend_sky_border(dusk_banks(w, h, true), edge, Horizon{}, s, 35.0, ctx).cloud_below);
 }
+
+TEST_CASE("sky extension: a reflection below a thick textured horizon band is cut back to it", "[analysis][sky]") {
+    // As the lake above, but the shore is a band of distant trees and their reflection 20 rows
+    // high (more than the walks' gap: no walk crosses it, so no line is crossed) and the
+    // sweep ran through it into the lake in a fifth of the columns.
+    const int w = 480, h = 480, shore = 200, band = 20;
+    ImageF img(w, h, 3);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double n = noise(x, y, 17);
+            if (y >= shore && y < shore + band) {
+                set(img, x, y, 0.15 + 0.3 * n, 0.15 + 0.3 * n, 0.12 + 0.2 * n);
+            } else {
+                const double t = y < shore ? double(y) / shore : double(2 * shore + band - y) / shore;
+                const double k = y < shore ? 1.0 : 0.8;
+                set(img, x, y, k * (0.55 + 0.3 * t) + 0.004 * n, k * (0.45 + 0.2 * t) + 0.004 * n,
+                    k * (0.80 - 0.1 * t) + 0.004 * n);
+            }
+        }
+    const ExecContext ctx;
+    const SkySegmentSettings s;
+    SkyBorder border;
+    border.rows.assign(std::size_t(w), shore);
+    border.found = true;
+    const Horizon none;
+
+    // No reflection: the line where the walks stop is where the ground begins, not a shore.
+    const SkyBorder plain = extend_sky_border(img, border, none, s, 35.0, ctx);
+    CHECK(plain.barrier_votes == 0);
+    CHECK(plain.cut_px == 0);
+
+    SkyBorder leaky = border;
+    for (int x = 0; x < w; x += 5) leaky.rows[std::size_t(x)] = 440;
+    const SkyBorder cut = extend_sky_border(img, leaky, none, s, 35.0, ctx);
+    INFO("stop line of " << cut.barrier_votes << " cell columns");
+    CHECK(cut.barrier_votes >= 0.4 * w);
+    CHECK(cut.cut_px > 0);
+    int worst = 0;
+    for (int x = 0; x < w; ++x) worst = std::max(worst, cut.rows[std::size_t(x)]);
+    CHECK(worst <= shore + 4);
+}
