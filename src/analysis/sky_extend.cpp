@@ -16,7 +16,9 @@
 // of a JPEG-smooth sky, so an all-sky or motion-blurred photo still has sky-like cells.
 // Bright neutral cells (cumulus tops, bumpy at the pixel scale) may reach 2.4 k. Never
 // sky-like: vegetation (green above red and blue) and silhouettes (darker than 45 % of the
-// sky's median luminance), unless the "ground" is cloud: the bottom quarter smoother than
+// sky's median luminance; not when the walk darkened into them gradually, through smooth
+// cells, as into a storm deck, rather than across an edge), nor any dark cell when the
+// "ground" is cloud: the bottom quarter smoother than
 // the sky above the border (T_ground < T_sky) and a tenth or more of the cells below the
 // border brighter than the sky's median. Land is textured at the pixel scale or, at dusk
 // and in fog, darker than the sky; dark cumulus banks at dusk are neither (sunlit tops
@@ -185,14 +187,15 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
         const float* p = colour.pixel(c, r);
         return detail::is_green(p[0], p[1], p[2]);
     };
-    const auto sky_like = [&](int c, int r) {
+    // Smooth and not vegetation; sky-like when also not a silhouette (unless `dark_ok`).
+    const auto sky_like = [&](int c, int r, bool dark_ok = false) {
         const float* p = colour.pixel(c, r);
         const float lum = lum_of(p);
         const float mx = std::max({p[0], p[1], p[2]}), mn = std::min({p[0], p[1], p[2]});
         const bool white = lum > 0.6f && mx - mn < 0.2f * mx;
         if (texture.at(c, r, 0) >= (white ? tau_white : tau)) return false;
-        if (lum < dark) return false;  // silhouette
-        return !green(c, r);           // vegetation
+        if (lum < dark && !dark_ok) return false;  // silhouette
+        return !green(c, r);                       // vegetation
     };
     // Cells a walk crosses without their counting toward the run that ends it (nor extending
     // the sky by themselves): bright, near-neutral cells (chroma under 30 %; lit cumulus is
@@ -209,14 +212,25 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     const int gap = cloud_below ? ch : std::max(2, int(std::lround(s.extend_gap * ch)));
     // One column's walk from its border down to `limit(c)` (exclusive): the row after the
     // last sky-like cell. `crossed` receives the middle rows of the textured runs crossed.
+    // A dark cell is no silhouette when the walk reached it through smooth cells whose
+    // luminance changed gradually (a storm deck darkening away from the light): a land
+    // silhouette meets the sky at an edge, a step of luminance. The chain of such cells
+    // starts at the cell above the border and survives a textured run crossed (mammatus, a
+    // wire) when the luminance after it is within 0.05 of that before it.
     const auto walk = [&](int c, int from, int limit, std::vector<int>* crossed) {
         const int r0 = std::max(0, from);
         int last = r0 - 1, run = 0;
+        bool chain = r0 > 0;
+        float chain_lum = r0 > 0 ? lum_of(colour.pixel(c, r0 - 1)) : 0.0f;
         for (int r = r0; r < limit; ++r) {
-            if (sky_like(c, r)) {
+            const float lum = lum_of(colour.pixel(c, r));
+            const bool gradual = chain && std::fabs(lum - chain_lum) <= (run > 0 ? 0.05f : 0.02f);
+            if (sky_like(c, r, gradual)) {
                 if (run > 0 && last >= r0 && crossed) crossed->push_back(r - (run + 1) / 2);
                 last = r;
                 run = 0;
+                chain = true;
+                chain_lum = lum;
             } else if (!bright_cloud(c, r) && ++run > gap) {
                 break;
             } else if (cloud_below && green(c, r)) {

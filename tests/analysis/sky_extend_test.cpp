@@ -270,3 +270,46 @@ TEST_CASE("sky extension: a reflection below a thick textured horizon band is cu
     for (int x = 0; x < w; ++x) worst = std::max(worst, cut.rows[std::size_t(x)]);
     CHECK(worst <= shore + 4);
 }
+
+TEST_CASE("sky extension: a storm deck darkening toward the frame's edge is sky but a silhouette is not", "[analysis][sky]") {
+    // A smooth sky that darkens from 0.75 at the right to 0.12 at the left (far darker than
+    // 45 % of its median: a silhouette to a walk that ignored how it got there), above a
+    // textured ground from row 150. The border is given: row 4 everywhere.
+    const int w = 320, h = 240, skyline = 150;
+    const auto deck = [&](bool block) {
+        ImageF img(w, h, 3);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const double n = noise(x, y, 19);
+                if (y >= skyline) {
+                    set(img, x, y, 0.30 + 0.25 * n, 0.32 + 0.25 * n, 0.12 + 0.10 * n);
+                } else if (block && x < w / 4) {
+                    set(img, x, y, 0.10 + 0.004 * n, 0.10 + 0.004 * n, 0.11 + 0.004 * n);  // a dark wall
+                } else {
+                    const double v = 0.12 + 0.63 * double(x) / w + 0.0005 * y;
+                    set(img, x, y, 0.85 * v + 0.004 * n, 0.9 * v + 0.004 * n, v + 0.004 * n);
+                }
+            }
+        return img;
+    };
+    const ExecContext ctx;
+    const SkySegmentSettings s;
+    SkyBorder border;
+    border.rows.assign(std::size_t(w), 4);
+    border.found = true;
+    const Horizon none;
+    const SkyBorder storm = extend_sky_border(deck(false), border, none, s, 35.0, ctx);
+    int reached = 0;
+    for (int x = 0; x < w; ++x) reached += std::abs(storm.rows[std::size_t(x)] - skyline) <= 3;
+    INFO(reached << " of " << w << " columns reach the skyline");
+    CHECK(reached >= 0.95 * w);
+
+    // A dark wall at the left, from the top of the frame (the sweep found no sky there), meets
+    // the sky at an edge: it stays ground.
+    SkyBorder walled = border;
+    for (int x = 0; x < w / 4; ++x) walled.rows[std::size_t(x)] = 0;
+    const SkyBorder wall = extend_sky_border(deck(true), walled, none, s, 35.0, ctx);
+    int max_row = 0;
+    for (int x = 0; x < w / 4 - 2; ++x) max_row = std::max(max_row, wall.rows[std::size_t(x)]);
+    CHECK(max_row == 0);
+}
