@@ -405,6 +405,32 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
         const int on = walk(c, end, limit[std::size_t(c)], nullptr);
         filled[std::size_t(c)] = on >= ch && open_columns < 0.7 * cw ? end : std::max(end, on);
     }
+    // Strips at the frame's sides: columns with (nearly) no sky, at most a gap deep (a dark
+    // storm deck in the corner), beside a column that walked deeper have no side beyond
+    // them to close a dip. A strip of at most a tenth of the width is filled to its
+    // neighbour's depth when the two meet without a seam: in 90 % of the rows between, the
+    // strip's cell next to the neighbour is smooth, not vegetation, and within 0.02 of the
+    // neighbour's luminance. A tree or a wall at the side meets the sky at an edge.
+    const auto seamless = [&](int c, int next, int from, int to) {
+        int ok = 0;
+        for (int r = from; r < to; ++r)
+            ok += sky_like(c, r, true) &&
+                  std::fabs(lum_of(colour.pixel(c, r)) - lum_of(colour.pixel(next, r))) <= 0.02f;
+        return to > from && 10 * ok >= 9 * (to - from);
+    };
+    for (const bool left : {true, false}) {
+        int k = 0;  // strip width: columns from the side with at most a gap of sky
+        while (k < cw && filled[std::size_t(left ? k : cw - 1 - k)] <= gap) ++k;
+        if (k == 0 || k > cw / 10 || k >= cw) continue;
+        const int next = left ? k : cw - 1 - k;
+        const int inner = left ? k - 1 : cw - k;
+        const int to = std::min(filled[std::size_t(next)], limit[std::size_t(inner)]);
+        if (!seamless(inner, next, filled[std::size_t(inner)], to)) continue;
+        for (int i = 0; i < k; ++i) {
+            const int c = left ? i : cw - 1 - i;
+            filled[std::size_t(c)] = std::max(filled[std::size_t(c)], std::min(to, limit[std::size_t(c)]));
+        }
+    }
     for (int c = 0; c < cw; ++c) {
         const int e = filled[std::size_t(c)];
         for (int x = c * f; x < std::min(w, c * f + f); ++x) {

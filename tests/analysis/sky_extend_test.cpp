@@ -271,11 +271,12 @@ TEST_CASE("sky extension: a reflection below a thick textured horizon band is cu
     CHECK(worst <= shore + 4);
 }
 
-TEST_CASE("sky extension: a storm deck darkening toward the frame's edge is sky but a silhouette is not", "[analysis][sky]") {
+TEST_CASE("sky extension: a storm deck darkening toward the frame's side is sky but a silhouette is not", "[analysis][sky]") {
     // A smooth sky that darkens from 0.75 at the right to 0.12 at the left (far darker than
     // 45 % of its median: a silhouette to a walk that ignored how it got there), above a
     // textured ground from row 150. The border is given: row 4 everywhere.
     const int w = 320, h = 240, skyline = 150;
+    int wall_width = w / 4;
     const auto deck = [&](bool block) {
         ImageF img(w, h, 3);
         for (int y = 0; y < h; ++y)
@@ -283,7 +284,7 @@ TEST_CASE("sky extension: a storm deck darkening toward the frame's edge is sky 
                 const double n = noise(x, y, 19);
                 if (y >= skyline) {
                     set(img, x, y, 0.30 + 0.25 * n, 0.32 + 0.25 * n, 0.12 + 0.10 * n);
-                } else if (block && x < w / 4) {
+                } else if (block && x < wall_width) {
                     set(img, x, y, 0.10 + 0.004 * n, 0.10 + 0.004 * n, 0.11 + 0.004 * n);  // a dark wall
                 } else {
                     const double v = 0.12 + 0.63 * double(x) / w + 0.0005 * y;
@@ -311,5 +312,20 @@ TEST_CASE("sky extension: a storm deck darkening toward the frame's edge is sky 
     const SkyBorder wall = extend_sky_border(deck(true), walled, none, s, 35.0, ctx);
     int max_row = 0;
     for (int x = 0; x < w / 4 - 2; ++x) max_row = std::max(max_row, wall.rows[std::size_t(x)]);
+    CHECK(max_row == 0);
+
+    // A strip at the left side where the sweep found no sky, 1/16 of the width: no walk
+    // starts there, and no column beyond the side closes a dip. Over the deck it meets its
+    // neighbour without a seam and is filled; a dark wall of that width stays ground.
+    SkyBorder strip = border;
+    for (int x = 0; x < w / 16; ++x) strip.rows[std::size_t(x)] = 0;
+    const SkyBorder filled = extend_sky_border(deck(false), strip, none, s, 35.0, ctx);
+    int shallow = 0;
+    for (int x = 0; x < w / 16; ++x) shallow += filled.rows[std::size_t(x)] < skyline - 3;
+    CHECK(shallow == 0);
+    wall_width = w / 16;
+    const SkyBorder narrow = extend_sky_border(deck(true), strip, none, s, 35.0, ctx);
+    max_row = 0;
+    for (int x = 0; x < w / 16 - 2; ++x) max_row = std::max(max_row, narrow.rows[std::size_t(x)]);
     CHECK(max_row == 0);
 }
