@@ -103,14 +103,18 @@ namespace {
 // A clear blue sky with a smooth vertical gradient and mild noise (+-1 level), holding a
 // disc of grey-blue cloud as blue as the sky (HYTA calls it clear) but textured: its grey
 // jumps by +-12 levels from pixel to pixel (a counter hash, no RNG state).
-ImageF sky_with_textured_cloud() {
+// A smooth blue sky with a textured disc: a shaded grey-blue cloud (the sky's chromaticity,
+// so HYTA calls it clear, a third darker) or, with `sky_coloured`, texture in the sky's own
+// colour and brightness (JPEG blocking, cirrus too thin to matter).
+ImageF sky_with_textured_cloud(bool sky_coloured = false) {
     ImageF img(160, 120, 3);
     for (int y = 0; y < 120; ++y)
         for (int x = 0; x < 160; ++x) {
             const unsigned hsh = (unsigned(x) * 73856093u) ^ (unsigned(y) * 19349663u);
             const double noise = double(hsh % 3) - 1.0;
             const bool cloud = std::hypot(x - 100.0, y - 50.0) < 22.0;
-            const double base = 90.0 + 0.3 * y + (cloud ? double(hsh % 25) - 12.0 - 20.0 : noise);
+            const double texture = double(hsh % 25) - 12.0;
+            const double base = 90.0 + 0.3 * y + (cloud ? texture - (sky_coloured ? 0.0 : 35.0) : noise);
             float* p = img.pixel(x, y);
             p[0] = float(std::round(base) / 255.0);
             p[1] = float(std::round(base * 1.3) / 255.0);
@@ -160,6 +164,24 @@ TEST_CASE("texture correction: textured grey-blue cloud that HYTA calls clear be
     correct_clouds_by_texture(img, sky_mask, CloudSettings{}, ctx, all, st3);
     CHECK(!st3.texture_applied);
     for (float v : all.data()) REQUIRE(v == 1.0f);
+}
+
+TEST_CASE("texture correction: texture in the clear sky's own colour stays clear", "[analysis][clouds]") {
+    // A cloud whitens the sky or shades it: a textured disc as saturated and as bright as the
+    // sky around it is the sky's structure, not cloud.
+    const ImageF img = sky_with_textured_cloud(true);
+    const ImageF sky_mask(160, 120, 1, 1.0f);
+    const ExecContext ctx;
+    ImageF bin;
+    CloudStats st = detect_clouds(img, sky_mask, CloudSettings{}, ctx, bin);
+    correct_clouds_by_texture(img, sky_mask, CloudSettings{}, ctx, bin, st);
+    CHECK(st.texture_applied);
+    int disc = 0, disc_cloud = 0;
+    for (int y = 0; y < 120; ++y)
+        for (int x = 0; x < 160; ++x)
+            if (std::hypot(x - 100.0, y - 50.0) < 18.0) ++disc, disc_cloud += bin.at(x, y, 0) > 0.5f;
+    INFO(disc_cloud << " of " << disc << " disc pixels cloud");
+    CHECK(disc_cloud < 0.2 * disc);  // only its darkest pixels (a shade)
 }
 
 namespace {

@@ -132,10 +132,11 @@ TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][e
 
 TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis][evaluate][cli]") {
     // Six hand-checked cloud masks (tests/data/groundtruth/clouds/README.md). Today: glare
-    // 0.993, lighthouse 0.926, palm island 0.917 (0.727 while the sky mask called its
-    // cumulus blocks ground), kite 0.835, the dusk cumulus 0.818 (0.346 while its dark banks
-    // were ground: sky_extend.cpp's cloud_below) and the rays' dark deck 0.749 (0.357 before
-    // the shade correction).
+    // 0.996, palm island 0.947 (0.727 while the sky mask called its cumulus blocks ground),
+    // lighthouse 0.927, kite 0.898 (0.826 while the texture correction took texture in the
+    // deep blue's own colour for cloud), the dusk cumulus 0.830 (0.346 while its dark banks
+    // were ground: sky_extend.cpp's cloud_below) and the rays' dark deck 0.808 (0.357 before
+    // the shade correction); mean 0.901.
     const std::string dir = (std::filesystem::path(SUNSHIFT_TEST_SOURCE_DIR) / "data" / "groundtruth" / "clouds").string();
     const test::RunResult r = test::run_cli("evaluate --json -q " + test::quote(dir));
     INFO(r.err);
@@ -149,12 +150,13 @@ TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis]
         acc[im["name"].get<std::string>()] = im["cloud_accuracy"].get<double>();
         split[im["name"].get<std::string>()] = im["sky_only_split"].get<bool>();
     }
-    CHECK(acc["sky_only_sun_glare_behind_cumulus_01.jpg"] >= 0.95);
-    CHECK(acc["scattered_clouds_lighthouse_sea_01.jpg"] >= 0.88);
-    CHECK(acc["sky_only_cirrus_cumulus_kite_01.jpg"] >= 0.78);
-    CHECK(acc["cumulus_sea_palm_island_01.jpg"] >= 0.85);
-    CHECK(acc["sky_only_sun_behind_clouds_rays_01.jpg"] >= 0.65);
-    CHECK(acc["sky_only_dusk_cumulus_01.jpg"] >= 0.75);
+    CHECK(acc["sky_only_sun_glare_behind_cumulus_01.jpg"] >= 0.97);
+    CHECK(acc["scattered_clouds_lighthouse_sea_01.jpg"] >= 0.90);
+    CHECK(acc["sky_only_cirrus_cumulus_kite_01.jpg"] >= 0.86);
+    CHECK(acc["cumulus_sea_palm_island_01.jpg"] >= 0.91);
+    CHECK(acc["sky_only_sun_behind_clouds_rays_01.jpg"] >= 0.76);
+    CHECK(acc["sky_only_dusk_cumulus_01.jpg"] >= 0.79);
+    CHECK(j["summary"]["cloud_accuracy"]["mean"].get<double>() >= 0.89);
     CHECK(!split["sky_only_dusk_cumulus_01.jpg"]);
     CHECK(!split["sky_only_sun_glare_behind_cumulus_01.jpg"]);
     CHECK(!split["sky_only_cirrus_cumulus_kite_01.jpg"]);
@@ -162,8 +164,8 @@ TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis]
     CHECK(j["summary"]["cloud_accuracy"]["n"] == 6);
     CHECK(j["summary"]["sky_iou"]["n"] == 4);  // the two landscapes have no sky mask
     // The texture correction where it helps: the lighthouse's small low-contrast cumulus
-    // (0.926 with it, 0.825 without). It costs the kite (0.835 against 0.903: faint cirrus the
-    // truth calls clear) and the glare photo (0.993 against 0.998: sensor noise).
+    // (0.927 with it, 0.825 without). It still costs the kite a little (0.898 against 0.903)
+    // and the glare photo (0.996 against 0.998: sensor noise).
     const test::RunResult plain = test::run_cli("evaluate --json -q --no-cloud-texture " + test::quote(dir));
     REQUIRE(plain.exit_code == 0);
     const auto plain_j = nlohmann::json::parse(plain.out);  // named: the loop must not outlive it
