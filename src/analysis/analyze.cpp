@@ -56,6 +56,9 @@ Status validate(const AnalysisSettings& s) {
         return Status::invalid_argument("cloud noise octaves must be in [1, 8]");
     SUNSHIFT_RETURN_IF_ERROR(range("sun min falloff", s.sun.min_falloff, -1.0, 1.0));
     SUNSHIFT_RETURN_IF_ERROR(range("sun min smoothness", s.sun.min_smoothness, 0.0, 1.0));
+    SUNSHIFT_RETURN_IF_ERROR(range("sun min aureole drop", s.sun.min_aureole_drop, -1.0, 1.0));
+    SUNSHIFT_RETURN_IF_ERROR(range("sun min aureole warming", s.sun.min_aureole_warming, -2.0, 2.0));
+    SUNSHIFT_RETURN_IF_ERROR(range("sun min white core", s.sun.min_white_core, 0.0, 1.0));
     SUNSHIFT_RETURN_IF_ERROR(range("sun HDR min peak", s.sun.hdr_min_peak, 1.0, 1e9));
     SUNSHIFT_RETURN_IF_ERROR(range("sun HDR min ratio", s.sun.hdr_min_ratio, 1.0, 1e9));
     SUNSHIFT_RETURN_IF_ERROR(range("sun HDR fill fraction", s.sun.hdr_fill_fraction, 1e-6, 1.0));

@@ -78,7 +78,9 @@ json settings_json(const AnalysisSettings& s) {
                 {"click_y", s.sun.click_y}, {"search_radius", s.sun.search_radius},
                 {"fill_fraction", s.sun.fill_fraction}, {"min_seed_luminance", s.sun.min_seed_luminance},
                 {"min_confidence", s.sun.min_confidence}, {"min_falloff", s.sun.min_falloff},
-                {"min_smoothness", s.sun.min_smoothness}, {"ghosts", s.sun.ghosts},
+                {"min_smoothness", s.sun.min_smoothness}, {"min_aureole_drop", s.sun.min_aureole_drop},
+                {"min_aureole_warming", s.sun.min_aureole_warming}, {"min_white_core", s.sun.min_white_core},
+                {"ghosts", s.sun.ghosts},
                 {"hdr_min_peak", s.sun.hdr_min_peak}, {"hdr_min_ratio", s.sun.hdr_min_ratio},
                 {"hdr_fill_fraction", s.sun.hdr_fill_fraction},
                 {"min_ghost_score", s.sun.min_ghost_score}};
@@ -160,6 +162,7 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
                 {"clipped", sc.sun.clipped}, {"clipped_fraction", sc.sun.clipped_fraction},
                 {"confidence", sc.sun.confidence}, {"peak_luminance", sc.sun.peak_luminance},
                 {"falloff", sc.sun.falloff}, {"smoothness", sc.sun.smoothness},
+                {"aureole_drop", sc.sun.aureole_drop}, {"aureole_warming", sc.sun.aureole_warming},
                 {"radiance_ratio", sc.sun.radiance_ratio}};
     // The flare ghosts: editable (delete one, or all, to keep them in the relit frames).
     json ghosts = json::array();
@@ -275,6 +278,8 @@ Status load_scene(const std::string& dir, Scene& sc, bool check_photo, const Exe
         s.sun.peak_luminance = get_or(su, "peak_luminance", 0.0);
         s.sun.falloff = get_or(su, "falloff", 0.0);
         s.sun.smoothness = get_or(su, "smoothness", -1.0);
+        s.sun.aureole_drop = get_or(su, "aureole_drop", -1.0);
+        s.sun.aureole_warming = get_or(su, "aureole_warming", 0.0);
         s.sun.radiance_ratio = get_or(su, "radiance_ratio", 0.0);
         s.ghosts.clear();
         if (su.contains("ghosts")) {

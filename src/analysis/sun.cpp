@@ -53,6 +53,26 @@
 // frames. A linear HDR photo's sun, above 1, clips in the display encoding. (A sunset disc
 // exposed below clipping would be missed; it is rare in JPEGs, and a click finds it.)
 //
+// Aureole test (automatic only), on the located sun (below). Aerosols scatter the sun's light
+// forward into a bright aureole that falls off over tens of degrees, and that light is the
+// sun's: white to warm, against the sky's blue or the haze's own colour. So around the sun
+// the sky is both brighter and warmer ((R - B) / (R + B)) than farther out. With R the
+// located fill's radius, the sky's mean luminance must fall by min_aureole_drop (0.10) from
+// the ring at 1.5 R to the ring at 4 R and its warmth by min_aureole_warming (0.01). A
+// brighter patch of haze or an over-exposed corner keeps the haze's colour; its glow is the
+// haze's, not the sun's. The exception is the sun's disc itself: a white core (all three
+// channels clipped) of min_white_core (20 %) of the fill or more, round (axis ratio 0.5)
+// and clear of the frame, is the sun whatever lies around it (an over-exposed clear sky, in
+// which the aureole has nothing left to brighten). On the shared photos the ten real suns
+// measure drops of 0.11-0.30 and warmings of 0.020-0.13, except the over-exposed midday
+// sun (0.06, -0.003), taken by its white core (32 %, axis ratio 0.67); the 13 bright
+// patches of haze and lit cloud the UAV frames passed the earlier tests with (2 of them the
+// shared tilted-horizon photos) measure 0.03-0.16 and -0.02-0.05, none both, and none has
+// a round white core clear of the frame. The figures hold at 1024 px wide. A lit cumulus
+// top with blue sky around it is bright and warm against the blue and passes: at 640 px
+// and below, palm island's (drop 0.26, warming 0.10) is taken, as the golden relit_small
+// shows.
+//
 // Where the sun is (automatic only). The fill's centroid is the sun only when the fill is
 // its disc: in an over-exposed sky the fill (96 % of a clipped peak) is a plateau of glare,
 // haze and lit cloud that its seed, the first clipped pixel in scan order, leaves far from
@@ -222,6 +242,74 @@ double glow_smoothness(const ImageF& display, const ImageF& sky_mask, bool use_m
         smooth += max_step < 0.35 * (first - last);
     }
     return tested >= 8 ? double(smooth) / tested : -1.0;
+}
+
+// The aureole test of the file comment, on the located sun's fill: the mean display
+// luminance and warmth (R - B) / (R + B) of the sky in two rings, [1.5 R, 2 R) and [4 R,
+// 4.5 R) (R the fill's radius, at least 1 % of the diagonal; 720 angles x 5 radii each),
+// near minus far (untested when either ring has fewer than 100 sky samples); the white
+// core (all three channels clipped) as a share of the fill, its roundness (the moments'
+// axis ratio, as fill_roundness) and whether the fill touches the frame.
+struct Aureole {
+    bool tested = false;
+    double drop = -1.0, warming = 0.0, white = 0.0, white_roundness = 0.0;
+    bool at_frame = false;
+};
+Aureole measure_aureole(const ImageF& display, const ImageF& sky_mask, bool use_mask, const ImageF& fill,
+                        double cx, double cy, double radius, double clip_level) {
+    const int w = display.width(), h = display.height();
+    const double r = std::max(radius, 0.01 * std::hypot(double(w), double(h)));
+    Aureole a;
+    const auto ring = [&](double inner, double& lum, double& warm) {
+        double ls = 0.0, ws = 0.0;
+        int n = 0;
+        for (int i = 0; i < 720; ++i) {
+            const double angle = std::numbers::pi * i / 360.0, c = std::cos(angle), sn = std::sin(angle);
+            for (int k = 0; k < 5; ++k) {
+                const double d = (inner + 0.1 * k) * r;
+                const int px = int(std::floor(cx + d * c)), py = int(std::floor(cy + d * sn));
+                if (px < 0 || py < 0 || px >= w || py >= h || (use_mask && sky_mask.at(px, py, 0) <= 0.5f)) continue;
+                const float* p = display.pixel(px, py);
+                ls += luma(p);
+                ws += (p[0] - p[2]) / std::max(1e-3f, p[0] + p[2]);
+                ++n;
+            }
+        }
+        if (n < 100) return false;
+        lum = ls / n;
+        warm = ws / n;
+        return true;
+    };
+    double l_near = 0, w_near = 0, l_far = 0, w_far = 0;
+    if (ring(1.5, l_near, w_near) && ring(4.0, l_far, w_far)) {
+        a.tested = true;
+        a.drop = l_near - l_far;
+        a.warming = w_near - w_far;
+    }
+    std::int64_t area = 0, white = 0;
+    double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;  // the white core's moments
+    for (int y = 0; y < h; ++y) {
+        const float* f = fill.row(y);
+        for (int x = 0; x < w; ++x) {
+            if (f[x] <= 0.5f) continue;
+            ++area;
+            a.at_frame = a.at_frame || x == 0 || y == 0 || x == w - 1 || y == h - 1;
+            const float* p = display.pixel(x, y);
+            if (std::min({p[0], p[1], p[2]}) < float(clip_level)) continue;
+            ++white;
+            sx += x; sy += y;
+            sxx += double(x) * x; syy += double(y) * y; sxy += double(x) * y;
+        }
+    }
+    a.white = area > 0 ? double(white) / double(area) : 0.0;
+    if (white >= 2) {
+        const double n = double(white);
+        const double cxx = sxx / n - (sx / n) * (sx / n), cyy = syy / n - (sy / n) * (sy / n);
+        const double cxy = sxy / n - (sx / n) * (sy / n);
+        const double tr = 0.5 * (cxx + cyy), d = std::sqrt(std::max(0.0, 0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy));
+        a.white_roundness = tr + d > 0 ? (tr - d) / (tr + d) : 0.0;
+    }
+    return a;
 }
 
 // Where the sun is (file comment): the maximum of the sky's blurred luminance reached from
@@ -436,6 +524,13 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
             at.confidence = cand.confidence;
             at.falloff = cand.falloff;
             at.smoothness = cand.smoothness;
+            const Aureole au = measure_aureole(display, sky_mask, use_mask, at_mask, at.x, at.y, at.radius_px,
+                                               s.clip_level);
+            at.aureole_drop = au.drop;
+            at.aureole_warming = au.warming;
+            const bool aureole = au.tested && au.drop >= s.min_aureole_drop && au.warming >= s.min_aureole_warming;
+            const bool disc = au.white >= s.min_white_core && au.white_roundness >= 0.5 && !au.at_frame;
+            if (!aureole && !disc) continue;
             obs = at;
             sun_mask = std::move(at_mask);
             obs.source = "auto";

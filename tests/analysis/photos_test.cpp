@@ -151,6 +151,25 @@ TEST_CASE("real photos: clipped haze in a corner of the sky is no sun", "[analys
     CHECK(sc.sun.falloff == 0.0);
 }
 
+TEST_CASE("real photos: bright haze in the UAV photos is no sun: it lacks the sun's warm aureole", "[analysis][photos][sun]") {
+    // Both pass the shape, glow, smoothness and red-clipping tests. The haze photo's clipped
+    // top (all channels, but cut by the frame) keeps the haze's colour around it (warming
+    // -0.007); the clouds photo's lit haze falls off too little (drop 0.05).
+    for (const char* name : {"tilted_horizon_uav_haze_01.jpg", "tilted_horizon_uav_clouds_01.jpg"}) {
+        INFO(name);
+        const Scene sc = analyse(name);
+        CHECK(!sc.sun.present);
+        CHECK(sc.sun.confidence >= 0.5);
+        CHECK(sc.sun.falloff >= 0.1);
+    }
+    AnalysisSettings lenient;
+    lenient.sun.min_aureole_drop = -1.0;
+    lenient.sun.min_aureole_warming = -1.0;
+    const Scene sc = analyse("tilted_horizon_uav_haze_01.jpg", lenient);
+    CHECK(sc.sun.present);  // without the aureole test, a false sun
+    CHECK(sc.sun.aureole_warming < 0.01);
+}
+
 TEST_CASE("the shared collection: pale haze over a ridge is no sun", "[analysis][photos][sun][collection]") {
     io::LoadedImage img;
     REQUIRE(io::read_image(test::collection_photo("partly_cloudy_mountains_autumn_trees_01.jpg").string(), img).is_ok());
@@ -163,10 +182,10 @@ TEST_CASE("the shared collection: pale haze over a ridge is no sun", "[analysis]
 
 TEST_CASE("the shared collection: suns where their sources put them and none where there is none", "[analysis][photos][sun][collection]") {
     // Positions (fractions of the width and height) from SOURCES.md; the tolerance is a
-    // distance in those fractions. Left out, as known failures the README lists: the two UAV
-    // photos' bright haze (a false sun each), and four suns missed (through pine branches, at
-    // the top edge behind dandelions, behind the ridge, behind the headland's deck in the
-    // JPEG). The frozen lake's sun behind trees is found 0.14 off.
+    // distance in those fractions. Left out, as known failures the README lists: four suns
+    // missed (through pine branches, at the top edge behind dandelions, behind the ridge,
+    // behind the headland's deck in the JPEG). The frozen lake's sun behind trees is found
+    // 0.14 off.
     struct SunCase {
         const char* name;
         double x, y, tolerance;  // tolerance < 0: no sun
@@ -199,6 +218,8 @@ TEST_CASE("the shared collection: suns where their sources put them and none whe
         {"sky_only_dusk_cumulus_01.jpg", 0, 0, -1},
         {"sunset_clouds_lake_boats_01.jpg", 0, 0, -1},
         {"twilight_clear_lake_reflection_01.jpg", 0, 0, -1},
+        {"tilted_horizon_uav_clouds_01.jpg", 0, 0, -1},
+        {"tilted_horizon_uav_haze_01.jpg", 0, 0, -1},
         {"cumulus_lighthouse_fence_portrait_01.png", 0, 0, -1},
         {"cumulus_sea_palm_island_01.png", 0, 0, -1},
         {"cumulus_snow_mountains_stream_01.png", 0, 0, -1},

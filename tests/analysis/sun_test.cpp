@@ -170,6 +170,58 @@ TEST_CASE("automatic detection: a glowing bright core whose red channel never cl
     CHECK(o.present);
 }
 
+TEST_CASE("automatic detection: a bright patch of haze without the sun's warm aureole is no sun", "[analysis][sun]") {
+    // A hazy sky (0.60, 0.58, 0.56) brightened around a plateau of radius 12 px by a factor
+    // 1 + k exp(-(d - 12) / 30): red clips on the plateau, green and blue do not (no white
+    // core), and the sky's luminance falls by some 0.2 from 1.5 to 4 radii. With the same k
+    // in every channel the patch keeps the haze's colour (a brighter patch of haze, or of a
+    // cloud lit from elsewhere); with k smaller in blue it is the sun's light, warmer than
+    // the sky's, scattered forward around the sun (its aureole). Only the second is a sun.
+    const auto haze = [](double k_blue) {
+        ImageF img(400, 300, 3);
+        const double base[3] = {0.60, 0.58, 0.56}, k[3] = {0.717, 0.70, k_blue};
+        for (int y = 0; y < 300; ++y)
+            for (int x = 0; x < 400; ++x) {
+                Rng rng(hash_key(5, StageId::test, x, y, 0, 0));
+                const double n = (rng.uniform_double() - 0.5) * 4.0 / 255.0;
+                const double d = std::hypot(x + 0.5 - 200.0, y + 0.5 - 110.0);
+                const double g = std::exp(-std::max(0.0, d - 12.0) / 30.0);
+                for (int c = 0; c < 3; ++c)
+                    img.pixel(x, y)[c] = float(std::clamp(base[c] * (1.0 + k[c] * g) + (d > 12.0 ? n : 0.0), 0.0, 1.0));
+            }
+        return img;
+    };
+    const ImageF sky(400, 300, 1, 1.0f);
+    SunObservation o;
+    ImageF mask;
+    REQUIRE(detect_sun(haze(0.5), sky, SunSettings{}, ExecContext(), o, mask).is_ok());
+    CHECK(o.present);
+    CHECK(o.x == Approx(200.0).margin(2.0));
+    CHECK(o.aureole_drop >= 0.15);
+    CHECK(o.aureole_warming >= 0.02);
+    const ImageF neutral = haze(0.717);
+    REQUIRE(detect_sun(neutral, sky, SunSettings{}, ExecContext(), o, mask).is_ok());
+    CHECK(!o.present);
+    CHECK(o.confidence >= 0.5);  // its shape is a sun's, it glows, and its red clips
+    CHECK(o.falloff >= 0.1);
+    for (float v : mask.data()) REQUIRE(v == 0.0f);
+    // Without the warming condition it is taken for the sun.
+    SunSettings any_colour;
+    any_colour.min_aureole_warming = -1.0;
+    REQUIRE(detect_sun(neutral, sky, any_colour, ExecContext(), o, mask).is_ok());
+    CHECK(o.present);
+    CHECK(std::abs(o.aureole_warming) < 0.01);
+    // A white core (all three channels clipped) that is round and clear of the frame is the
+    // sun's disc, whatever the colour around it (an over-exposed clear sky's sun).
+    ImageF disc = neutral;
+    for (int y = 0; y < 300; ++y)
+        for (int x = 0; x < 400; ++x)
+            if (std::hypot(x + 0.5 - 200.0, y + 0.5 - 110.0) <= 10.0)
+                for (int c = 0; c < 3; ++c) disc.pixel(x, y)[c] = 1.0f;
+    REQUIRE(detect_sun(disc, sky, SunSettings{}, ExecContext(), o, mask).is_ok());
+    CHECK(o.present);
+}
+
 TEST_CASE("bad clicks: outside the image, or far from any bright blob", "[analysis][sun][bad]") {
     const ImageF img = sky_with_sun(400, 300, 100.0, 100.0, 10.0);
     SunObservation o;

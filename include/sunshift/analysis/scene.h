@@ -40,6 +40,11 @@ struct SunObservation {
     /// rays from the candidate whose glow falls without a single large step (a cloud's edge);
     /// 1 for a click.
     double smoothness = -1.0;
+    /// Automatic detection's aureole test (sun.cpp): the sky's display luminance and warmth
+    /// (R - B) / (R + B) at 1.5 radii from the sun minus at 4 radii; drop -1 untestable or
+    /// not measured (a click, an HDR photo's radiance).
+    double aureole_drop = -1.0;
+    double aureole_warming = 0.0;
     /// HDR photos (sun_radiance.cpp): the sky's peak linear luminance over its median; 0 when
     /// the photo holds no radiance above display white (8-bit) or the sun was clicked.
     double radiance_ratio = 0.0;

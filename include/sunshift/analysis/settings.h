@@ -43,6 +43,13 @@ struct SunSettings {
     double min_falloff = 0.1;
     /// Least glow smoothness of an automatic candidate (sun.cpp), when it can be tested.
     double min_smoothness = 0.15;
+    /// The aureole test (sun.cpp): the sky's luminance must fall by this much from the ring
+    /// at 1.5 R to the ring at 4 R around the located sun, and its warmth (R - B) / (R + B)
+    /// by this much; or the fill must hold a white core (all channels clipped) of at least
+    /// min_white_core of its pixels without touching the frame.
+    double min_aureole_drop = 0.10;
+    double min_aureole_warming = 0.01;
+    double min_white_core = 0.2;
     /// HDR photos (sun_radiance.cpp): a sky with radiance above this (linear; display white
     /// is 1) is decided by radiance; the sun is there when its peak reaches hdr_min_ratio
     /// times the sky's median, and its mask holds the connected pixels at hdr_fill_fraction
