@@ -10,8 +10,12 @@
 //   blur 1                    box radius (pixels, after resizing) of the colour the rules read
 //   sky_mask no               write no masks_sky/ file (a landscape whose ground is only
 //                               unscored here: its sky is scored against other truth)
+//   cloud_mask no             write no masks_cloud/ file (a landscape scored for its sky
+//                               only: no cloud label is then needed)
 //   LABEL_where F < V         every pixel whose colour feature F (of the blurred pixel) is
 //   LABEL_where F > V           below / above V gets LABEL
+//   LABEL_where F < V in x y x y ...   the same, only inside the polygon (a dark palm or a
+//                               ridge against a brighter sky, within the box around it)
 //   poly LABEL x y x y ...    every pixel inside the polygon (pixels of the resized photo)
 //                               gets LABEL
 //
@@ -63,6 +67,7 @@ struct Recipe {
     int width = 640;
     int blur = 1;
     bool sky_mask = true;
+    bool cloud_mask = true;
     std::vector<Step> steps;
 };
 
@@ -105,6 +110,10 @@ Recipe read_recipe(const fs::path& p) {
             std::string v;
             if (!(ss >> v) || (v != "yes" && v != "no")) fail(at + "sky_mask needs yes or no");
             r.sky_mask = v == "yes";
+        } else if (key == "cloud_mask") {
+            std::string v;
+            if (!(ss >> v) || (v != "yes" && v != "no")) fail(at + "cloud_mask needs yes or no");
+            r.cloud_mask = v == "yes";
         } else if (key.size() > 6 && key.ends_with("_where")) {
             Step st;
             std::string op;
@@ -114,6 +123,13 @@ Recipe read_recipe(const fs::path& p) {
                 fail(at + "expected " + key + " FEATURE < VALUE (or >)");
             st.below = op == "<";
             feature(st.feature, nullptr);  // an unknown name fails here, with the line
+            std::string in;
+            if (ss >> in) {
+                if (in != "in") fail(at + "expected 'in x y x y ...' after the bound");
+                double v;
+                while (ss >> v) st.xy.push_back(v);
+                if (st.xy.size() < 6 || st.xy.size() % 2) fail(at + "a polygon needs 3 or more x y pairs");
+            }
             r.steps.push_back(std::move(st));
         } else if (key == "poly") {
             Step st;
@@ -217,7 +233,7 @@ int main(int argc, char** argv) {
                         hit = inside(st, x + 0.5, y + 0.5);
                     } else {
                         const double v = feature(st.feature, c);
-                        hit = st.below ? v < st.value : v > st.value;
+                        hit = (st.below ? v < st.value : v > st.value) && (st.xy.empty() || inside(st, x + 0.5, y + 0.5));
                     }
                     if (hit) l = st.label;
                 }
@@ -244,10 +260,14 @@ int main(int argc, char** argv) {
                 check.setpixel(x, y, o);
             }
         const std::string stem = fs::path(r.photo).stem().string();
-        ImageBuf jpg = small;
-        jpg.specmod().attribute("Compression", "jpeg:92");
+        // The pixels only: the source's metadata (IPTC blocks that OpenImageIO cannot
+        // re-encode, camera fields that no longer describe a resized copy) stays behind.
+        ImageSpec jspec(w, h, 3, TypeDesc::UINT8);
+        jspec.attribute("Compression", "jpeg:92");
+        ImageBuf jpg(jspec);
+        jpg.set_pixels(ROI(0, w, 0, h, 0, 1, 0, 3), TypeDesc::FLOAT, px.data());
         write(jpg, fs::path(out) / "images" / (stem + ".jpg"));
-        write(cloud, fs::path(out) / "masks_cloud" / (stem + ".png"));
+        if (r.cloud_mask) write(cloud, fs::path(out) / "masks_cloud" / (stem + ".png"));
         if (r.sky_mask) write(sky, fs::path(out) / "masks_sky" / (stem + ".png"));
         else if (counts[int(Label::ground)] > 0) fail(rp + ": ground labels need sky_mask yes");
         write(check, fs::path(out) / "check" / (stem + ".png"));
