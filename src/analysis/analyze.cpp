@@ -109,12 +109,13 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
         ScopedTimer t(timings, "Horizon + camera");
         // Cloud that stopped the sweep early joins the sky. The horizon, which the border
         // decides, is found again unless the first one was trusted (and then limited the
-        // extension) and no reflection was cut away. A skyline above ground that is cloud is
-        // not trusted (extend_sky_border walks past it).
+        // extension) and no reflection was cut away. A skyline above ground that is cloud, or
+        // a black silhouette, is not trusted (extend_sky_border walks past it).
         sc.horizon = estimate_horizon(border, w, h, s.horizon);
         const bool trusted = horizon_trusted(border, sc.horizon, h);
         border = extend_sky_border(display, border, sc.horizon, s.sky, s.horizon.max_roll_deg, ctx);
-        if (((!trusted || border.cloud_below) && border.extended_px > 0) || border.cut_px > 0)
+        if (((!trusted || border.cloud_below || border.silhouette_ground) && border.extended_px > 0) ||
+            border.cut_px > 0)
             sc.horizon = estimate_horizon(border, w, h, s.horizon);
         // The border as one path over all columns; the horizon follows it.
         if (s.sky.refine) {

@@ -25,6 +25,14 @@
 // and gaps of clear sky among them), and their silhouettes stopped every walk (a sky-only
 // photo split into sky and "ground").
 //
+// A silhouette photo is the exception to texture: where the ground (bottom quarter) is a
+// black cut-out, its 90th percentile under 8 % of the sky's median luminance, a cloud deck
+// may be far more textured than the ground (a ridge at sunset under dark cumulus: at 640 px
+// the deck measures 3-8, the black ridge 1-2), so every cell brighter than three times
+// that percentile (at least 0.06) and not vegetation is sky-like (SkyBorder::
+// silhouette_ground). Of the shared photos only the sunset ridge is one (0.021 against a
+// sky median of 0.32; the nearest, the rock occluder's dark rock, 0.11 of its sky).
+//
 // Each column walks down from its border: sky-like cells extend the sky, runs of other
 // cells up to a gap (2 % of the height; cloud edges are thin lines of texture) are
 // crossed, a longer run ends it. Bright near-neutral cells (luminance above the ground's
@@ -187,10 +195,21 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
         const float* p = colour.pixel(c, r);
         return detail::is_green(p[0], p[1], p[2]);
     };
+    // A silhouette photo: the ground (bottom quarter) is a black cut-out, its 90th
+    // percentile under 8 % of the sky's median luminance (a ridge against a sunset). Its
+    // ground is as smooth as the sky or smoother, so texture cannot tell a textured cloud
+    // deck from it (and a deck's texture per pixel grows as the photo shrinks); its
+    // darkness can: every cell brighter than three times that percentile (at least 0.06)
+    // and not vegetation is sky-like, whatever its texture.
+    const double ground_p90 = quantile_of(ground_l, 0.9, 1.0);
+    const bool silhouette_ground = !cloud_below && ground_p90 < 0.08 * sky_median;
+    const double silhouette_dark = std::max(0.06, 3.0 * ground_p90);
+    out.silhouette_ground = silhouette_ground;
     // Smooth and not vegetation; sky-like when also not a silhouette (unless `dark_ok`).
     const auto sky_like = [&](int c, int r, bool dark_ok = false) {
         const float* p = colour.pixel(c, r);
         const float lum = lum_of(p);
+        if (silhouette_ground) return lum >= silhouette_dark && !green(c, r);
         const float mx = std::max({p[0], p[1], p[2]}), mn = std::min({p[0], p[1], p[2]});
         const bool white = lum > 0.6f && mx - mn < 0.2f * mx;
         if (texture.at(c, r, 0) >= (white ? tau_white : tau)) return false;
@@ -317,8 +336,11 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     // A horizon the sweep's border gives with confidence also ends every walk: tidal flats,
     // beaches and a bay at dusk are as smooth as cloud.
     std::vector<int> limit(static_cast<std::size_t>(cw), ch);
-    // A skyline over ground that is cloud is a cloud bank's top edge: not trusted.
-    if (horizon_trusted(border, horizon, h) && !(cloud_below && horizon.method == "skyline")) {
+    // A skyline over ground that is cloud is a cloud bank's top edge: not trusted; nor over
+    // a silhouette, whose darkness bounds the walks (the skyline is where a textured deck
+    // stopped the sweep).
+    if (horizon_trusted(border, horizon, h) &&
+        !((cloud_below || silhouette_ground) && horizon.method == "skyline")) {
         const double t = horizon.theta_deg * std::numbers::pi / 180.0;
         for (int c = 0; c < cw; ++c) {
             const double x = (c + 0.5) * f;

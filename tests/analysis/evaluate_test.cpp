@@ -132,13 +132,11 @@ TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][e
 
 TEST_CASE("sunshift evaluate scores the shipped landscape sky ground truth", "[analysis][evaluate][cli]") {
     // Four hand-checked sky masks at 640 px wide (tests/data/groundtruth/landscapes/README.md).
-    // Today: the midday plain 0.996, the example's hazy ridge 0.985 (its glare over the ridge
-    // taken for sky), palm island 0.925 (the pale band of sky under the cloud bases, above
-    // the sea horizon, is ground: the walks end in the cloud bases' texture and the sweep's
-    // skyline bounds them) and the ridge at sunset 0.387: at 640 px its dark cumulus bank
-    // is textured past the smooth-sky floor (cloud texture per pixel grows as the photo
-    // shrinks; 0.71 of the frame is sky at 2400 px, 0.38 at 640), a known failure held here
-    // so that it can only improve.
+    // Today: the sunset ridge 0.998 (0.387 before its black ground was taken for a
+    // silhouette: the dark cumulus bank, textured at 640 px, was ground), the midday plain
+    // 0.996, the example's hazy ridge 0.985 (its glare over the ridge taken for sky) and palm
+    // island 0.925 (the pale band of sky under the cloud bases, above the sea horizon, is
+    // ground: the walks end in the cloud bases' texture and the sweep's skyline bounds them).
     const std::string dir = (std::filesystem::path(SUNSHIFT_TEST_SOURCE_DIR) / "data" / "groundtruth" / "landscapes").string();
     const test::RunResult r = test::run_cli("evaluate --json -q " + test::quote(dir));
     INFO(r.err);
@@ -150,7 +148,8 @@ TEST_CASE("sunshift evaluate scores the shipped landscape sky ground truth", "[a
     CHECK(by_name["sun_visible_midday_clear_01.jpg"]["sky_iou"].get<double>() >= 0.98);
     CHECK(by_name["sunset_sun_low_mountains.jpg"]["sky_iou"].get<double>() >= 0.97);
     CHECK(by_name["cumulus_sea_palm_island_01.jpg"]["sky_iou"].get<double>() >= 0.90);
-    CHECK(by_name["sunset_sun_behind_ridge_clouds_01.jpg"]["sky_iou"].get<double>() >= 0.35);
+    CHECK(by_name["sunset_sun_behind_ridge_clouds_01.jpg"]["sky_iou"].get<double>() >= 0.97);
+    CHECK(j["summary"]["sky_iou"]["mean"].get<double>() >= 0.95);
     // The two level horizons (the sea's, the plain's): roll within half a degree; the palm
     // island's height is the cloud bases' skyline, 4.5 % of the height above the sea.
     for (const char* name : {"cumulus_sea_palm_island_01.jpg", "sun_visible_midday_clear_01.jpg"}) {

@@ -329,3 +329,43 @@ TEST_CASE("sky extension: a storm deck darkening toward the frame's side is sky 
     for (int x = 0; x < w / 16 - 2; ++x) max_row = std::max(max_row, narrow.rows[std::size_t(x)]);
     CHECK(max_row == 0);
 }
+
+TEST_CASE("sky extension: over a black silhouette a textured dark cloud deck is all sky", "[analysis][sky]") {
+    // A blue sky (down to a wavy edge near row 30), a dark deck textured at the pixel scale (luminance 0.12-0.32,
+    // as a storm or sunset deck measures in a small photo) down to a level ridge at row 180,
+    // and below it a black ground (0.01): texture cannot tell the deck from a ground that
+    // is smoother still, darkness can. With the ground at 0.12 instead (dark, not black: its
+    // 90th percentile over 8 % of the sky's median) the deck stops the walks, as before.
+    const int w = 320, h = 240;
+    const ExecContext ctx(ExecSettings{2, 64, 0});
+    const SkySegmentSettings s;
+    const auto scene = [&](double ground) {
+        ImageF img(w, h, 3);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const double n = noise(x, y, 11);
+                if (y >= 180)
+                    set(img, x, y, ground + 0.005 * n, ground + 0.005 * n, ground + 0.005 * n);
+                else if (y + 0.5 >= 30.0 + 6.0 * std::sin((x + 0.5) / 17.0))
+                    set(img, x, y, 0.24 + 0.10 * n, 0.20 + 0.10 * n, 0.22 + 0.10 * n);
+                else
+                    set(img, x, y, 0.35 + 0.004 * n, 0.55 + 0.004 * n, 0.95 + 0.004 * n);
+            }
+        return img;
+    };
+    const auto extended = [&](const ImageF& img) {
+        const SkyBorder sweep = find_sky_border(img, s, ctx);
+        return extend_sky_border(img, sweep, estimate_horizon(sweep, w, h, HorizonSettings{}), s, 35.0, ctx);
+    };
+    const SkyBorder black = extended(scene(0.01));
+    CHECK(black.silhouette_ground);
+    int at_ridge = 0;
+    for (int r : black.rows) at_ridge += std::abs(r - 180) <= 2;
+    INFO(at_ridge << " of " << w << " columns end at the ridge; column 100 at " << black.rows[100] << ", column 5 at " << black.rows[5]);
+    CHECK(at_ridge >= 0.98 * w);
+    const SkyBorder grey = extended(scene(0.12));
+    CHECK(!grey.silhouette_ground);
+    int max_row = 0;
+    for (int r : grey.rows) max_row = std::max(max_row, r);
+    CHECK(max_row < 170);
+}

@@ -37,6 +37,7 @@ struct SkyBorder {
     bool reset_retried = false;  ///< the split came from a second sweep without the blue reset
     double extend_tau = 0.0;     ///< texture threshold of extend_sky_border (0 if not run)
     bool cloud_below = false;    ///< extend_sky_border took the region below the border for cloud
+    bool silhouette_ground = false;  ///< ... or for a black cut-out (its darkness bounds the sky)
     std::int64_t extended_px = 0;  ///< pixels extend_sky_border added to the sky
     std::int64_t cut_px = 0;       ///< sky pixels below a shore line it removed
     int barrier_votes = 0;         ///< columns crossing that line (0: none found)
