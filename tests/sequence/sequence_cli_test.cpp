@@ -195,10 +195,15 @@ TEST_CASE("sunshift sequence --resume: only frames not complete are rendered aga
     const std::string photo = small_photo(tmp);
     fs::create_directories(tmp / "s");
     const std::string out = " -o " + test::quote((tmp / "s" / "f.####.png").string());
-    // A run killed mid-sequence (SIGKILL after the first frames are written).
-    const std::string killed = "cd " + test::quote(tmp.path().string()) + " && timeout -s KILL 3 " +
+    // A run killed mid-sequence: SIGKILL once its third frame is written (polled, not after
+    // a fixed time: under a sanitizer on a loaded machine three seconds may not see two
+    // frames), or after two minutes whatever it wrote.
+    const std::string third = test::quote((tmp / "s" / "f.0003.png").string());
+    const std::string killed = "cd " + test::quote(tmp.path().string()) + " && { " +
                                test::quote(test::cli_path().string()) + " " +
-                               job(photo, "--frames 1-60 --threads 1" + out) + " >/dev/null 2>&1";
+                               job(photo, "--frames 1-60 --threads 1" + out) + " >/dev/null 2>&1 & pid=$!; " +
+                               "i=0; while [ ! -e " + third + " ] && [ $i -lt 1200 ] && kill -0 $pid 2>/dev/null; " +
+                               "do sleep 0.1; i=$((i+1)); done; kill -KILL $pid 2>/dev/null; wait $pid; } >/dev/null 2>&1";
     (void)std::system(killed.c_str());
     int before = 0;
     for (int f = 1; f <= 60; ++f) {
@@ -207,6 +212,8 @@ TEST_CASE("sunshift sequence --resume: only frames not complete are rendered aga
         before += fs::exists(tmp / "s" / name);
     }
     INFO(before << " frames complete when killed");
+    REQUIRE(before >= 3);
+    REQUIRE(before < 60);
     // A truncated frame (as a copy cut short on a shared disk) and a missing one besides.
     {
         std::ifstream in(tmp / "s" / "f.0002.png", std::ios::binary);
