@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +15,21 @@
 
 using namespace sunshift;
 using namespace sunshift::analysis;
+
+namespace {
+// The folder of a ground-truth set shipped in tests/data/groundtruth.
+std::string truth_set(const char* name) {
+    return (std::filesystem::path(SUNSHIFT_TEST_SOURCE_DIR) / "data" / "groundtruth" / name).string();
+}
+
+// `sunshift evaluate --json -q FLAGS SET`, which must succeed, parsed.
+nlohmann::json evaluate_json(const char* set, const std::string& flags = "") {
+    const test::RunResult r = test::run_cli("evaluate --json -q " + flags + " " + test::quote(truth_set(set)));
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    return nlohmann::json::parse(r.out);
+}
+}  // namespace
 
 TEST_CASE("mask IoU and agreement of known shapes", "[analysis][evaluate]") {
     // a: columns 0-5 of a 10 x 4 image; b: columns 3-9. Intersection 3 x 4, union 10 x 4.
@@ -99,11 +116,8 @@ TEST_CASE("summaries: mean, median of odd and even counts, nearest-rank p90", "[
 }
 
 TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][evaluate][cli]") {
-    const std::string dir = (std::filesystem::path(SUNSHIFT_TEST_SOURCE_DIR) / "data" / "groundtruth" / "uav").string();
-    const test::RunResult r = test::run_cli("evaluate --json -q " + test::quote(dir));
-    INFO(r.err);
-    REQUIRE(r.exit_code == 0);
-    const auto j = nlohmann::json::parse(r.out);
+    const std::string dir = truth_set("uav");
+    const auto j = evaluate_json("uav");
     REQUIRE(j["images"].size() == 3);
     for (const auto& im : j["images"]) {
         INFO(im["name"]);
@@ -120,9 +134,7 @@ TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][e
     CHECK(j["summary"]["roll_error_deg"]["median"].get<double>() <= 1.0);
     CHECK(j["summary"]["sky_iou"]["mean"].get<double>() >= 0.95);
     // Without the haze band the hazy hills' band is sky: the mean falls (0.934 against 0.963).
-    const test::RunResult no_haze = test::run_cli("evaluate --json -q --no-sky-haze " + test::quote(dir));
-    REQUIRE(no_haze.exit_code == 0);
-    CHECK(nlohmann::json::parse(no_haze.out)["summary"]["sky_iou"]["mean"].get<double>() <
+    CHECK(evaluate_json("uav", "--no-sky-haze")["summary"]["sky_iou"]["mean"].get<double>() <
           j["summary"]["sky_iou"]["mean"].get<double>() - 0.01);
     // Bad folders: a clear error naming them.
     const test::RunResult bad = test::run_cli("evaluate " + test::quote(dir + "/images"));
@@ -137,11 +149,7 @@ TEST_CASE("sunshift evaluate scores the shipped landscape sky ground truth", "[a
     // 0.996, the example's hazy ridge 0.985 (its glare over the ridge taken for sky) and palm
     // island 0.925 (the pale band of sky under the cloud bases, above the sea horizon, is
     // ground: the walks end in the cloud bases' texture and the sweep's skyline bounds them).
-    const std::string dir = (std::filesystem::path(SUNSHIFT_TEST_SOURCE_DIR) / "data" / "groundtruth" / "landscapes").string();
-    const test::RunResult r = test::run_cli("evaluate --json -q " + test::quote(dir));
-    INFO(r.err);
-    REQUIRE(r.exit_code == 0);
-    const auto j = nlohmann::json::parse(r.out);
+    const auto j = evaluate_json("landscapes");
     REQUIRE(j["images"].size() == 4);
     std::map<std::string, nlohmann::json> by_name;
     for (const auto& im : j["images"]) by_name[im["name"].get<std::string>()] = im;
@@ -170,11 +178,7 @@ TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis]
     // deep blue's own colour for cloud), the dusk cumulus 0.830 (0.346 while its dark banks
     // were ground: sky_extend.cpp's cloud_below) and the rays' dark deck 0.808 (0.357 before
     // the shade correction); mean 0.901.
-    const std::string dir = (std::filesystem::path(SUNSHIFT_TEST_SOURCE_DIR) / "data" / "groundtruth" / "clouds").string();
-    const test::RunResult r = test::run_cli("evaluate --json -q " + test::quote(dir));
-    INFO(r.err);
-    REQUIRE(r.exit_code == 0);
-    const auto j = nlohmann::json::parse(r.out);
+    const auto j = evaluate_json("clouds");
     REQUIRE(j["images"].size() == 6);
     std::map<std::string, double> acc;
     std::map<std::string, bool> split;
@@ -199,16 +203,12 @@ TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis]
     // The texture correction where it helps: the lighthouse's small low-contrast cumulus
     // (0.927 with it, 0.825 without). It still costs the kite a little (0.898 against 0.903)
     // and the glare photo (0.996 against 0.998: sensor noise).
-    const test::RunResult plain = test::run_cli("evaluate --json -q --no-cloud-texture " + test::quote(dir));
-    REQUIRE(plain.exit_code == 0);
-    const auto plain_j = nlohmann::json::parse(plain.out);  // named: the loop must not outlive it
+    const auto plain_j = evaluate_json("clouds", "--no-cloud-texture");  // named: the loop must not outlive it
     for (const auto& im : plain_j["images"])
         if (im["name"] == "scattered_clouds_lighthouse_sea_01.jpg")
             CHECK(im["cloud_accuracy"].get<double>() < acc["scattered_clouds_lighthouse_sea_01.jpg"] - 0.05);
     // The shade correction: the rays' dark deck, as blue as the sky, is clear sky without it.
-    const test::RunResult no_shade = test::run_cli("evaluate --json -q --no-cloud-shade " + test::quote(dir));
-    REQUIRE(no_shade.exit_code == 0);
-    const auto no_shade_j = nlohmann::json::parse(no_shade.out);
+    const auto no_shade_j = evaluate_json("clouds", "--no-cloud-shade");
     for (const auto& im : no_shade_j["images"])
         if (im["name"] == "sky_only_sun_behind_clouds_rays_01.jpg")
             CHECK(im["cloud_accuracy"].get<double>() < acc["sky_only_sun_behind_clouds_rays_01.jpg"] - 0.2);
