@@ -288,9 +288,13 @@ Aureole measure_aureole(const ImageF& display, const ImageF& sky_mask, bool use_
     }
     std::int64_t area = 0, white = 0;
     double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;  // the white core's moments
-    for (int y = 0; y < h; ++y) {
+    // The fill lies within 10 % of the diagonal of its seed, the located sun (fill_from_seed).
+    const double reach = 0.1 * std::hypot(double(w), double(h)) + 2.0;
+    const int fx0 = std::max(0, int(std::floor(cx - reach))), fx1 = std::min(w, int(std::ceil(cx + reach)) + 1);
+    const int fy0 = std::max(0, int(std::floor(cy - reach))), fy1 = std::min(h, int(std::ceil(cy + reach)) + 1);
+    for (int y = fy0; y < fy1; ++y) {
         const float* f = fill.row(y);
-        for (int x = 0; x < w; ++x) {
+        for (int x = fx0; x < fx1; ++x) {
             if (f[x] <= 0.5f) continue;
             ++area;
             a.at_frame = a.at_frame || x == 0 || y == 0 || x == w - 1 || y == h - 1;
