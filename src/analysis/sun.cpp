@@ -191,23 +191,34 @@ double glow_falloff(const ImageF& display, const ImageF& sky_mask, bool use_mask
     return falloff;
 }
 
-// Ratio of the smaller to the larger eigenvalue of the covariance of the mask's pixel
-// positions (1 for a disc, 0 for a line), over the box [x0, x1) x [y0, y1) that holds it.
-double fill_roundness(const ImageF& mask, int x0, int y0, int x1, int y1) {
+// Second moments of a set of pixel positions, summed; axis_ratio() is the ratio of the
+// smaller to the larger eigenvalue of their covariance (1 for a disc, 0 for a line; 0 for
+// fewer than 2 points).
+struct Moments2 {
     double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
-    for (int y = std::max(0, y0); y < std::min(mask.height(), y1); ++y) {
-        const float* m = mask.row(y);
-        for (int x = std::max(0, x0); x < std::min(mask.width(), x1); ++x)
-            if (m[x] > 0.5f) {
-                n += 1; sx += x; sy += y;
-                sxx += double(x) * x; syy += double(y) * y; sxy += double(x) * y;
-            }
+    void add(int x, int y) {
+        n += 1; sx += x; sy += y;
+        sxx += double(x) * x; syy += double(y) * y; sxy += double(x) * y;
     }
-    if (n < 2) return 0.0;
-    const double cxx = sxx / n - (sx / n) * (sx / n), cyy = syy / n - (sy / n) * (sy / n);
-    const double cxy = sxy / n - (sx / n) * (sy / n);
-    const double tr = 0.5 * (cxx + cyy), d = std::sqrt(std::max(0.0, 0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy));
-    return tr + d > 0 ? (tr - d) / (tr + d) : 0.0;
+    double axis_ratio() const {
+        if (n < 2) return 0.0;
+        const double cxx = sxx / n - (sx / n) * (sx / n), cyy = syy / n - (sy / n) * (sy / n);
+        const double cxy = sxy / n - (sx / n) * (sy / n);
+        const double tr = 0.5 * (cxx + cyy), d = std::sqrt(std::max(0.0, 0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy));
+        return tr + d > 0 ? (tr - d) / (tr + d) : 0.0;
+    }
+};
+
+// The axis ratio of the mask's pixel positions over the box [x0, x1) x [y0, y1) that holds
+// it.
+double fill_roundness(const ImageF& mask, int x0, int y0, int x1, int y1) {
+    Moments2 m;
+    for (int y = std::max(0, y0); y < std::min(mask.height(), y1); ++y) {
+        const float* row = mask.row(y);
+        for (int x = std::max(0, x0); x < std::min(mask.width(), x1); ++x)
+            if (row[x] > 0.5f) m.add(x, y);
+    }
+    return m.axis_ratio();
 }
 
 // The smoothness test of the file comment: in 32 directions, 29 sky samples from 1.2 R to
@@ -248,7 +259,7 @@ double glow_smoothness(const ImageF& display, const ImageF& sky_mask, bool use_m
 // luminance and warmth (R - B) / (R + B) of the sky in two rings, [1.5 R, 2 R) and [4 R,
 // 4.5 R) (R the fill's radius, at least 1 % of the diagonal; 720 angles x 5 radii each),
 // near minus far (untested when either ring has fewer than 100 sky samples); the white
-// core (all three channels clipped) as a share of the fill, its roundness (the moments'
+// core (all three channels clipped) as a share of the fill, its roundness (Moments2's
 // axis ratio, as fill_roundness) and whether the fill touches the frame.
 struct Aureole {
     bool tested = false;
@@ -286,8 +297,8 @@ Aureole measure_aureole(const ImageF& display, const ImageF& sky_mask, bool use_
         a.drop = l_near - l_far;
         a.warming = w_near - w_far;
     }
-    std::int64_t area = 0, white = 0;
-    double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;  // the white core's moments
+    std::int64_t area = 0;
+    Moments2 core;  // the white core's positions
     // The fill lies within 10 % of the diagonal of its seed, the located sun (fill_from_seed).
     const double reach = 0.1 * std::hypot(double(w), double(h)) + 2.0;
     const int fx0 = std::max(0, int(std::floor(cx - reach))), fx1 = std::min(w, int(std::ceil(cx + reach)) + 1);
@@ -300,19 +311,11 @@ Aureole measure_aureole(const ImageF& display, const ImageF& sky_mask, bool use_
             a.at_frame = a.at_frame || x == 0 || y == 0 || x == w - 1 || y == h - 1;
             const float* p = display.pixel(x, y);
             if (std::min({p[0], p[1], p[2]}) < float(clip_level)) continue;
-            ++white;
-            sx += x; sy += y;
-            sxx += double(x) * x; syy += double(y) * y; sxy += double(x) * y;
+            core.add(x, y);
         }
     }
-    a.white = area > 0 ? double(white) / double(area) : 0.0;
-    if (white >= 2) {
-        const double n = double(white);
-        const double cxx = sxx / n - (sx / n) * (sx / n), cyy = syy / n - (sy / n) * (sy / n);
-        const double cxy = sxy / n - (sx / n) * (sy / n);
-        const double tr = 0.5 * (cxx + cyy), d = std::sqrt(std::max(0.0, 0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy));
-        a.white_roundness = tr + d > 0 ? (tr - d) / (tr + d) : 0.0;
-    }
+    a.white = area > 0 ? core.n / double(area) : 0.0;
+    a.white_roundness = core.axis_ratio();
     return a;
 }
 
