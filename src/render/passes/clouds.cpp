@@ -42,6 +42,7 @@
 #include <glm/geometric.hpp>
 
 #include <sunshift/clouds/march.h>
+#include <sunshift/core/color.h>
 #include <sunshift/core/parallel.h>
 #include <sunshift/core/rng.h>
 
@@ -53,6 +54,41 @@ namespace sunshift::render::passes {
 namespace {
 
 constexpr int kSmall = RelightPlan::Data::kSmallFactor;
+
+// The keep ratios of nodes whose old light the photo did not record, from the nodes around
+// them (the caller says why):
+// node (i, j) is marched at pixel (i k + k / 2, j k + k / 2); channel 3 marks marched nodes,
+// channel 4 holds the luminance of their old radiance C_0.
+void fill_unrecorded_ratios(const FrameState& f, int k, ImageF& nodes) {
+    const ImageF& photo = *f.plan.photo;
+    const int gw = nodes.width(), gh = nodes.height();
+    ImageF ratio(gw, gh, 3, 0.0f), hole(gw, gh, 1, 1.0f), weight(gw, gh, 1, 0.0f);
+    bool any = false;
+    for (int j = 0; j < gh; ++j)
+        for (int i = 0; i < gw; ++i) {
+            const float* c3 = nodes.pixel(i, j);
+            if (c3[3] <= 0.0f) continue;
+            const float* ph = photo.pixel(std::min(f.w - 1, i * k + k / 2), std::min(f.h - 1, j * k + k / 2));
+            // Unrecorded peak: the volume's old radiance over 1.1 to 2 times the photo's.
+            const float l0 = c3[4], lv = luminance(ph);
+            const float u = std::clamp((l0 / std::max(lv, 1e-4f) - 1.1f) / 0.9f, 0.0f, 1.0f);
+            const float w = u * u * (3.0f - 2.0f * u) * near_photo_sun(f.plan, i * k + k / 2 + 0.5, j * k + k / 2 + 0.5);
+            std::copy(c3, c3 + 3, ratio.pixel(i, j));
+            hole.at(i, j, 0) = w;
+            weight.at(i, j, 0) = w;
+            any |= w > 0.0f;
+        }
+    if (!any) return;
+    const ImageF fill = imaging::push_pull_fill(ratio, hole, f.ctx);
+    const float mv = float(f.moved);
+    for (int j = 0; j < gh; ++j)
+        for (int i = 0; i < gw; ++i) {
+            const float w = mv * weight.at(i, j, 0);
+            if (w <= 0.0f) continue;
+            float* c3 = nodes.pixel(i, j);
+            for (int c = 0; c < 3; ++c) c3[c] += w * (fill.at(i, j, c) - c3[c]);
+        }
+}
 
 // Bilinear lookup of a 1/4-size render at frame pixel (x, y), the same weights for every
 // render (so equal renders give equal values).
@@ -227,7 +263,7 @@ public:
         // paper's colour into c3 (3 floats), the added clouds' radiance and transmittance into
         // o4 (4 floats). Returns the density samples taken.
         auto shade = [&](double px, double py, int x, int y, bool keep, bool paper, bool over, float* c3, float* o4,
-                         float* td, std::int64_t& n_rays) {
+                         float* td, std::int64_t& n_rays, float* l0 = nullptr) {
             td[0] = 1.0f;
             td[1] = 0.0f;
             const glm::dvec3 d = p.camera.direction(px, py);
@@ -244,9 +280,13 @@ public:
                 quarter_sample(p.cr0, x, y, s0);
                 aerial.sample(x, y, r.depth_m, t_air, a);
                 const float o = 1.0f - r.transmittance;
-                for (int c = 0; c < 3; ++c)
-                    c3[c] = (t_air[c] * r.radiance[1][c] + o * a[3 + c] + r.transmittance * s1[c] + 1e-4f) /
-                            (t_air[c] * r.radiance[0][c] + o * a[c] + r.transmittance * s0[c] + 1e-4f);
+                float c0[3], c1[3];
+                for (int c = 0; c < 3; ++c) {
+                    c0[c] = t_air[c] * r.radiance[0][c] + o * a[c] + r.transmittance * s0[c];
+                    c1[c] = t_air[c] * r.radiance[1][c] + o * a[3 + c] + r.transmittance * s1[c];
+                }
+                for (int c = 0; c < 3; ++c) c3[c] = (c1[c] + 1e-4f) / (c0[c] + 1e-4f);
+                if (l0) *l0 = luminance(c0);
                 // The photo says how opaque its cloud is (the mask), the volume how far.
                 td[0] = 1.0f - (has_mask ? sc.cloud_mask.at(x, y, 0) : 0.0f);
                 td[1] = r.depth_m;
@@ -282,7 +322,7 @@ public:
         // Nodes: every k-th pixel's block, marched through the block's centre when any of its
         // pixels needs it (k = 1: every pixel). Channel 3 of `colour`, 4 of `over` mark the
         // marched nodes.
-        ImageF node_colour(gw, gh, 4, 0.0f), node_over(gw, gh, 5, 0.0f), node_td(gw, gh, 3, 0.0f);
+        ImageF node_colour(gw, gh, 5, 0.0f), node_over(gw, gh, 5, 0.0f), node_td(gw, gh, 3, 0.0f);
         imaging::ensure_size(f.buf.cloud_depth, f.w, f.h, 2);
         parallel_tiles(Roi{0, 0, gw, gh}, f.ctx, [&](const Tile& tile) {
             std::int64_t n_rays = 0, n_samples = 0;
@@ -303,7 +343,7 @@ public:
                     float* c3 = node_colour.pixel(i, j);
                     float* o4 = node_over.pixel(i, j);
                     float* td = node_td.pixel(i, j);
-                    n_samples += shade(px, py, x, y, keep, paper, over, c3, o4, td, n_rays);
+                    n_samples += shade(px, py, x, y, keep, paper, over, c3, o4, td, n_rays, c3 + 4);
                     td[2] = 1.0f;
                     c3[3] = (keep || paper) ? 1.0f : 0.0f;
                     o4[4] = over ? 1.0f : 0.0f;
@@ -311,6 +351,17 @@ public:
             rays += n_rays;
             samples += n_samples;
         });
+        // Where the photo did not record the old light the volume predicts, its ratio
+        // C_1 / C_0 does not apply: toward the photo's sun the volume's forward peak (C_0
+        // 40-50 times the photo's clipped white on the shared bright-cloud mountain lake, far
+        // above the glow of the hazy city square's sun) turned the glow into a near-black hole
+        // once the sun moved. Keep nodes near the photo's sun (plan.h near_photo_sun) whose
+        // C_0 is over 1.1 to 2 times the photo's luminance (elsewhere the volume is 0.5-1
+        // times the photo) take the ratio of the cloud around them (push-pull over the node
+        // grid), in proportion to the move, so that an unmoved sun still gives exactly 1.
+        // Not over the whole frame: a sunset's dark bases, which the volume lights more
+        // than the photo shows, lost their relit shading.
+        if (f.cloud_keep && f.moved > 0.0) fill_unrecorded_ratios(f, k, node_colour);
         // Pixels from the nodes: bilinear over the marched nodes around (node (i, j) sits at
         // pixel ((i + 1/2) k - 1/2, ...)), each weighted down by how much the pixel's guide
         // differs from the node's (the cloud mask for keep and paper, the sky alpha for the

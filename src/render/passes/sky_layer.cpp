@@ -29,6 +29,8 @@
 #include <algorithm>
 #include <memory>
 
+#include <sunshift/core/color.h>
+
 #include "render/frame_state.h"
 #include "render/passes/passes.h"
 
@@ -39,12 +41,14 @@ class SkyRows final : public RowLayer {
 public:
     explicit SkyRows(const FrameState& f)
         : m_photo(*f.plan.photo), m_rp(f.rp), m_cr1(f.buf.sky_half), m_half_x(*f.half_x), m_half_y(*f.half_y),
-          m_quarter_x(*f.quarter_x), m_quarter_y(*f.quarter_y), m_glare(f.plan.glare) {
+          m_quarter_x(*f.quarter_x), m_quarter_y(*f.quarter_y), m_glare(f.plan.glare), m_f0(f.plan.f0), m_plan(f.plan) {
         m_cloud_map = f.plan.cloud_split.empty() ? nullptr : &f.plan.cloud_split;
         m_tf = float(f.t);
         m_mf = float(f.moved);
         m_halo_clear = m_cloud_map && f.plan.has_cloud_halo && f.moved > 0.0;
+        m_sun_in_cloud = m_cloud_map && !f.plan.has_cloud_halo;
         m_remove_glare = !m_glare.values.empty() && f.moved > 0.0;
+        m_clip = f.plan.display_referred && f.moved > 0.0 && m_f0.gw == m_rp.gw && m_f0.gh == m_rp.gh;
         m_hw = m_cr1.width();
         m_qw = (f.w + RelightPlan::Data::kSmallFactor - 1) / RelightPlan::Data::kSmallFactor;
         const ImageF& mask = f.plan.scene->cloud_mask;
@@ -64,14 +68,16 @@ public:
     const char* name() const override { return "sky"; }
     // gv: 6 gw floats (the grid interpolated vertically); hv: 3 x half width (the half-size
     // sky, likewise), then the cover's 2 x quarter width, then the clear fill's 3 x quarter width.
-    std::size_t scratch_floats() const override { return std::size_t(6 * m_rp.gw + 3 * m_hw + 5 * m_qw); }
+    // Then, for the clipped photo's bound, f0 (3 x gw, likewise).
+    std::size_t scratch_floats() const override { return std::size_t(9 * m_rp.gw + 3 * m_hw + 5 * m_qw); }
 
     void row(int y, int x0, int x1, float* scratch, float* out) const override {
         float* gv = scratch;
         float* hv = scratch + 6 * m_rp.gw;
         prepare_row(y, gv, hv);
         // The per-pixel constants as locals (a float store may alias a float member).
-        const Consts k{m_tf, m_mf, m_halo_clear, m_cloud_map != nullptr && m_kept_clouds};
+        const float* f0v = hv + 3 * m_hw + 5 * m_qw;
+        const Consts k{m_tf, m_mf, m_halo_clear, m_cloud_map != nullptr && m_kept_clouds, m_clip ? f0v : nullptr, double(y) + 0.5};
         const float* photo_row = m_photo.row(y);
         const bool volume = m_keep || m_paper || m_fill || m_over;
         if (!volume) {
@@ -135,6 +141,12 @@ private:
             float* cv = hv + 3 * m_hw;
             for (int i = 0; i < 2 * m_qw; ++i) cv[i] = q0[i] + qy * (q1[i] - q0[i]);
         }
+        if (m_clip) {
+            const float* a = m_f0.values.row(j);
+            const float* b = m_f0.values.row(j + 1);
+            float* o = hv + 3 * m_hw + 5 * m_qw;
+            for (int i = 0; i < 3 * m_rp.gw; ++i) o[i] = a[i] + ty * (b[i] - a[i]);
+        }
         if (m_clear) {
             const float* q0 = m_clear->row(m_quarter_y.i0[std::size_t(y)]);
             const float* q1 = m_clear->row(m_quarter_y.i1[std::size_t(y)]);
@@ -153,10 +165,13 @@ private:
     struct Consts {
         float tf, mf;
         bool halo_clear, cloud;
+        const float* f0v;  // f0 interpolated along the row (3 x gw), or null: no clip bound
+        double yc;         // the row's centre, pixels
     };
 
-    // rc: the volume's ratio for the photo's cloud at this pixel (clouds pass, keep), or null:
-    // the cloud term takes the clear sky's ratio R as well.
+    // cs_px: the sky to relight (the photo, less its glare once the sun has moved). rc: the
+    // volume's ratio for the photo's cloud at this pixel (clouds pass, keep), or null: the
+    // cloud term takes the clear sky's ratio R as well.
     void pixel(const Consts& k, int x, const float* gv, const float* hv, const float* cs_px, const float* rc,
                float o[3], float m = 0.0f, float sun = 0.0f) const {
         const int i = x >> m_rp.shift;
@@ -174,12 +189,33 @@ private:
             cloud = q0[0] + qx * (q1[0] - q0[0]);
             if (k.halo_clear) cloud -= k.mf * (q0[1] + qx * (q1[1] - q0[1]));
         }
+        // A sun the plan finds in cloud (has_cloud_halo false) is the cloud's glow: its disc
+        // is all cloud (with the cover around it, 0.7 in a bright overcast, the rendered clear
+        // sky took the rest and left a blue disc).
+        if (m_sun_in_cloud) cloud = std::max(cloud, sun);
         const float mix = (1.0f - cloud) * k.tf, keep = 1.0f - mix;  // c + (1 - c)(1 - t) = 1 - (1 - c) t
         // The pixel's cloud share for the volume's ratio: the mask, or under the sun (where
-        // the mask was cleared) the cover around it.
+        // the mask was cleared) the cover around it (all of it for a sun in cloud, above).
         if (rc) m = std::max(m, sun * cloud);
+        // A clipped sky bounds f0 in R's denominator (plan.h clip_weight): the rendered
+        // aureole at the photo's sun is above the white the photo recorded. On luminance, one
+        // factor for the three channels: per channel, channels clipped at different levels
+        // relit the glow in stripes of magenta and green.
+        float clip = 1.0f;
+        if (k.f0v) {
+            const float v = std::max({cs_px[0], cs_px[1], cs_px[2]});
+            if (v > 0.90f) {
+                float f0[3];
+                for (int c = 0; c < 3; ++c) f0[c] = k.f0v[3 * i + c] + tx * (k.f0v[3 * i + 3 + c] - k.f0v[3 * i + c]);
+                const float l0 = luminance(f0), lv = luminance(cs_px);
+                const float near = near_photo_sun(m_plan, x + 0.5, k.yc);
+                const float den = l0 + k.mf * near * clip_weight(v) * (std::min(l0, lv) - l0);
+                clip = (l0 + 1e-4f) / (den + 1e-4f);
+            }
+        }
         for (int c = 0; c < 3; ++c) {
-            const float ratio = g0[c] + tx * (g1[c] - g0[c]);
+            float ratio = g0[c] + tx * (g1[c] - g0[c]);
+            ratio *= clip;
             const float paper = g0[3 + c] + tx * (g1[3 + c] - g0[3 + c]);
             const float r1 = h0[c] + hx * (h1[c] - h0[c]);
             // Cs (c Rc + (1 - c)(1 - t) R): the cloud part relit by the volume's ratio, in
@@ -194,10 +230,12 @@ private:
     const ImageF& m_cr1;
     const imaging::ExpandTaps &m_half_x, &m_half_y, &m_quarter_x, &m_quarter_y;
     const MapCrop& m_glare;
+    const CoarseGrid& m_f0;
+    const RelightPlan::Data& m_plan;
     const ImageF* m_cloud_map = nullptr;
     const ImageF *m_mask = nullptr, *m_sun = nullptr, *m_colour = nullptr, *m_over = nullptr, *m_clear = nullptr;
     float m_tf = 0, m_mf = 0;
-    bool m_halo_clear = false, m_remove_glare = false;
+    bool m_halo_clear = false, m_sun_in_cloud = false, m_remove_glare = false, m_clip = false;
     bool m_keep = false, m_paper = false, m_fill = false, m_kept_clouds = true;
     int m_hw = 0, m_qw = 0;
 };

@@ -329,6 +329,19 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
                 return true;
             },
             [](bool a, bool b) { return a && b; });
+        // Display-referred: no value above white (an 8-bit or 16-bit photo; an HDR one
+        // records radiance above it). Only then does a value at white say "clipped".
+        p.display_referred = deterministic_reduce(
+            photo.roi(), ctx, true,
+            [&](const Roi& r) {
+                for (int y = r.y0; y < r.y1; ++y) {
+                    const float* c = photo.row(y) + 3 * r.x0;
+                    for (int x = 0; x < 3 * (r.x1 - r.x0); ++x)
+                        if (c[x] > 1.0f + 1e-6f) return false;
+                }
+                return true;
+            },
+            [](bool a, bool b) { return a && b; });
     }
     // The original sun (camera frame: azimuth 0 = view direction, since yaw = 0).
     // A sunless photo: the default sun, at the height its sky suggests (sun_guess.cpp)

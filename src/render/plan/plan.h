@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -97,6 +98,9 @@ struct RelightPlan::Data {
     /// Every pixel has R = G = B (a black-and-white photo): the frame is made grey too, since
     /// the atmosphere's colour has nothing to land on in a monochrome picture.
     bool grayscale = false;
+    /// No photo value above 1 (display white): the photo is display-referred and a channel at
+    /// white is clipped, its radiance only bounded from below (clip_weight).
+    bool display_referred = true;
     bool has_sky = false;
     double sky_weight = 0;                 ///< sum of the sky alpha
     std::array<double, 4> photo_sky{};     ///< alpha-weighted photo sky sum (r, g, b, sum a)
@@ -233,6 +237,31 @@ analysis::Scene scene_at_scale(const analysis::Scene& scene, int k, const ExecCo
 
 /// invalid_argument unless `settings` agree with the plan's in what the plan depends on.
 Status check_plan_settings(const RelightPlan::Data& plan, const RelightSettings& settings);
+
+/// How clipped a display-referred photo's value v (linear) is: 0 up to 0.90, 1 from 0.98
+/// (8-bit 250 of 255; JPEG ringing keeps a white sky a few codes under 255), smooth between.
+/// Such a value records only a lower bound of its radiance. Near the photo's sun the
+/// rendered sky f0 (the aureole) is above it, and the sky layer's ratio R = f1 / f0 divides
+/// by f0 + w (min(f0, v) - f0) (on luminance, w this weight x near_photo_sun x the move)
+/// instead: the sky recorded white, not the aureole, and dividing by the aureole turned the
+/// clipped glow into a dark disc once the sun moved.
+inline float clip_weight(float v) {
+    const float u = std::clamp((v - 0.90f) * (1.0f / 0.08f), 0.0f, 1.0f);
+    return u * u * (3.0f - 2.0f * u);
+}
+
+/// How near pixel (x, y) is to the photo's sun for the bounds on the old light (clip_weight,
+/// the clouds pass's unrecorded peak): 1 within 6 sun radii r (sun_radius_px), 0 from 8 r
+/// (the glare window's taper), smooth between; 0 without a sun in the photo. The models'
+/// peak toward the sun (the sky's aureole, the clouds' forward scattering) is what a photo
+/// does not record; elsewhere the ratio of the models is trusted as it is.
+inline float near_photo_sun(const RelightPlan::Data& p, double x, double y) {
+    if (p.sun_radius_px <= 0.0) return 0.0f;
+    const double dx = x - p.sun0_px, dy = y - p.sun0_py;
+    const double radii = std::sqrt(dx * dx + dy * dy) / p.sun_radius_px;
+    const double u = std::clamp((8.0 - radii) / 2.0, 0.0, 1.0);
+    return float(u * u * (3.0 - 2.0 * u));
+}
 
 /// Rec.709 luminance of a linear colour in double.
 inline double luminance_of(const glm::dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
