@@ -183,7 +183,8 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
                 {"path_moved", sc.sky.path_moved}, {"haze_trimmed", sc.sky.haze},
                 {"cloud_ground", sc.sky.cloud_ground}};
     j["clouds"] = {{"threshold", sc.clouds.threshold}, {"method", sc.clouds.method},
-                   {"ratio_std", sc.clouds.ratio_std}, {"cloud_fraction", sc.clouds.cloud_fraction},
+                   {"ratio_std", sc.clouds.ratio_std}, {"cloud_class_mean", sc.clouds.cloud_class_mean},
+                   {"cloud_fraction", sc.clouds.cloud_fraction},
                    {"texture_applied", sc.clouds.texture_applied}, {"clear_texture", sc.clouds.clear_texture},
                    {"texture_to_cloud", sc.clouds.to_cloud_px}, {"shade_applied", sc.clouds.shade_applied},
                    {"shade_contrast", sc.clouds.shade_contrast}, {"shade_edge", sc.clouds.shade_edge},
@@ -324,6 +325,7 @@ Status load_scene(const std::string& dir, Scene& sc, bool check_photo, const Exe
             s.clouds.threshold = get_or(c, "threshold", 0.0);
             s.clouds.method = get_or<std::string>(c, "method", "");
             s.clouds.ratio_std = get_or(c, "ratio_std", 0.0);
+            s.clouds.cloud_class_mean = get_or(c, "cloud_class_mean", -1.0);
             s.clouds.cloud_fraction = get_or(c, "cloud_fraction", 0.0);
             s.clouds.texture_applied = get_or(c, "texture_applied", false);
             s.clouds.clear_texture = get_or(c, "clear_texture", 0.0);

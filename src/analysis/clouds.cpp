@@ -4,7 +4,8 @@
 // lambda_N = (lambda - 1) / (lambda + 1) in [-1, 254/256]. Clear sky is blue (lambda_N > 0),
 // clouds are grey-white (lambda_N near 0). If std(lambda_N) over the sky is <= T_s = 0.03 the
 // histogram is taken as unimodal (all clear or all overcast) and tau = 0.250; otherwise tau is
-// the minimum cross-entropy threshold (Li & Lee 1993). Clouds: sky pixels with lambda_N < tau.
+// the minimum cross-entropy threshold (Li & Lee 1993), unless that split is two shades of one
+// blue (below). Clouds: sky pixels with lambda_N < tau.
 //
 // Soft mask: G = Gaussian(M) with a large sigma, band = G - M (positive just outside the
 // clouds, negative just inside), soft = clamp(M + band * P, 0, 1) with P a seeded Perlin fBm
@@ -147,6 +148,24 @@ CloudStats detect_clouds(const ImageF& display, const ImageF& sky_mask, const Cl
         const int k = mce_threshold_bin(total.hist);
         st.threshold = -1.0 + 2.0 * double(k) / bins;
         st.method = "mce";
+        // Beyond HYTA: the MCE split of a sky with no cloud in it. Cloud is grey-white
+        // (lambda_N near 0); when even the "cloud" class is blue on average (its mean lambda_N
+        // above the unimodal tau) and the histogram is narrow (std at most blue_split_std;
+        // white cumulus or cirrus on a deep blue sky spread it over 0.2 and more), it holds
+        // two shades of one blue sky (a twilight fog lit unevenly: the shared fog dusk lake's
+        // classes split at 0.43, half of its sky called cloud, relit as a disc of cloud in a
+        // rendered sky), so the photo is taken as unimodal after all.
+        double n_low = 0.0, s_low = 0.0;
+        for (int b = 0; b < k; ++b) {
+            const double centre = -1.0 + 2.0 * (b + 0.5) / bins;
+            n_low += total.hist[std::size_t(b)];
+            s_low += total.hist[std::size_t(b)] * centre;
+        }
+        st.cloud_class_mean = n_low > 0.0 ? s_low / n_low : -1.0;
+        if (n_low > 0.0 && st.cloud_class_mean > s.unimodal_tau && st.ratio_std <= s.blue_split_std) {
+            st.threshold = s.unimodal_tau;
+            st.method = "unimodal_blue";
+        }
     }
     const float tau = float(st.threshold);
     std::vector<std::int64_t> row_clouds(static_cast<std::size_t>(h), 0);

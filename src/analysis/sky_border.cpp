@@ -19,6 +19,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
+#include <vector>
 
 #include <sunshift/core/mat3.h>
 
@@ -102,6 +104,55 @@ double sky_like_pixels(const ImageF& display) {
         }
     }
     return n;
+}
+
+// The best mirror axis of the grey image: a calm lake or sea reflects what stands above
+// its shore line, so the strip of D rows above row y0, flipped, matches the strip below it.
+// Score: the normalised cross-correlation of the two strips (each mean-subtracted), at
+// about 300 rows (box-downsampled), D = 8 % of the height, y0 over the middle 80 %. A sky
+// or a cloud field has no such axis; a smooth vertical gradient correlates negatively.
+double mirror_score(const ImageF& grey, const ExecContext& ctx) {
+    const int f = std::max(1, grey.height() / 300);
+    const ImageF small = f > 1 ? imaging::downsample(grey, f, ctx) : grey;
+    const int w = small.width(), h = small.height(), d = std::max(4, int(0.08 * h));
+    // Horizontal detail only: each pixel less the mean of its row over +-r columns (r 3 % of
+    // the width), so that a brightness profile symmetric about y0 (a glow, a band of haze)
+    // does not pass for a reflection; what a reflection keeps is the shapes along the shore.
+    const int r = std::max(2, int(0.03 * w));
+    ImageF g(w, h, 1, 0.0f);
+    for (int y = 0; y < h; ++y) {
+        const float* in = small.row(y);
+        float* o = g.row(y);
+        double run = 0.0;
+        std::vector<double> pre(std::size_t(w) + 1, 0.0);
+        for (int x = 0; x < w; ++x) pre[std::size_t(x) + 1] = (run += in[x]);
+        for (int x = 0; x < w; ++x) {
+            const int x0 = std::max(0, x - r), x1 = std::min(w, x + r + 1);
+            o[x] = float(in[x] - (pre[std::size_t(x1)] - pre[std::size_t(x0)]) / (x1 - x0));
+        }
+    }
+    double best = -1.0;
+    for (int y0 = std::max(d, int(0.1 * h)); y0 < std::min(h - d, int(0.9 * h)); ++y0) {
+        double sa = 0, sb = 0, n = 0;
+        for (int k = 1; k <= d; ++k) {
+            const float* a = g.row(y0 - k);
+            const float* b = g.row(y0 + k);
+            for (int x = 0; x < w; ++x) { sa += a[x]; sb += b[x]; n += 1; }
+        }
+        const double ma = sa / n, mb = sb / n;
+        double ab = 0, aa = 0, bb = 0;
+        for (int k = 1; k <= d; ++k) {
+            const float* a = g.row(y0 - k);
+            const float* b = g.row(y0 + k);
+            for (int x = 0; x < w; ++x) {
+                const double u = a[x] - ma, v = b[x] - mb;
+                ab += u * v; aa += u * u; bb += v * v;
+            }
+        }
+        const double score = aa > 0 && bb > 0 ? ab / std::sqrt(aa * bb) : 0.0;
+        best = std::max(best, score);
+    }
+    return best;
 }
 
 SkyBorder sweep(const ImageF& display, const SkySegmentSettings& s, const ExecContext& ctx) {
@@ -229,7 +280,10 @@ SkyBorder sweep(const ImageF& display, const SkySegmentSettings& s, const ExecCo
         for (const G& g : part) { t.sky += g.sky; t.ground += g.ground; t.ns += g.ns; t.ng += g.ng; }
         const double sky_mean = t.sky / std::max(1.0, t.ns), ground_mean = t.ground / std::max(1.0, t.ng);
         out.texture_ratio = ground_mean > 0 ? sky_mean / ground_mean : 1.0;
-        if (out.texture_ratio > s.max_texture_ratio) {
+        // A reflection below a smooth sky (a calm lake under fog, as smooth as the fog) is
+        // ground all the same.
+        if (out.texture_ratio > s.max_texture_ratio) out.mirror_score = mirror_score(grey, ctx);
+        if (out.texture_ratio > s.max_texture_ratio && out.mirror_score < s.min_mirror_score) {
             // No smooth sky above a textured ground: the photo is all sky (clouds split by
             // the sweep) or has none. Sky-coloured pixels decide: blue-dominant, or bright
             // and unsaturated (cloud); 70 % of them means all sky.

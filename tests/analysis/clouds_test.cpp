@@ -75,6 +75,41 @@ TEST_CASE("HYTA switches between the fixed and the MCE threshold", "[analysis][c
     CHECK(all.cloud_fraction == 1.0);
 }
 
+TEST_CASE("HYTA: two shades of one blue are no cloud and a blue sky with white cloud still splits", "[analysis][clouds]") {
+    // A fog lit unevenly at dusk: lambda_N from 0.30 at the top to 0.46 at the bottom (std
+    // 0.046, over T_s): MCE splits it into two blues and called half of it cloud. Its "cloud"
+    // class is blue on average, in a narrow histogram: unimodal, tau 0.25, no cloud.
+    const int n = 64;
+    const ImageF sky_mask(n, n, 1, 1.0f);
+    const ExecContext ctx;
+    const auto sky = [&](bool white_cloud) {
+        ImageF img(n, n, 3);
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                const bool cloud = white_cloud && std::hypot(x - 32.0, y - 32.0) < 14.0;
+                const double rn = cloud ? 0.02 : (white_cloud ? 0.55 : 0.30 + 0.16 * y / (n - 1));
+                const double red = cloud ? 200.0 : 60.0, blue = std::min(255.0, red * (1 + rn) / (1 - rn));
+                float* p = img.pixel(x, y);
+                p[0] = float(std::round(red) / 255.0);
+                p[1] = float(std::round(0.5 * (red + blue)) / 255.0);
+                p[2] = float(std::round(blue) / 255.0);
+            }
+        return img;
+    };
+    ImageF bin;
+    const CloudStats fog = detect_clouds(sky(false), sky_mask, CloudSettings{}, ctx, bin);
+    INFO("fog: std " << fog.ratio_std << ", cloud class mean " << fog.cloud_class_mean);
+    CHECK(fog.ratio_std > CloudSettings{}.unimodal_std);
+    CHECK(fog.method == "unimodal_blue");
+    CHECK(fog.cloud_class_mean > 0.25);
+    CHECK(fog.cloud_fraction == 0.0);
+    // The same test leaves a white cloud on a deep blue sky to MCE (a wide histogram).
+    const CloudStats cumulus = detect_clouds(sky(true), sky_mask, CloudSettings{}, ctx, bin);
+    INFO("cumulus: std " << cumulus.ratio_std << ", cloud class mean " << cumulus.cloud_class_mean);
+    CHECK(cumulus.method == "mce");
+    CHECK(cumulus.cloud_fraction == Approx(M_PI * 14 * 14 / double(n * n)).epsilon(0.1));
+}
+
 TEST_CASE("soft cloud mask: hard inside, zero far away, noisy soft edge, seeded", "[analysis][clouds][determinism]") {
     ImageF m(200, 200, 1, 0.0f);
     for (int y = 0; y < 200; ++y)

@@ -240,3 +240,48 @@ TEST_CASE("sky border: bright hazy ground that the blue reset lets through is fo
     CHECK(!p.reset_retried);
     CHECK(p.rows == b.rows);
 }
+
+TEST_CASE("sky border: a calm lake that mirrors a tree line under an even fog is ground", "[analysis][sky]") {
+    // Fog over a lake at dusk: the sky and the lake are equally smooth (grain alike), so the
+    // sky is not smoother than the ground and the texture test alone called the photo all sky
+    // (the shared fog dusk lake). The lake mirrors the tree line standing on its shore.
+    const int w = 800, h = 600, shore = 375;
+    const auto tree_top = [](int x) { return 45.0 * std::max(0.0, std::sin(x / 57.0)) + 15.0 * std::sin(x / 17.0) + 15.0; };
+    const auto scene_above = [&](int x, int y, float* p) {  // y < shore
+        if (shore - y <= tree_top(x)) {
+            p[0] = 0.10f, p[1] = 0.12f, p[2] = 0.16f;
+        } else {
+            p[0] = float(0.30 + 0.15 * y / h), p[1] = float(0.40 + 0.12 * y / h), p[2] = 0.62f;
+        }
+    };
+    for (const bool mirrored : {true, false}) {
+        INFO((mirrored ? "lake mirrors the trees" : "no reflection"));
+        ImageF img(w, h, 3);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                float* p = img.pixel(x, y);
+                if (y < shore) {
+                    scene_above(x, y, p);
+                } else if (mirrored) {
+                    scene_above(x, std::max(0, 2 * shore - 1 - y), p);
+                    for (int c = 0; c < 3; ++c) p[c] *= 0.6f;
+                } else {
+                    p[0] = 0.18f, p[1] = 0.24f, p[2] = 0.37f;
+                }
+                const float n = float(0.06 * (test::pixel_noise(x, y, 9) - 0.5));
+                for (int c = 0; c < 3; ++c) p[c] = std::clamp(p[c] + n, 0.0f, 1.0f);
+            }
+        const SkyBorder b = find_sky_border(img, SkySegmentSettings{}, ExecContext());
+        INFO("texture ratio " << b.texture_ratio << ", mirror score " << b.mirror_score);
+        if (mirrored) {
+            REQUIRE(b.found);
+            CHECK(b.mirror_score >= SkySegmentSettings{}.min_mirror_score);
+            int at_trees = 0;
+            for (int x = 0; x < w; ++x) at_trees += std::abs(b.rows[std::size_t(x)] - (shore - tree_top(x))) <= 3.0;
+            CHECK(at_trees >= 0.9 * w);
+        } else {
+            // The score is what tells them apart: without the reflection it stays low.
+            CHECK(b.mirror_score < SkySegmentSettings{}.min_mirror_score);
+        }
+    }
+}

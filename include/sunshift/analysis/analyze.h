@@ -35,6 +35,9 @@ struct SkyBorder {
     bool found = false;     ///< false if no threshold split the image into sky and ground
     double texture_ratio = 0.0;  ///< mean gradient of the sky side over the ground side's
     bool reset_retried = false;  ///< the split came from a second sweep without the blue reset
+    /// The best mirror axis's score when the texture test failed (-1: not measured); at
+    /// least min_mirror_score kept the split (a reflecting lake or sea below a smooth sky).
+    double mirror_score = -1.0;
     double extend_tau = 0.0;     ///< texture threshold of extend_sky_border (0 if not run)
     bool cloud_below = false;    ///< extend_sky_border took the region below the border for cloud
     bool silhouette_ground = false;  ///< ... or for a black cut-out (its darkness bounds the sky)

@@ -113,6 +113,11 @@ struct SkySegmentSettings {
     /// Beyond the paper: the chosen sky side must be smoother than the ground side (mean
     /// gradient ratio at most this), else the photo is taken to have no sky.
     double max_texture_ratio = 0.6;
+    /// ... unless the photo holds a reflection: a mirror axis whose score (sky_border.cpp
+    /// mirror_score, the correlation of the rows above it, flipped, with those below) is at
+    /// least this. A calm lake under fog is as smooth as the fog (texture ratio 1.02 on the
+    /// shared fog dusk lake, 0.86 mirror; the shared sky-only photos 0.28-0.51).
+    double min_mirror_score = 0.7;
     /// Beyond the paper: reclassify pixels by colour against the sky's colour model (a
     /// Gaussian in RGB fitted to the pixels above the border): branches/wires above the
     /// border become ground, sky seen through gaps below it (and above the horizon) becomes
@@ -156,6 +161,11 @@ struct CloudSettings {
     std::optional<double> threshold;
     double unimodal_std = 0.03;     ///< T_s: std(lambda_N) at or below this -> unimodal
     double unimodal_tau = 0.250;    ///< tau for unimodal histograms
+    /// Beyond HYTA: an MCE split whose cloud class is blue on average (mean lambda_N above
+    /// unimodal_tau) in a narrow histogram (std at most this) is two shades of one blue sky,
+    /// and the histogram is taken as unimodal (clouds.cpp). The shared fog dusk lake: std
+    /// 0.073, class mean 0.37; a blue sky with thin cirrus (the kite photo) 0.26, 0.30.
+    double blue_split_std = 0.10;
     int histogram_bins = 256;       ///< bins of lambda_N over [-1, 1] for MCE
     /// Soft mask: Gaussian sigma as a fraction of the image diagonal ("a large Gaussian").
     double blur_sigma = 0.01;
