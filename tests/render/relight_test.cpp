@@ -709,14 +709,13 @@ TEST_CASE("a sun in bright cloud leaves cloud, not a disc of clear sky or a hole
         REQUIRE(n_in > 1000);
         REQUIRE(n_ring > 1000);
         const double ratio = (in / n_in) / (ring / n_ring);
-        // Measured: 0.92 at 10 degrees, 0.85 at 1 (about 0.1 before the volume's unrecorded
-        // peak was filled: a near-black hole). At 45 degrees 1.34 (0.77 before; 0.60 when the
-        // sun mask's cleared cloud let the glare layer take all of the excess out): the new
-        // sun is 9 degrees away, inside the old fill's glow, and the filled ratios keep the
-        // clipped white there, a brighter disc with an edge (still weak; 1.30 at 25 degrees).
+        // Measured: 1.01 at 45, 10 and 1 degrees. Before: 0.77 at 45 (the fill keeps 3/4 of
+        // its excess, as the cloud around it does; 0.60 when the sun mask's cleared cloud let
+        // the glare layer take all of it out) and about 0.1 at 10 and 1 (the volume's
+        // forward peak toward the old sun, unrecorded by the clipped photo, in the ratio).
         INFO("sun at " << el << " deg: where the sun was / the ring 1.2-1.6 fill radii around: " << ratio);
-        CHECK(ratio > 0.7);
-        CHECK(ratio < (el > 30.0 ? 1.45 : 1.3));
+        CHECK(ratio > 0.8);
+        CHECK(ratio < 1.25);
     }
 }
 

@@ -69,10 +69,12 @@ void fill_unrecorded_ratios(const FrameState& f, int k, ImageF& nodes) {
             const float* c3 = nodes.pixel(i, j);
             if (c3[3] <= 0.0f) continue;
             const float* ph = photo.pixel(std::min(f.w - 1, i * k + k / 2), std::min(f.h - 1, j * k + k / 2));
-            // Unrecorded peak: the volume's old radiance over 1.1 to 2 times the photo's.
+            // Unrecorded peak: the volume's old radiance over 0.8 to 1.6 times the photo's.
             const float l0 = c3[4], lv = luminance(ph);
-            const float u = std::clamp((l0 / std::max(lv, 1e-4f) - 1.1f) / 0.9f, 0.0f, 1.0f);
-            const float w = u * u * (3.0f - 2.0f * u) * near_photo_sun(f.plan, i * k + k / 2 + 0.5, j * k + k / 2 + 0.5);
+            const float u = std::clamp((l0 / std::max(lv, 1e-4f) - 0.8f) / 0.8f, 0.0f, 1.0f);
+            // Or clipped (plan.h clip_weight): the photo could not record a peak there at all.
+            const float clip = f.plan.display_referred ? clip_weight(std::max({ph[0], ph[1], ph[2]})) : 0.0f;
+            const float w = std::max(u * u * (3.0f - 2.0f * u), clip) * near_photo_sun(f.plan, i * k + k / 2 + 0.5, j * k + k / 2 + 0.5);
             std::copy(c3, c3 + 3, ratio.pixel(i, j));
             hole.at(i, j, 0) = w;
             weight.at(i, j, 0) = w;
@@ -356,9 +358,11 @@ public:
         // 40-50 times the photo's clipped white on the shared bright-cloud mountain lake, far
         // above the glow of the hazy city square's sun) turned the glow into a near-black hole
         // once the sun moved. Keep nodes near the photo's sun (plan.h near_photo_sun) whose
-        // C_0 is over 1.1 to 2 times the photo's luminance (elsewhere the volume is 0.5-1
-        // times the photo) take the ratio of the cloud around them (push-pull over the node
-        // grid), in proportion to the move, so that an unmoved sun still gives exactly 1.
+        // C_0 is over 0.8 to 1.6 times the photo's luminance (elsewhere the volume is 0.5-0.65
+        // times the photo; nodes just short of 1.1 at the edge of the peak fed the fill a
+        // ratio half too low, a dark disc in the hazy city square) take the ratio of the
+        // cloud around them (push-pull over the node grid), in proportion to the move, so
+        // that an unmoved sun still gives exactly 1.
         // Not over the whole frame: a sunset's dark bases, which the volume lights more
         // than the photo shows, lost their relit shading.
         if (f.cloud_keep && f.moved > 0.0) fill_unrecorded_ratios(f, k, node_colour);

@@ -127,16 +127,23 @@ Status plan_clouds(RelightPlan::Data& p, const RelightSettings& s, const CloudRe
     const int block = std::max(1, kSmall / p.scale);
     if (!sc.cloud_mask.empty()) {
         // Light coverage: the mask's block means where the block is sky, the cover below.
+        // Over the photo's sun (where the analysis cleared the mask) the cover around it as
+        // well (the split is filled in there): a clear hole in the light cover let the new
+        // sun light the cloud inside the old sun's disc unshaded, 2-3 times the photo's white
+        // in the hazy city square, a bright crescent once relit.
         ImageF cover = block_means(sc.cloud_mask, block, ctx);
         const ImageF alpha = block_means(sc.sky_alpha, block, ctx);
+        const ImageF sun = sc.sun_mask.empty() ? ImageF() : block_means(sc.sun_mask, block, ctx);
         if (!p.cloud_split.empty())
             for (int j = 0; j < cover.height(); ++j)
                 for (int i = 0; i < cover.width(); ++i) {
                     const float a = alpha.at(i, j, 0);
                     const int ci = std::min(p.cloud_split.width() - 1, i * block / kSmall);
                     const int cj = std::min(p.cloud_split.height() - 1, j * block / kSmall);
-                    cover.at(i, j, 0) = a * std::min(1.0f, cover.at(i, j, 0) / std::max(a, 1e-3f)) +
-                                        (1.0f - a) * p.cloud_split.at(ci, cj, 0);
+                    const float split = p.cloud_split.at(ci, cj, 0);
+                    float c = a * std::min(1.0f, cover.at(i, j, 0) / std::max(a, 1e-3f)) + (1.0f - a) * split;
+                    if (!sun.empty()) c += sun.at(i, j, 0) * (std::max(c, split) - c);
+                    cover.at(i, j, 0) = c;
                 }
         thin_toward_edges(cover);
         p.cloud_light_cover = std::move(cover);

@@ -509,6 +509,11 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
             v = (y - p.sun0_py) / r_out;
         };
         QuadraticFit3 fit;
+        // The samples' range per channel bounds P: a ring cut off by the frame on one side
+        // (a sun near its edge) leaves the quadratic unconstrained there, and its
+        // extrapolation above every sample kept the glow on that side (a bright crescent
+        // beside the hazy city square's old sun).
+        float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
         for (int y = gy0; y < gy1; y += 4)
             for (int x = gx0; x < gx1; x += 4) {
                 const double dd = dist(x, y);
@@ -516,7 +521,12 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
                 if (!sc.sun_mask.empty() && sc.sun_mask.at(x, y, 0) > 0.5f) continue;
                 double u, v;
                 uv(x + 0.5, y + 0.5, u, v);
-                fit.add(u, v, photo.pixel(x, y));
+                const float* px = photo.pixel(x, y);
+                fit.add(u, v, px);
+                for (int c = 0; c < 3; ++c) {
+                    lo[c] = std::min(lo[c], px[c]);
+                    hi[c] = std::max(hi[c], px[c]);
+                }
             }
         const bool fitted = fit.weight() >= 64 && fit.solve();
         if (fitted && gx1 > gx0 && gy1 > gy0) {
@@ -524,7 +534,7 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
                 double u, v, c[3];
                 uv(x + 0.5, y + 0.5, u, v);
                 fit.eval(u, v, c);
-                for (int k = 0; k < 3; ++k) out[k] = float(std::clamp(c[k], 0.0, 1.0));
+                for (int k = 0; k < 3; ++k) out[k] = std::clamp(float(c[k]), std::max(0.0f, lo[k]), std::min(1.0f, hi[k]));
             };
             const int bins = std::clamp(int(r_out / 2.0), 8, 2048);
             const double bin_px = r_out / bins;
