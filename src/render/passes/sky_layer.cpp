@@ -191,8 +191,9 @@ private:
         }
         // A sun the plan finds in cloud (has_cloud_halo false) is the cloud's glow: its disc
         // is all cloud (with the cover around it, 0.7 in a bright overcast, the rendered clear
-        // sky took the rest and left a blue disc).
-        if (m_sun_in_cloud) cloud = std::max(cloud, sun);
+        // sky took the rest and left a blue disc). Only where the photo's clouds are kept:
+        // removed, they leave clear sky there as around it.
+        if (m_sun_in_cloud && k.cloud) cloud = std::max(cloud, sun);
         const float mix = (1.0f - cloud) * k.tf, keep = 1.0f - mix;  // c + (1 - c)(1 - t) = 1 - (1 - c) t
         // The pixel's cloud share for the volume's ratio: the mask, or under the sun (where
         // the mask was cleared) the cover around it (all of it for a sun in cloud, above).
