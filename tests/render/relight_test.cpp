@@ -689,8 +689,11 @@ TEST_CASE("a sun in bright cloud leaves cloud, not a disc of clear sky or a hole
     // peak toward the old sun, 40-50 times the photo's clipped white, took the ratio to 0.01).
     const Photo p = downsized_photo("sun_glare_bright_clouds_mountain_lake_01.jpg", 1);
     REQUIRE(p.scene.sun.present);
-    for (double el : {45.0, 10.0, 1.0}) {
-        const Frame f = render_with_sun_at(p, el, 5.0);
+    // Kept clouds at three heights, and the paper's clouds (rendered inside the cloud mask,
+    // which the analysis clears over the sun: a disc of clear sky before they took the
+    // disc of a sun in cloud too).
+    for (const auto& [el, mode] : {std::pair{45.0, "keep"}, {10.0, "keep"}, {1.0, "keep"}, {10.0, "paper"}}) {
+        const Frame f = render_at(p, test::sun_at(el, 5.0, mode));
         const double x0 = p.scene.sun.x, y0 = p.scene.sun.y, rf = p.scene.sun.radius_px;
         double in = 0, n_in = 0, ring = 0, n_ring = 0;
         for (int y = 0; y < f.image.height(); ++y)
@@ -709,11 +712,12 @@ TEST_CASE("a sun in bright cloud leaves cloud, not a disc of clear sky or a hole
         REQUIRE(n_in > 1000);
         REQUIRE(n_ring > 1000);
         const double ratio = (in / n_in) / (ring / n_ring);
-        // Measured: 1.01 at 45, 10 and 1 degrees. Before: 0.77 at 45 (the fill keeps 3/4 of
+        // Measured: 1.01 at 45, 10 and 1 degrees kept, 0.96 paper (0.77 with its clear disc).
+        // Before: 0.77 at 45 (the fill keeps 3/4 of
         // its excess, as the cloud around it does; 0.60 when the sun mask's cleared cloud let
         // the glare layer take all of it out) and about 0.1 at 10 and 1 (the volume's
         // forward peak toward the old sun, unrecorded by the clipped photo, in the ratio).
-        INFO("sun at " << el << " deg: where the sun was / the ring 1.2-1.6 fill radii around: " << ratio);
+        INFO(mode << ", sun at " << el << " deg: where the sun was / the ring 1.2-1.6 fill radii around: " << ratio);
         CHECK(ratio > 0.8);
         CHECK(ratio < 1.25);
     }

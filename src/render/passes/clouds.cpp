@@ -258,7 +258,7 @@ public:
             const float m = has_mask ? sc.cloud_mask.at(x, y, 0) : 0.0f;
             const float sun = sc.sun_mask.empty() ? 0.0f : sc.sun_mask.at(x, y, 0);
             keep = f.cloud_keep && FrameState::keep_marches(m, sun);
-            paper = f.cloud_paper && m >= FrameState::kCloudMin;
+            paper = f.cloud_paper && paper_share(f.plan, m, sun) >= FrameState::kCloudMin;
             over = f.cloud_over && alpha.at(x, y, 0) > 0.02f && (!painted || p.added_mask.at(x, y, 0) >= FrameState::kCloudMin);
         };
         // One view ray through image point (px, py) (pixel (x, y) holds it): keep's ratio or
@@ -302,7 +302,8 @@ public:
                     cc[c] = t_air[c] * r.radiance[0][c] + (1.0f - r.transmittance) * a[c] + r.transmittance * s1[c];
                 tf.apply(cc, fc);
                 for (int c = 0; c < 3; ++c) c3[c] = t * cc[c] + (1.0f - t) * fc[c];
-                td[0] = 1.0f - sc.cloud_mask.at(x, y, 0) * (1.0f - r.transmittance);
+                td[0] = 1.0f - paper_share(p, sc.cloud_mask.at(x, y, 0), sc.sun_mask.empty() ? 0.0f : sc.sun_mask.at(x, y, 0)) *
+                                   (1.0f - r.transmittance);
                 td[1] = r.depth_m;
                 ++n_rays;
                 n += r.samples;

@@ -98,7 +98,10 @@ public:
         for (int x = x0; x < x1; ++x) {
             float cs[3] = {photo_row[3 * x], photo_row[3 * x + 1], photo_row[3 * x + 2]};
             if (m_remove_glare && m_glare.contains(x, y)) without_glare(k.mf, x, y, photo_row + 3 * x, cs);
-            const float m = mask_row ? mask_row[x] : 0.0f;
+            const float m0 = mask_row ? mask_row[x] : 0.0f;
+            const float sun = sun_row ? sun_row[x] : 0.0f;
+            // The paper's clouds take a sun in cloud's disc as well (plan.h paper_share).
+            const float m = m_paper ? paper_share(m_plan, m0, sun) : m0;
             if (m_fill && m > 0.0f) {
                 // The photo's cloud replaced by its clear sky in proportion to the soft mask.
                 const float* q0 = fill_v + 3 * m_quarter_x.i0[std::size_t(x)];
@@ -106,7 +109,6 @@ public:
                 const float qx = m_quarter_x.t[std::size_t(x)];
                 for (int c = 0; c < 3; ++c) cs[c] += m * (q0[c] + qx * (q1[c] - q0[c]) - cs[c]);
             }
-            const float sun = sun_row ? sun_row[x] : 0.0f;
             const float* rc = m_keep && FrameState::keep_marches(m, sun) ? m_colour->pixel(x, y) : nullptr;
             float* o = out + 3 * x;
             pixel(k, x, gv, hv, cs, rc, o, m, sun);
