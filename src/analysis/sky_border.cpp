@@ -120,12 +120,11 @@ double mirror_score(const ImageF& grey, const ExecContext& ctx) {
     // does not pass for a reflection; what a reflection keeps is the shapes along the shore.
     const int r = std::max(2, int(0.03 * w));
     ImageF g(w, h, 1, 0.0f);
+    std::vector<double> pre(std::size_t(w) + 1, 0.0);  // prefix sums of the row
     for (int y = 0; y < h; ++y) {
         const float* in = small.row(y);
         float* o = g.row(y);
-        double run = 0.0;
-        std::vector<double> pre(std::size_t(w) + 1, 0.0);
-        for (int x = 0; x < w; ++x) pre[std::size_t(x) + 1] = (run += in[x]);
+        for (int x = 0; x < w; ++x) pre[std::size_t(x) + 1] = pre[std::size_t(x)] + in[x];
         for (int x = 0; x < w; ++x) {
             const int x0 = std::max(0, x - r), x1 = std::min(w, x + r + 1);
             o[x] = float(in[x] - (pre[std::size_t(x1)] - pre[std::size_t(x0)]) / (x1 - x0));

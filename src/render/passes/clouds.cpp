@@ -62,7 +62,7 @@ constexpr int kSmall = RelightPlan::Data::kSmallFactor;
 void fill_unrecorded_ratios(const FrameState& f, int k, ImageF& nodes) {
     const ImageF& photo = *f.plan.photo;
     const int gw = nodes.width(), gh = nodes.height();
-    ImageF ratio(gw, gh, 3, 0.0f), hole(gw, gh, 1, 1.0f), weight(gw, gh, 1, 0.0f);
+    ImageF ratio(gw, gh, 3, 0.0f), hole(gw, gh, 1, 1.0f);  // unmarked nodes: holes
     bool any = false;
     for (int j = 0; j < gh; ++j)
         for (int i = 0; i < gw; ++i) {
@@ -77,7 +77,6 @@ void fill_unrecorded_ratios(const FrameState& f, int k, ImageF& nodes) {
             const float w = std::max(u * u * (3.0f - 2.0f * u), clip) * near_photo_sun(f.plan, i * k + k / 2 + 0.5, j * k + k / 2 + 0.5);
             std::copy(c3, c3 + 3, ratio.pixel(i, j));
             hole.at(i, j, 0) = w;
-            weight.at(i, j, 0) = w;
             any |= w > 0.0f;
         }
     if (!any) return;
@@ -85,9 +84,9 @@ void fill_unrecorded_ratios(const FrameState& f, int k, ImageF& nodes) {
     const float mv = float(f.moved);
     for (int j = 0; j < gh; ++j)
         for (int i = 0; i < gw; ++i) {
-            const float w = mv * weight.at(i, j, 0);
-            if (w <= 0.0f) continue;
             float* c3 = nodes.pixel(i, j);
+            const float w = mv * hole.at(i, j, 0);
+            if (c3[3] <= 0.0f || w <= 0.0f) continue;
             for (int c = 0; c < 3; ++c) c3[c] += w * (fill.at(i, j, c) - c3[c]);
         }
 }

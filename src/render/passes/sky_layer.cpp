@@ -46,7 +46,7 @@ public:
         m_tf = float(f.t);
         m_mf = float(f.moved);
         m_halo_clear = m_cloud_map && f.plan.has_cloud_halo && f.moved > 0.0;
-        m_sun_in_cloud = m_cloud_map && !f.plan.has_cloud_halo;
+        m_sun_in_cloud = sun_in_cloud(f.plan);
         m_remove_glare = !m_glare.values.empty() && f.moved > 0.0;
         m_clip = f.plan.display_referred && f.moved > 0.0 && m_f0.gw == m_rp.gw && m_f0.gh == m_rp.gh;
         m_hw = m_cr1.width();
@@ -217,8 +217,7 @@ private:
             }
         }
         for (int c = 0; c < 3; ++c) {
-            float ratio = g0[c] + tx * (g1[c] - g0[c]);
-            ratio *= clip;
+            const float ratio = clip * (g0[c] + tx * (g1[c] - g0[c]));
             const float paper = g0[3 + c] + tx * (g1[3 + c] - g0[3 + c]);
             const float r1 = h0[c] + hx * (h1[c] - h0[c]);
             // Cs (c Rc + (1 - c)(1 - t) R): the cloud part relit by the volume's ratio, in

@@ -317,31 +317,30 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
         p.photo_sky = weighted_mean_rgb(photo, sc.sky_alpha, ctx);
         p.sky_weight = p.photo_sky[3];
         p.has_sky = p.sky_weight > 1e-3 * w * h;
-        // Monochrome: a per-tile flag, AND-combined (order-independent).
-        p.grayscale = deterministic_reduce(
-            photo.roi(), ctx, true,
+        // Per-tile flags of the photo in one pass, AND-combined (order-independent):
+        // monochrome (R = G = B everywhere), and display-referred (no value above white: an
+        // 8-bit or 16-bit photo; an HDR one records radiance above it; only then does a value
+        // at white say "clipped").
+        struct Flags {
+            bool grey = true, display = true;
+        };
+        const Flags flags = deterministic_reduce(
+            photo.roi(), ctx, Flags{},
             [&](const Roi& r) {
+                Flags t;
                 for (int y = r.y0; y < r.y1; ++y) {
                     const float* c = photo.row(y) + 3 * r.x0;
-                    for (int x = 0; x < r.x1 - r.x0; ++x, c += 3)
-                        if (c[0] != c[1] || c[1] != c[2]) return false;
+                    for (int x = 0; x < r.x1 - r.x0; ++x, c += 3) {
+                        t.grey = t.grey && c[0] == c[1] && c[1] == c[2];
+                        t.display = t.display && std::max({c[0], c[1], c[2]}) <= 1.0f + 1e-6f;
+                    }
+                    if (!t.grey && !t.display) break;
                 }
-                return true;
+                return t;
             },
-            [](bool a, bool b) { return a && b; });
-        // Display-referred: no value above white (an 8-bit or 16-bit photo; an HDR one
-        // records radiance above it). Only then does a value at white say "clipped".
-        p.display_referred = deterministic_reduce(
-            photo.roi(), ctx, true,
-            [&](const Roi& r) {
-                for (int y = r.y0; y < r.y1; ++y) {
-                    const float* c = photo.row(y) + 3 * r.x0;
-                    for (int x = 0; x < 3 * (r.x1 - r.x0); ++x)
-                        if (c[x] > 1.0f + 1e-6f) return false;
-                }
-                return true;
-            },
-            [](bool a, bool b) { return a && b; });
+            [](Flags a, Flags b) { return Flags{a.grey && b.grey, a.display && b.display}; });
+        p.grayscale = flags.grey;
+        p.display_referred = flags.display;
     }
     // The original sun (camera frame: azimuth 0 = view direction, since yaw = 0).
     // A sunless photo: the default sun, at the height its sky suggests (sun_guess.cpp)

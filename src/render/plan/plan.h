@@ -263,13 +263,15 @@ inline float near_photo_sun(const RelightPlan::Data& p, double x, double y) {
     return float(u * u * (3.0 - 2.0 * u));
 }
 
+/// The plan finds the photo's sun in cloud: the photo has a cloud cover and the sky 4-8 sun
+/// radii around its sun is mostly cloud (has_cloud_halo false). Its disc is then the cloud's
+/// glow, where the analysis cleared the cloud mask.
+inline bool sun_in_cloud(const RelightPlan::Data& p) { return !p.cloud_split.empty() && !p.has_cloud_halo; }
+
 /// The cloud share the paper's clouds (--clouds paper) render at a pixel: its soft cloud mask
-/// m, or all of the photo's sun disc (sun mask value sun) when the plan finds that sun in
-/// cloud (has_cloud_halo false): the analysis clears the mask over the sun, and the paper's
+/// m, or all of the photo's sun disc (sun mask value sun) for a sun in cloud: the paper's
 /// clouds, rendered only inside the mask, left a disc of clear sky there.
-inline float paper_share(const RelightPlan::Data& p, float m, float sun) {
-    return !p.cloud_split.empty() && !p.has_cloud_halo ? std::max(m, sun) : m;
-}
+inline float paper_share(const RelightPlan::Data& p, float m, float sun) { return sun_in_cloud(p) ? std::max(m, sun) : m; }
 
 /// Rec.709 luminance of a linear colour in double.
 inline double luminance_of(const glm::dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
