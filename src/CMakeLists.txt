@@ -13,6 +13,7 @@ configure_file("${PROJECT_SOURCE_DIR}/include/sunshift/version.h.in"
 add_library(sunshift_lib STATIC
     analysis/analyze.cpp
     analysis/bundle.cpp
+    analysis/cells.cpp
     analysis/clouds.cpp
     analysis/cloud_texture.cpp
     analysis/cloud_shade.cpp
@@ -25,6 +26,7 @@ add_library(sunshift_lib STATIC
     analysis/sky_extend.cpp
     analysis/sky_path.cpp
     analysis/haze_band.cpp
+    analysis/land_band.cpp
     analysis/sky_mask.cpp
     analysis/sun.cpp
     analysis/sun_radiance.cpp

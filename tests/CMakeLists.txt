@@ -20,6 +20,7 @@ add_executable(sunshift_tests
     analysis/sky_extend_test.cpp
     analysis/sky_path_test.cpp
     analysis/haze_band_test.cpp
+    analysis/land_band_test.cpp
     analysis/sun_test.cpp
     analysis/sun_radiance_test.cpp
     atmosphere/atmosphere_fixture.cpp

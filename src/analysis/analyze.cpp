@@ -122,6 +122,9 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
             border = refine_border_path(display, border, s.sky, ctx);
             if (border.path_moved_px > 0) sc.horizon = estimate_horizon(border, w, h, s.horizon);
         }
+        // Distant land that the blue reset let into the sky joins the ground.
+        border = cut_land_band(display, border, sc.horizon, s.sky, ctx);
+        if (border.land_px > 0) sc.horizon = estimate_horizon(border, w, h, s.horizon);
         // Hazy distant land that the border ran into joins the ground.
         border = trim_haze_band(display, border, sc.horizon, s.sky, ctx);
         if (border.haze_px > 0) sc.horizon = estimate_horizon(border, w, h, s.horizon);
@@ -137,6 +140,7 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
         sc.sky.cut = border.cut_px;
         sc.sky.path_moved = border.path_moved_px;
         sc.sky.haze = border.haze_px;
+        sc.sky.land = border.land_px;
         sc.sky.cloud_ground = border.cloud_below;
     }
     {

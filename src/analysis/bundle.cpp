@@ -98,6 +98,7 @@ json settings_json(const AnalysisSettings& s) {
                 {"extend_gap", s.sky.extend_gap}, {"barrier_support", s.sky.barrier_support},
                 {"path", s.sky.path}, {"path_lambda", s.sky.path_lambda}, {"path_tau", s.sky.path_tau},
                 {"path_edge", s.sky.path_edge}, {"path_rise", s.sky.path_rise},
+                {"haze", s.sky.haze}, {"land_band", s.sky.land_band},
                 {"alpha_radius", s.sky.alpha_radius}, {"alpha_epsilon", s.sky.alpha_epsilon}};
     j["clouds"] = {{"unimodal_std", s.clouds.unimodal_std}, {"unimodal_tau", s.clouds.unimodal_tau},
                    {"histogram_bins", s.clouds.histogram_bins}, {"blur_sigma", s.clouds.blur_sigma},
@@ -181,6 +182,7 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
                 {"refined_to_ground", sc.sky.refined_to_ground}, {"refined_to_sky", sc.sky.refined_to_sky},
                 {"extended", sc.sky.extended}, {"cut", sc.sky.cut},
                 {"path_moved", sc.sky.path_moved}, {"haze_trimmed", sc.sky.haze},
+                {"land_cut", sc.sky.land},
                 {"cloud_ground", sc.sky.cloud_ground}};
     j["clouds"] = {{"threshold", sc.clouds.threshold}, {"method", sc.clouds.method},
                    {"ratio_std", sc.clouds.ratio_std}, {"cloud_class_mean", sc.clouds.cloud_class_mean},

@@ -56,6 +56,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "analysis/cells.h"
 #include "imaging/filters.h"
 
 namespace sunshift::analysis {
@@ -239,14 +240,7 @@ std::vector<int> working_bands(const ImageF& colour, const std::vector<int>& b, 
 
     // A run of trimmed columns narrower than 10 % of the width is a block, not a skyline:
     // it stays as it was (relit, it would stand out as a box of ground in the sky).
-    const int min_run = std::max(2, int(std::lround(kMinRun * w)));
-    for (int x = 0; x < w;) {
-        if (kept[std::size_t(x)] == 0) { ++x; continue; }
-        int end = x;
-        while (end < w && kept[std::size_t(end)] > 0) ++end;
-        if (end - x < min_run) std::fill(kept.begin() + x, kept.begin() + end, 0);
-        x = end;
-    }
+    detail::drop_short_runs(kept, std::max(2, int(std::lround(kMinRun * w))));
     return kept;
 }
 

@@ -61,6 +61,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "analysis/cells.h"
 #include "analysis/vegetation.h"
 #include "imaging/filters.h"
 
@@ -69,11 +70,7 @@ namespace {
 
 constexpr double kSmoothFloor = 2.5;  // texture of a JPEG-smooth sky, 8-bit units
 
-double median_of(std::vector<float> v) {
-    if (v.empty()) return 0.0;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-}
+using detail::median_of;
 
 // The value at rank q (n - 1) of v (nearest rank below); `fallback` for an empty v.
 double quantile_of(std::vector<float> v, double q, double fallback) {
@@ -103,32 +100,9 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     const int f = std::max(1, int(std::lround(h / 400.0)));
     const int cw = (w + f - 1) / f, ch = (h + f - 1) / f;
 
-    // Per cell: mean absolute forward differences of the grey image, and the mean colour.
-    const ImageF grey = imaging::grey_of(display, ctx);
-    ImageF texture(cw, ch, 1, 0.0f), colour(cw, ch, 3, 0.0f);
-    imaging::parallel_ranges(ch, ctx, [&](int r0, int r1) {
-        for (int r = r0; r < r1; ++r) {
-            const int y0 = r * f, y1 = std::min(h, y0 + f);
-            for (int c = 0; c < cw; ++c) {
-                const int x0 = c * f, x1 = std::min(w, x0 + f);
-                double t = 0.0, rgb[3] = {0, 0, 0};
-                for (int y = y0; y < y1; ++y) {
-                    const float* g = grey.row(y);
-                    const float* gn = grey.row(std::min(h - 1, y + 1));
-                    const float* p = display.row(y);
-                    for (int x = x0; x < x1; ++x) {
-                        const int xn = std::min(w - 1, x + 1);
-                        t += std::fabs(g[xn] - g[x]) + std::fabs(gn[x] - g[x]);
-                        for (int k = 0; k < 3; ++k) rgb[k] += p[3 * x + k];
-                    }
-                }
-                const double n = double(y1 - y0) * (x1 - x0);
-                texture.at(c, r, 0) = float(255.0 * t / n);
-                for (int k = 0; k < 3; ++k) colour.at(c, r, k) = float(rgb[k] / n);
-            }
-        }
-    });
-    texture = imaging::box_filter(texture, 1, ctx);
+    // Per cell: the texture at the finest scale and the mean colour (cells.h).
+    ImageF texture, colour;
+    detail::cell_texture_colour(display, f, ctx, texture, colour);
 
     // The border in cell rows (the highest of the cell's columns).
     std::vector<int> cell_border(static_cast<std::size_t>(cw));

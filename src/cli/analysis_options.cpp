@@ -31,6 +31,8 @@ void add_analysis_options(CLI::App& cmd_ref, AnalysisOptions& o) {
                   "Keep the per-column border (no optimal path over all columns by colour, texture and edges)");
     cmd->add_flag("--no-sky-haze", o.no_haze,
                   "Keep a band of hazy distant land above the border as sky (it otherwise joins the ground)");
+    cmd->add_flag("--no-sky-land", o.no_land,
+                  "Keep distant land inside the sky (a textured band darker than the sky, across the frame) as sky");
     cmd->add_flag("--no-ghosts", o.no_ghosts,
                   "Keep the photo's lens-flare ghosts (they are otherwise found and taken off the ground once the sun moves)");
     cmd->add_option("--cloud-threshold", o.cloud_threshold, "Fixed HYTA threshold tau on normalised B/R")
@@ -53,7 +55,7 @@ void add_analysis_options(CLI::App& cmd_ref, AnalysisOptions& o) {
 }
 
 bool analysis_options_given(const CLI::App& cmd) {
-    for (const char* name : {"--sun", "--no-sun", "--horizon", "--horizon-angle", "--horizon-height", "--vfov", "--sky-blue-reset", "--sky-median", "--sky-gamma", "--no-sky-refine", "--no-sky-extend", "--no-sky-path", "--no-sky-haze", "--no-ghosts", "--cloud-threshold", "--no-cloud-texture", "--no-cloud-shade", "--depth", "--depth-kind", "--depth-model", "--depth-model-size", "--camera-height", "--max-megapixels"})
+    for (const char* name : {"--sun", "--no-sun", "--horizon", "--horizon-angle", "--horizon-height", "--vfov", "--sky-blue-reset", "--sky-median", "--sky-gamma", "--no-sky-refine", "--no-sky-extend", "--no-sky-path", "--no-sky-haze", "--no-sky-land", "--no-ghosts", "--cloud-threshold", "--no-cloud-texture", "--no-cloud-shade", "--depth", "--depth-kind", "--depth-model", "--depth-model-size", "--camera-height", "--max-megapixels"})
         if (cmd.count(name) > 0) return true;
     return false;
 }
@@ -81,6 +83,7 @@ Status resolve_analysis(AnalysisOptions& o) {
     if (o.no_extend) s.sky.extend = false;
     if (o.no_path) s.sky.path = false;
     if (o.no_haze) s.sky.haze = false;
+    if (o.no_land) s.sky.land_band = false;
     if (o.no_ghosts) s.sun.ghosts = false;
     if (o.cloud_threshold_given) s.clouds.threshold = o.cloud_threshold;
     if (o.no_cloud_texture) s.clouds.texture = false;

@@ -22,7 +22,7 @@ struct AnalysisOptions {
     bool angle_given = false, height_given = false;
     double vfov = 0.0;
     bool vfov_given = false;
-    bool no_refine = false, no_extend = false, no_path = false, no_haze = false, no_ghosts = false;
+    bool no_refine = false, no_extend = false, no_path = false, no_haze = false, no_land = false, no_ghosts = false;
     double cloud_threshold = 0.0;
     bool cloud_threshold_given = false;
     bool no_cloud_texture = false;

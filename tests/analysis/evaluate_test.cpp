@@ -143,20 +143,25 @@ TEST_CASE("sunshift evaluate scores the shipped UAV ground truth", "[analysis][e
 }
 
 TEST_CASE("sunshift evaluate scores the shipped landscape sky ground truth", "[analysis][evaluate][cli]") {
-    // Four hand-checked sky masks at 640 px wide (tests/data/groundtruth/landscapes/README.md).
+    // Six hand-checked sky masks at 640 px wide (tests/data/groundtruth/landscapes/README.md).
     // Today: the sunset ridge 0.998 (0.387 before its black ground was taken for a
     // silhouette: the dark cumulus bank, textured at 640 px, was ground), the midday plain
     // 0.996, the example's hazy ridge 0.985 (its glare over the ridge taken for sky) and palm
     // island 0.925 (the pale band of sky under the cloud bases, above the sea horizon, is
     // ground: the walks end in the cloud bases' texture and the sweep's skyline bounds them).
+    // Two whose distant land the blue reset let into the sky, until the land band cut it:
+    // the bright-cloud lake 0.963 (0.806: its far range, lake and snow field were sky) and the
+    // autumn-trees ridge 0.940 (0.420: its grey rock face was sky).
     const auto j = evaluate_json("landscapes");
-    REQUIRE(j["images"].size() == 4);
+    REQUIRE(j["images"].size() == 6);
     std::map<std::string, nlohmann::json> by_name;
     for (const auto& im : j["images"]) by_name[im["name"].get<std::string>()] = im;
     CHECK(by_name["sun_visible_midday_clear_01.jpg"]["sky_iou"].get<double>() >= 0.98);
     CHECK(by_name["sunset_sun_low_mountains.jpg"]["sky_iou"].get<double>() >= 0.97);
     CHECK(by_name["cumulus_sea_palm_island_01.jpg"]["sky_iou"].get<double>() >= 0.90);
     CHECK(by_name["sunset_sun_behind_ridge_clouds_01.jpg"]["sky_iou"].get<double>() >= 0.97);
+    CHECK(by_name["sun_glare_bright_clouds_mountain_lake_01.jpg"]["sky_iou"].get<double>() >= 0.93);
+    CHECK(by_name["partly_cloudy_mountains_autumn_trees_01.jpg"]["sky_iou"].get<double>() >= 0.90);
     CHECK(j["summary"]["sky_iou"]["mean"].get<double>() >= 0.95);
     // The two level horizons (the sea's, the plain's): roll within half a degree; the palm
     // island's height is the cloud bases' skyline, 4.5 % of the height above the sea.
@@ -166,7 +171,7 @@ TEST_CASE("sunshift evaluate scores the shipped landscape sky ground truth", "[a
     }
     CHECK(by_name["sun_visible_midday_clear_01.jpg"]["mid_height_error"].get<double>() <= 0.01);
     CHECK(by_name["cumulus_sea_palm_island_01.jpg"]["mid_height_error"].get<double>() <= 0.06);
-    CHECK(j["summary"]["sky_iou"]["n"] == 4);
+    CHECK(j["summary"]["sky_iou"]["n"] == 6);
     CHECK(j["summary"]["roll_error_deg"]["n"] == 2);
     CHECK(j["summary"]["cloud_accuracy"]["n"] == 0);  // sky truth only
 }
@@ -174,10 +179,10 @@ TEST_CASE("sunshift evaluate scores the shipped landscape sky ground truth", "[a
 TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis][evaluate][cli]") {
     // Six hand-checked cloud masks (tests/data/groundtruth/clouds/README.md). Today: glare
     // 0.996, palm island 0.947 (0.727 while the sky mask called its cumulus blocks ground),
-    // lighthouse 0.927, kite 0.898 (0.826 while the texture correction took texture in the
-    // deep blue's own colour for cloud), the dusk cumulus 0.830 (0.346 while its dark banks
-    // were ground: sky_extend.cpp's cloud_below) and the rays' dark deck 0.808 (0.357 before
-    // the shade correction); mean 0.901.
+    // lighthouse 0.999 (0.927 while its house's red roofs were sky), kite 0.898 (0.826 while
+    // the texture correction took texture in the deep blue's own colour for cloud), the dusk
+    // cumulus 0.830 (0.346 while its dark banks were ground: sky_extend.cpp's cloud_below)
+    // and the rays' dark deck 0.808 (0.357 before the shade correction); mean 0.913.
     const auto j = evaluate_json("clouds");
     REQUIRE(j["images"].size() == 6);
     std::map<std::string, double> acc;
@@ -200,13 +205,16 @@ TEST_CASE("sunshift evaluate scores the shipped cloud ground truth", "[analysis]
     CHECK(!split["sky_only_sun_behind_clouds_rays_01.jpg"]);
     CHECK(j["summary"]["cloud_accuracy"]["n"] == 6);
     CHECK(j["summary"]["sky_iou"]["n"] == 4);  // the two landscapes have no sky mask
-    // The texture correction where it helps: the lighthouse's small low-contrast cumulus
-    // (0.927 with it, 0.825 without). It still costs the kite a little (0.898 against 0.903)
-    // and the glare photo (0.996 against 0.998: sensor noise).
+    // The texture correction costs little here: no photo loses more than 0.02 to it (the
+    // dusk cumulus 0.830 against 0.845 without). It helped the lighthouse's small
+    // low-contrast cumulus (0.927 against 0.825) while the house's roofs were sky and split
+    // HYTA's histogram; with them ground (the land band) the lighthouse scores 0.999 either
+    // way. Its synthetic cases are in clouds_test.cpp.
     const auto plain_j = evaluate_json("clouds", "--no-cloud-texture");  // named: the loop must not outlive it
-    for (const auto& im : plain_j["images"])
-        if (im["name"] == "scattered_clouds_lighthouse_sea_01.jpg")
-            CHECK(im["cloud_accuracy"].get<double>() < acc["scattered_clouds_lighthouse_sea_01.jpg"] - 0.05);
+    for (const auto& im : plain_j["images"]) {
+        INFO(im["name"].get<std::string>());
+        CHECK(acc[im["name"].get<std::string>()] >= im["cloud_accuracy"].get<double>() - 0.02);
+    }
     // The shade correction: the rays' dark deck, as blue as the sky, is clear sky without it.
     const auto no_shade_j = evaluate_json("clouds", "--no-cloud-shade");
     for (const auto& im : no_shade_j["images"])

@@ -48,6 +48,7 @@ struct SkyBorder {
     std::vector<int> barrier;
     std::int64_t path_moved_px = 0;  ///< sum over columns of |row change| by refine_border_path
     std::int64_t haze_px = 0;        ///< rows trim_haze_band moved the border up by, summed
+    std::int64_t land_px = 0;        ///< rows cut_land_band moved the border up by, summed
 };
 
 /// Shen & Wang's border sweep over t in [t_min, t_max] (one pass over the image: see
@@ -63,6 +64,12 @@ SkyBorder find_sky_border(const ImageF& display, const SkySegmentSettings& setti
 SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, const Horizon& horizon,
                             const SkySegmentSettings& settings, double max_roll_deg,
                             const ExecContext& ctx);
+
+/// Distant land that the sweep's blue reset let into the sky joins the ground: a band of
+/// cells textured like the ground and darker than the sky above them, spanning most of the
+/// frame (land_band.cpp). Views rolled by more than 20 degrees (`horizon`) are left alone.
+SkyBorder cut_land_band(const ImageF& display, const SkyBorder& border, const Horizon& horizon,
+                        const SkySegmentSettings& settings, const ExecContext& ctx);
 
 /// Re-decide the border for all columns at once: the path minimising a sky/ground
 /// log-likelihood (colour and texture models learnt from `border`), an edge reward and a

@@ -107,6 +107,7 @@ struct SkyStats {
     std::int64_t extended = 0;  ///< pixels the border extension added (sky_extend.cpp)
     std::int64_t path_moved = 0;  ///< rows the optimal path moved the border by, summed (sky_path.cpp)
     std::int64_t haze = 0;        ///< rows of hazy land above the border given to the ground, summed (haze_band.cpp)
+    std::int64_t land = 0;        ///< rows of distant land in the sky given to the ground, summed (land_band.cpp)
     std::int64_t cut = 0;       ///< sweep sky below a shore line removed as a reflection
     bool cloud_ground = false;  ///< what the sweep called ground was taken for cloud (sky_extend.cpp)
 };

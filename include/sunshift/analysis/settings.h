@@ -149,6 +149,9 @@ struct SkySegmentSettings {
     /// Beyond the paper: a band of hazy distant land right above the border (colours on a
     /// ramp from the sky's to the ground's) joins the ground (haze_band.cpp).
     bool haze = true;
+    /// A band of distant land inside the sky (textured like the ground, darker than the sky
+    /// above it, across most of the frame) joins the ground (land_band.cpp).
+    bool land_band = true;
     /// Soft alpha edge: guided filter (He et al. 2010) of the binary mask with the photo's
     /// luminance as guide; radius in pixels at 1000 px image height (scaled with the image).
     double alpha_radius = 6.0;
