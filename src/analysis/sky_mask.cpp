@@ -15,12 +15,15 @@
 //    of the sky (sky seen past a cable or a branch). Other large sky-coloured
 //    regions are usually hazy mountains or water and stay ground; nothing below the horizon
 //    becomes sky (a lake's reflection is the sky's colour).
+//  - Below the border, broad regions of clipped glare that run on from clipped sky become
+//    sky (join_glare: a sun seen through branches).
 // Soft alpha: the guided filter (He et al. 2010) of the binary mask with the grey image as
 // guide gives a fractional edge that follows the photo's edges (no halo when blending).
 #include <sunshift/analysis/analyze.h>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include <opencv2/imgproc.hpp>
@@ -32,6 +35,10 @@
 
 namespace sunshift::analysis {
 namespace {
+
+constexpr float kClipped = 0.97f;       // a display channel at or above this is clipped
+constexpr double kGlareArea = 0.01;     // a region of glare: of the image
+constexpr double kGlareExtent = 0.1;    // ... and of the height in both directions
 
 struct ColourModel {
     double mean[3] = {0, 0, 0};
@@ -107,6 +114,64 @@ std::int64_t mark_sky(const cv::Mat& labels, const std::vector<char>& keep, Imag
             }
     }
     return marked;
+}
+
+// Glare seen past a canopy. Clipped pixels (two channels or more at 0.97 or above) have
+// no recorded colour for the model to judge: around a sun seen through branches the glare
+// below the first branch is far from the sky's model and stays ground, a box of grey once
+// relit. A region of ground pixels above the horizon that are clipped or sky-coloured
+// (d < is_sky_sigma) joins the sky when it holds clipped pixels, is broad (1 % of the image
+// or more, a tenth of the height or more in both directions) and comes within h/200 pixels
+// of clipped sky that the model still places in the sky (d < not_sky_sigma): glare runs on
+// from the sky into it without an edge. A white tower, a sunlit snow cap or a window's
+// reflection is narrow, or stands against a sky whose colour was recorded. `candidate`
+// says where a pixel may become sky at all (above the horizon, not below a barrier).
+std::int64_t join_glare(const ImageF& display, const ColourModel& model, const SkySegmentSettings& s,
+                        const std::function<bool(int, int)>& candidate, ImageF& mask) {
+    const int w = display.width(), h = display.height();
+    const auto clipped = [&](const float* p) {
+        return (p[0] >= kClipped) + (p[1] >= kClipped) + (p[2] >= kClipped) >= 2;
+    };
+    cv::Mat grow(h, w, CV_8U, cv::Scalar(0)), glare(h, w, CV_8U, cv::Scalar(0));
+    bool any = false;
+    for (int y = 0; y < h; ++y) {
+        const float* m = mask.row(y);
+        std::uint8_t* g = grow.ptr<std::uint8_t>(y);
+        std::uint8_t* k = glare.ptr<std::uint8_t>(y);
+        for (int x = 0; x < w; ++x) {
+            const float* p = display.pixel(x, y);
+            const bool c = clipped(p);
+            if (m[x] > 0.5f) {
+                k[x] = c && mahalanobis(model, p) < s.not_sky_sigma ? 255 : 0;
+                any = any || k[x];
+            } else if (candidate(x, y) && (c || mahalanobis(model, p) < s.is_sky_sigma)) {
+                g[x] = c ? 128 : 255;
+            }
+        }
+    }
+    if (!any) return 0;
+    cv::Mat labels, st, centroids;
+    const int n = cv::connectedComponentsWithStats(grow, labels, st, centroids, 8, CV_32S);
+    std::vector<char> broad(std::size_t(std::max(n, 1)), 0), has_clipped(broad), keep(broad);
+    for (int i = 1; i < n; ++i)
+        broad[std::size_t(i)] = st.at<int>(i, cv::CC_STAT_AREA) >= kGlareArea * double(w) * h &&
+                                std::min(st.at<int>(i, cv::CC_STAT_WIDTH), st.at<int>(i, cv::CC_STAT_HEIGHT)) >=
+                                    kGlareExtent * h;
+    const int reach = std::max(2, h / 200);
+    cv::Mat near;
+    cv::dilate(glare, near, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1)));
+    for (int y = 0; y < h; ++y) {
+        const int* l = labels.ptr<int>(y);
+        const std::uint8_t* g = grow.ptr<std::uint8_t>(y);
+        const std::uint8_t* nr = near.ptr<std::uint8_t>(y);
+        for (int x = 0; x < w; ++x) {
+            if (l[x] == 0) continue;
+            if (g[x] == 128) has_clipped[std::size_t(l[x])] = 1;
+            if (nr[x]) keep[std::size_t(l[x])] = 1;
+        }
+    }
+    for (int i = 1; i < n; ++i) keep[std::size_t(i)] = keep[std::size_t(i)] && broad[std::size_t(i)] && has_clipped[std::size_t(i)];
+    return mark_sky(labels, keep, mask);
 }
 
 // Ground hanging in the sky: 8-connected ground regions that touch neither the bottom nor
@@ -254,6 +319,11 @@ void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizo
         const double max_area = 0.002 * double(w) * h;
         std::vector<char> keep(std::size_t(std::max(n, 1)), 0);
         for (int i = 1; i < n; ++i) keep[std::size_t(i)] = cc_stats.at<int>(i, cv::CC_STAT_AREA) <= max_area;
+        // Glare first: its regions hold sky-coloured pixels too, which the rules below would
+        // take alone and leave the clipped rest in fragments.
+        stats.refined_to_sky += join_glare(display, model, s, [&](int x, int y) {
+            return y + 0.5 < horizon_y(x + 0.5) && !below_barrier(x, y);
+        }, mask);
         // Patches touching the sky just below the border (columns where a cloud edge stopped
         // the border early), or within a few pixels of the sky (sky seen past a cable or a
         // branch), join the sky whatever their size.

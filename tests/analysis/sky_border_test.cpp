@@ -285,3 +285,56 @@ TEST_CASE("sky border: a calm lake that mirrors a tree line under an even fog is
         }
     }
 }
+
+TEST_CASE("sky mask: glare seen below a canopy joins the sky and a white tower does not", "[analysis][sky]") {
+    // A blue sky over ground at row 400. Columns 100-399 are stopped at row 10 by a canopy of
+    // dark branches (rows 10-79); below it the sun's glare, clipped white, runs on sideways
+    // into the clipped glare of the open sky at x >= 400 (rows 80-299). At x 40-59 a white
+    // tower, clipped too, stands from row 150 against the blue sky.
+    const int w = 640, h = 480;
+    ImageF img = test::synthetic_landscape(w, h, [](double) { return 400.0; });
+    const auto set = [&](int x, int y, float r, float g, float b) {
+        float* p = img.pixel(x, y);
+        p[0] = r, p[1] = g, p[2] = b;
+    };
+    for (int y = 0; y < 400; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float n = 0.01f * float(test::pixel_noise(x, y, 3));
+            if (x >= 100 && x < 400 && y >= 10 && y < 80) {
+                const float v = ((x / 3 + y / 3) % 2) ? 0.08f : 0.20f;  // branches
+                set(x, y, v, 1.1f * v, 0.9f * v);
+            } else if ((x >= 100 && x < 400 && y >= 80) || (x >= 400 && y >= 80 && y < 300)) {
+                set(x, y, 0.975f + n, 0.99f, 0.99f);  // glare
+            } else if (x >= 40 && x < 60 && y >= 150) {
+                set(x, y, 0.98f, 0.98f, 0.98f);  // the tower
+            } else {
+                set(x, y, 0.35f + n, 0.55f + n, 0.90f + n);  // blue sky
+            }
+        }
+    SkyBorder b;
+    b.found = true;
+    b.rows.assign(std::size_t(w), 400);
+    for (int x = 100; x < 400; ++x) b.rows[std::size_t(x)] = 10;
+    for (int x = 40; x < 60; ++x) b.rows[std::size_t(x)] = 150;
+    Horizon hz;
+    hz.method = "line";
+    hz.rho_px = 400 - 0.5 * h;
+    hz.y_left_px = hz.y_right_px = 400;
+    const ExecContext ctx(ExecSettings{2, 64, 0});
+    SkySegmentSettings s;
+    ImageF mask, alpha;
+    SkyStats st;
+    build_sky_mask(img, b, hz, s, ctx, mask, alpha, st);
+    int glare = 0, tower = 0, branches = 0;
+    for (int y = 100; y < 380; y += 20)
+        for (int x = 120; x < 400; x += 20) glare += mask.at(x, y, 0) == 1.0f;
+    for (int y = 160; y < 380; y += 20) tower += mask.at(50, y, 0) == 1.0f;
+    for (int x = 120; x < 400; x += 20) branches += mask.at(x, 40, 0) == 1.0f;
+    CHECK(glare == 14 * 14);
+    CHECK(tower == 0);
+    CHECK(branches == 0);
+    // Without the refinement the glare stays ground.
+    s.refine = false;
+    build_sky_mask(img, b, hz, s, ctx, mask, alpha, st);
+    CHECK(mask.at(250, 200, 0) == 0.0f);
+}
