@@ -122,12 +122,14 @@ Status analyze(const ImageF& linear, const io::ImageInfo& info, const AnalysisSe
             border = refine_border_path(display, border, s.sky, ctx);
             if (border.path_moved_px > 0) sc.horizon = estimate_horizon(border, w, h, s.horizon);
         }
-        // Distant land that the blue reset let into the sky joins the ground.
-        border = cut_land_band(display, border, sc.horizon, s.sky, ctx);
-        if (border.land_px > 0) sc.horizon = estimate_horizon(border, w, h, s.horizon);
         // Hazy distant land that the border ran into joins the ground.
         border = trim_haze_band(display, border, sc.horizon, s.sky, ctx);
         if (border.haze_px > 0) sc.horizon = estimate_horizon(border, w, h, s.horizon);
+        // Distant land that the blue reset let into the sky joins the ground. After the haze
+        // band: where the land band's cut ramps between two levels, the haze search would
+        // lift each ramp column to the far range's top on its own (a box edge once relit).
+        border = cut_land_band(display, border, sc.horizon, s.sky, ctx);
+        if (border.land_px > 0) sc.horizon = estimate_horizon(border, w, h, s.horizon);
         choose_vfov(s.camera, info, sc.camera);
         const std::string source = sc.camera.vfov_source;
         sc.camera = camera_from_horizon(sc.horizon, w, h, sc.camera.vfov_deg);

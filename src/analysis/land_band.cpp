@@ -29,9 +29,12 @@
 //    hazy stretch without texture): a gap of up to 30 % of the width between two such
 //    columns takes the straight line between them, and one of up to 10 % at a frame edge the
 //    nearest one's level; runs narrower than 10 % of the width are undone (a box of ground
-//    in the sky, once relit).
+//    in the sky, once relit); where the cut steps down, the lower side rises towards the
+//    higher at one cell row per column (a flank, not a cliff: a hidden stretch bridged at a
+//    nearer ridge beside a far range found would otherwise meet it at a box edge).
 // The cut becomes the border and its barrier (the sky mask's refinement gives nothing below
-// it back to the sky). The sweep's sky-only and silhouette cases (no split, or a black
+// it back to the sky). It runs after the haze band (haze_band.cpp), which would otherwise
+// lift each column of a flank to the far range's top on its own. The sweep's sky-only and silhouette cases (no split, or a black
 // ground whose darkness bounds the sky) and a ground the extension took for cloud are left
 // alone. On the shared photos it moves the bright-cloud lake (its range, lake and snow
 // field), the autumn-trees mountain (its grey rock face) and a few rows of the lighthouse
@@ -182,6 +185,21 @@ SkyBorder cut_land_band(const ImageF& display, const SkyBorder& border, const Ho
     }
     // A run of cut columns narrower than 10 % of the width is a block, not a skyline.
     detail::drop_short_runs(kept, std::max(2, int(std::lround(kMinRun * w))));
+    // A skyline seen through haze has no vertical cliffs: where the cut steps down between
+    // neighbours (its hidden stretch bridged at a nearer ridge beside a far range found), the
+    // lower side rises towards the higher one at one cell row per column, a flank instead of
+    // a box edge once relit.
+    {
+        const std::vector<int> level(kept);
+        const int cone = std::max(2, int(std::lround(kMinRun * w)));
+        for (int c = 0; c < w; ++c) {
+            if (level[std::size_t(c)] == 0) continue;
+            int best = level[std::size_t(c)];
+            for (int k = std::max(0, c - cone); k <= std::min(w - 1, c + cone); ++k)
+                if (level[std::size_t(k)] > 0) best = std::min(best, level[std::size_t(k)] + std::abs(k - c));
+            kept[std::size_t(c)] = best;
+        }
+    }
     for (int X = 0; X < W; ++X) {
         const int k = kept[std::size_t(X / f)];
         if (k == 0) continue;
