@@ -124,32 +124,41 @@ std::int64_t mark_sky(const cv::Mat& labels, const std::vector<char>& keep, Imag
 // or more, a tenth of the height or more in both directions) and comes within h/200 pixels
 // of clipped sky that the model still places in the sky (d < not_sky_sigma): glare runs on
 // from the sky into it without an edge. A white tower, a sunlit snow cap or a window's
-// reflection is narrow, or stands against a sky whose colour was recorded. `candidate`
-// says where a pixel may become sky at all (above the horizon, not below a barrier).
+// reflection is narrow, or stands against a sky whose colour was recorded. `sky_coloured`
+// (255) holds the ground pixels already found sky-coloured where they may become sky;
+// `candidate` says where a clipped one may (above the horizon, not below a barrier).
 std::int64_t join_glare(const ImageF& display, const ColourModel& model, const SkySegmentSettings& s,
-                        const std::function<bool(int, int)>& candidate, ImageF& mask) {
+                        const cv::Mat& sky_coloured, const std::function<bool(int, int)>& candidate,
+                        const ExecContext& ctx, ImageF& mask) {
     const int w = display.width(), h = display.height();
     const auto clipped = [&](const float* p) {
         return (p[0] >= kClipped) + (p[1] >= kClipped) + (p[2] >= kClipped) >= 2;
     };
-    cv::Mat grow(h, w, CV_8U, cv::Scalar(0)), glare(h, w, CV_8U, cv::Scalar(0));
-    bool any = false;
-    for (int y = 0; y < h; ++y) {
-        const float* m = mask.row(y);
-        std::uint8_t* g = grow.ptr<std::uint8_t>(y);
-        std::uint8_t* k = glare.ptr<std::uint8_t>(y);
-        for (int x = 0; x < w; ++x) {
-            const float* p = display.pixel(x, y);
-            const bool c = clipped(p);
-            if (m[x] > 0.5f) {
-                k[x] = c && mahalanobis(model, p) < s.not_sky_sigma ? 255 : 0;
-                any = any || k[x];
-            } else if (candidate(x, y) && (c || mahalanobis(model, p) < s.is_sky_sigma)) {
-                g[x] = c ? 128 : 255;
+    // grow: 255 sky-coloured candidates (given), 128 clipped ones; glare: the seeds.
+    cv::Mat grow = sky_coloured.clone(), glare(h, w, CV_8U, cv::Scalar(0));
+    std::vector<char> seeded(std::size_t(h), 0), grown(std::size_t(h), 0);
+    imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            const float* m = mask.row(y);
+            std::uint8_t* g = grow.ptr<std::uint8_t>(y);
+            std::uint8_t* k = glare.ptr<std::uint8_t>(y);
+            for (int x = 0; x < w; ++x) {
+                const float* p = display.pixel(x, y);
+                if (!clipped(p)) continue;
+                if (m[x] > 0.5f) {
+                    k[x] = mahalanobis(model, p) < s.not_sky_sigma ? 255 : 0;
+                    seeded[std::size_t(y)] |= k[x] != 0;
+                } else if (g[x] == 0 && candidate(x, y)) {
+                    g[x] = 128;
+                    grown[std::size_t(y)] = 1;
+                }
             }
         }
-    }
-    if (!any) return 0;
+    });
+    // Nothing to do without clipped sky to run on from or clipped ground to join.
+    if (std::find(seeded.begin(), seeded.end(), 1) == seeded.end() ||
+        std::find(grown.begin(), grown.end(), 1) == grown.end())
+        return 0;
     cv::Mat labels, st, centroids;
     const int n = cv::connectedComponentsWithStats(grow, labels, st, centroids, 8, CV_32S);
     std::vector<char> broad(std::size_t(std::max(n, 1)), 0), has_clipped(broad), keep(broad);
@@ -321,9 +330,9 @@ void build_sky_mask(const ImageF& display, const SkyBorder& border, const Horizo
         for (int i = 1; i < n; ++i) keep[std::size_t(i)] = cc_stats.at<int>(i, cv::CC_STAT_AREA) <= max_area;
         // Glare first: its regions hold sky-coloured pixels too, which the rules below would
         // take alone and leave the clipped rest in fragments.
-        stats.refined_to_sky += join_glare(display, model, s, [&](int x, int y) {
+        stats.refined_to_sky += join_glare(display, model, s, to_sky, [&](int x, int y) {
             return y + 0.5 < horizon_y(x + 0.5) && !below_barrier(x, y);
-        }, mask);
+        }, ctx, mask);
         // Patches touching the sky just below the border (columns where a cloud edge stopped
         // the border early), or within a few pixels of the sky (sky seen past a cable or a
         // branch), join the sky whatever their size.
