@@ -64,6 +64,7 @@ Status validate(const AnalysisSettings& s) {
     SUNSHIFT_RETURN_IF_ERROR(range("sun HDR fill fraction", s.sun.hdr_fill_fraction, 1e-6, 1.0));
     SUNSHIFT_RETURN_IF_ERROR(range("cloud texture factor", s.clouds.texture_factor, 1.01, 100.0));
     SUNSHIFT_RETURN_IF_ERROR(range("cloud shade ratio", s.clouds.shade_ratio, 0.01, 0.99));
+    SUNSHIFT_RETURN_IF_ERROR(range("cloud smooth sky r2", s.clouds.smooth_sky_r2, 0.0, 1.01));
     SUNSHIFT_RETURN_IF_ERROR(range("cloud shade edge", s.clouds.shade_edge, 0.01, 1e6));
     SUNSHIFT_RETURN_IF_ERROR(range("depth camera height", s.depth.camera_height_m, 0.01, 10000.0));
     SUNSHIFT_RETURN_IF_ERROR(range("depth max distance", s.depth.max_distance_m, 10.0, 1e7));

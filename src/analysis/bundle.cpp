@@ -186,6 +186,7 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
                 {"cloud_ground", sc.sky.cloud_ground}};
     j["clouds"] = {{"threshold", sc.clouds.threshold}, {"method", sc.clouds.method},
                    {"ratio_std", sc.clouds.ratio_std}, {"cloud_class_mean", sc.clouds.cloud_class_mean},
+                   {"gradient_r2", sc.clouds.gradient_r2},
                    {"cloud_fraction", sc.clouds.cloud_fraction},
                    {"texture_applied", sc.clouds.texture_applied}, {"clear_texture", sc.clouds.clear_texture},
                    {"texture_to_cloud", sc.clouds.to_cloud_px}, {"shade_applied", sc.clouds.shade_applied},

@@ -5,7 +5,8 @@
 // clouds are grey-white (lambda_N near 0). If std(lambda_N) over the sky is <= T_s = 0.03 the
 // histogram is taken as unimodal (all clear or all overcast) and tau = 0.250; otherwise tau is
 // the minimum cross-entropy threshold (Li & Lee 1993), unless that split is two shades of one
-// blue (below). Clouds: sky pixels with lambda_N < tau.
+// blue (below) or one smooth gradient (a twilight sky, below). Clouds: sky pixels with
+// lambda_N < tau.
 //
 // Soft mask: G = Gaussian(M) with a large sigma, band = G - M (positive just outside the
 // clouds, negative just inside), soft = clamp(M + band * P, 0, 1) with P a seeded Perlin fBm
@@ -18,6 +19,7 @@
 #include <numbers>
 
 #include <sunshift/core/parallel.h>
+#include <sunshift/core/quadratic_fit.h>
 #include <sunshift/core/rng.h>
 
 #include "imaging/filters.h"
@@ -98,6 +100,50 @@ int mce_threshold_bin(const std::vector<double>& hist) {
     return best < 0 ? n / 2 : best;
 }
 
+namespace {
+
+// A quadratic surface fitted to lambda_N over the sky, on cells of about height / 200 pixels
+// whose pixels are all sky, in coordinates (x, y) / height. `r2` is the share of lambda_N's
+// variance it explains and `sigma` its residual's RMS; false when there are too few cells.
+struct SkyFit {
+    QuadraticFit3 fit;
+    double r2 = 0.0, sigma = 0.0;
+};
+
+bool fit_sky_gradient(const ImageF& display, const ImageF& sky_mask, const ExecContext& ctx, SkyFit& out) {
+    const int f = std::max(1, int(std::lround(display.height() / 200.0)));
+    const ImageF cells = imaging::downsample(display, f, ctx);
+    const ImageF sky = imaging::downsample(sky_mask, f, ctx);
+    const int w = cells.width(), h = cells.height();
+    const double scale = 1.0 / display.height();
+    const auto centre = [&](int i) { return (i + 0.5) * f * scale; };
+    double n = 0, sum = 0, sum2 = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (sky.at(x, y, 0) < 0.99f) continue;
+            const float l = float(ratio_n(cells.pixel(x, y)));
+            const float c[3] = {l, l, l};
+            out.fit.add(centre(x), centre(y), c);
+            n += 1, sum += l, sum2 += double(l) * l;
+        }
+    if (n < 50 || !out.fit.solve()) return false;
+    double res = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (sky.at(x, y, 0) < 0.99f) continue;
+            double e[3];
+            out.fit.eval(centre(x), centre(y), e);
+            const double d = ratio_n(cells.pixel(x, y)) - e[0];
+            res += d * d;
+        }
+    const double tot = sum2 - sum * sum / n;
+    out.r2 = tot > 0 ? 1.0 - res / tot : 1.0;
+    out.sigma = std::sqrt(res / n);
+    return true;
+}
+
+}  // namespace
+
 CloudStats detect_clouds(const ImageF& display, const ImageF& sky_mask, const CloudSettings& s,
                          const ExecContext& ctx, ImageF& cloud_binary) {
     const int w = display.width(), h = display.height();
@@ -167,18 +213,42 @@ CloudStats detect_clouds(const ImageF& display, const ImageF& sky_mask, const Cl
             st.method = "unimodal_blue";
         }
     }
+    // Beyond HYTA: a sky that is one smooth gradient. MCE splits any spread histogram, and a
+    // twilight sky's lambda_N falls smoothly from the deep blue at the top to the pink belt at
+    // the horizon: its lower half was "cloud", relit as a slab with the threshold's contour
+    // for an edge. Clouds are structure a smooth surface cannot follow: when a quadratic in
+    // (x, y) explains at least smooth_sky_r2 (0.97) of lambda_N's variance over the sky, the
+    // only clouds are what lies below that surface by max(3 sigma, 0.05) (sigma its residual).
+    // On the shared photos only the twilight lake is that smooth (0.990); next the example's
+    // clear sunset (0.92), the fog lake (0.89) and the boats' sunset clouds (0.87); cumulus
+    // and cirrus skies 0.25-0.75.
+    SkyFit gradient;
+    const bool fitted = st.method == "mce" && fit_sky_gradient(display, sky_mask, ctx, gradient);
+    if (fitted) st.gradient_r2 = gradient.r2;
+    if (fitted && gradient.r2 >= s.smooth_sky_r2) st.method = "smooth_gradient";
     const float tau = float(st.threshold);
+    const bool smooth = st.method == "smooth_gradient";
+    const double margin = std::max(3.0 * gradient.sigma, 0.05);
+    const double scale = 1.0 / h;
     std::vector<std::int64_t> row_clouds(static_cast<std::size_t>(h), 0);
     imaging::parallel_ranges(h, ctx, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
             float* c = cloud_binary.row(y);
             const float* m = sky_mask.row(y);
             const float* p = display.row(y);
-            for (int x = 0; x < w; ++x)
-                if (m[x] >= 0.5f && ratio_n(p + 3 * x) < tau) {
+            for (int x = 0; x < w; ++x) {
+                if (m[x] < 0.5f) continue;
+                bool cloud = ratio_n(p + 3 * x) < tau;
+                if (smooth) {
+                    double e[3];
+                    gradient.fit.eval((x + 0.5) * scale, (y + 0.5) * scale, e);
+                    cloud = ratio_n(p + 3 * x) < e[0] - margin;
+                }
+                if (cloud) {
                     c[x] = 1.0f;
                     ++row_clouds[std::size_t(y)];
                 }
+            }
         }
     });
     std::int64_t clouds = 0;

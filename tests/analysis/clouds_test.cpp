@@ -2,11 +2,33 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <functional>
+#include <utility>
 
 #include <sunshift/analysis/analyze.h>
 
 using namespace sunshift;
 using namespace sunshift::analysis;
+
+namespace {
+
+// An n x n sky whose pixel (x, y) has the red value and lambda_N that `at` gives (8-bit
+// display values; blue from lambda_N, green between them).
+ImageF sky_of(int n, const std::function<std::pair<double, double>(int, int)>& at) {
+    ImageF img(n, n, 3);
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            const auto [red, rn] = at(x, y);
+            const double blue = std::min(255.0, red * (1 + rn) / (1 - rn));
+            float* p = img.pixel(x, y);
+            p[0] = float(std::round(red) / 255.0);
+            p[1] = float(std::round(0.5 * (red + blue)) / 255.0);
+            p[2] = float(std::round(blue) / 255.0);
+        }
+    return img;
+}
+
+}  // namespace
 
 TEST_CASE("MCE threshold of a bimodal histogram falls between the modes", "[analysis][clouds]") {
     // Two Gaussian modes at bins 60 and 180 (widths 10): the threshold lies between them,
@@ -83,18 +105,11 @@ TEST_CASE("HYTA: two shades of one blue are no cloud and a blue sky with white c
     const ImageF sky_mask(n, n, 1, 1.0f);
     const ExecContext ctx;
     const auto sky = [&](bool white_cloud) {
-        ImageF img(n, n, 3);
-        for (int y = 0; y < n; ++y)
-            for (int x = 0; x < n; ++x) {
-                const bool cloud = white_cloud && std::hypot(x - 32.0, y - 32.0) < 14.0;
-                const double rn = cloud ? 0.02 : (white_cloud ? 0.55 : 0.30 + 0.16 * y / (n - 1));
-                const double red = cloud ? 200.0 : 60.0, blue = std::min(255.0, red * (1 + rn) / (1 - rn));
-                float* p = img.pixel(x, y);
-                p[0] = float(std::round(red) / 255.0);
-                p[1] = float(std::round(0.5 * (red + blue)) / 255.0);
-                p[2] = float(std::round(blue) / 255.0);
-            }
-        return img;
+        return sky_of(n, [&](int x, int y) {
+            const bool cloud = white_cloud && std::hypot(x - 32.0, y - 32.0) < 14.0;
+            const double rn = cloud ? 0.02 : (white_cloud ? 0.55 : 0.30 + 0.16 * y / (n - 1));
+            return std::pair{cloud ? 200.0 : 60.0, rn};
+        });
     };
     ImageF bin;
     const CloudStats fog = detect_clouds(sky(false), sky_mask, CloudSettings{}, ctx, bin);
@@ -301,4 +316,45 @@ TEST_CASE("shade correction: a dark cloud as blue as the sky becomes cloud and s
         CHECK(cloud_in(b, true) == 0.0);
         CHECK(cloud_in(b, false) == 0.0);
     }
+}
+
+TEST_CASE("HYTA: a twilight sky that is one smooth gradient is no cloud and a cloud in it still is", "[analysis][clouds]") {
+    // lambda_N falls from 0.35 at the top to -0.05 at the bottom (the pink belt), a little
+    // pinker to the right: MCE splits it at its middle, a slab of "cloud" with a contour for an
+    // edge. A quadratic explains it whole (R^2 about 1): no cloud. A small white cloud high in
+    // it (0.3 % of the sky) stays cloud (below the fitted surface by 0.3); a large one (10 %)
+    // breaks the fit and goes to MCE.
+    const int n = 128;
+    const ImageF sky_mask(n, n, 1, 1.0f);
+    const ExecContext ctx;
+    const auto sky = [&](double cloud_radius) {
+        return sky_of(n, [&](int x, int y) {
+            const double u = double(x) / (n - 1), v = double(y) / (n - 1);
+            const bool cloud = std::hypot(x - 40.0, y - 30.0) < cloud_radius;
+            return std::pair{cloud ? 230.0 : 90.0 + 80.0 * v, cloud ? 0.0 : 0.35 - 0.40 * v - 0.05 * u};
+        });
+    };
+    ImageF bin;
+    const CloudStats twilight = detect_clouds(sky(0.0), sky_mask, CloudSettings{}, ctx, bin);
+    INFO("twilight: std " << twilight.ratio_std << ", R^2 " << twilight.gradient_r2);
+    CHECK(twilight.method == "smooth_gradient");
+    CHECK(twilight.gradient_r2 > 0.99);
+    CHECK(twilight.cloud_fraction < 0.001);
+    // MCE alone would have called a large part of it cloud.
+    CloudSettings plain;
+    plain.smooth_sky_r2 = 1.01;  // never
+    const CloudStats split = detect_clouds(sky(0.0), sky_mask, plain, ctx, bin);
+    CHECK(split.method == "mce");
+    CHECK(split.cloud_fraction > 0.2);
+
+    const CloudStats small = detect_clouds(sky(4.0), sky_mask, CloudSettings{}, ctx, bin);
+    INFO("small cloud: R^2 " << small.gradient_r2);
+    CHECK(small.method == "smooth_gradient");
+    CHECK(bin.at(40, 30, 0) == 1.0f);
+    CHECK(small.cloud_fraction == Approx(M_PI * 4 * 4 / double(n * n)).epsilon(0.35));
+    const CloudStats large = detect_clouds(sky(23.0), sky_mask, CloudSettings{}, ctx, bin);
+    INFO("large cloud: R^2 " << large.gradient_r2);
+    CHECK(large.method == "mce");
+    CHECK(large.gradient_r2 < 0.97);
+    CHECK(bin.at(40, 30, 0) == 1.0f);
 }

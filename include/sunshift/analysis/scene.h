@@ -114,9 +114,10 @@ struct SkyStats {
 
 struct CloudStats {
     double threshold = 0.0;      ///< tau used
-    std::string method;          ///< "unimodal", "mce", "unimodal_blue" (MCE's cloud class blue) or "flag"
+    std::string method;          ///< "unimodal", "mce", "unimodal_blue" (MCE's cloud class blue), "smooth_gradient" or "flag"
     double ratio_std = 0.0;      ///< std(lambda_N) over sky pixels
     double cloud_class_mean = -1.0;  ///< MCE: mean lambda_N of the class below its tau (-1 unmeasured)
+    double gradient_r2 = -1.0;   ///< MCE: variance share of lambda_N a quadratic explains (-1 unmeasured)
     double cloud_fraction = 0.0; ///< of the sky pixels (after the texture correction)
     bool texture_applied = false;   ///< the texture correction ran (enough clear sky)
     double clear_texture = 0.0;     ///< T_clear: clear sky's texture floor (8-bit units)

@@ -169,6 +169,9 @@ struct CloudSettings {
     /// and the histogram is taken as unimodal (clouds.cpp). The shared fog dusk lake: std
     /// 0.073, class mean 0.37; a blue sky with thin cirrus (the kite photo) 0.26, 0.30.
     double blue_split_std = 0.10;
+    /// A sky whose lambda_N a quadratic surface explains this well (variance share) is one
+    /// smooth gradient (twilight): only what lies well below the surface is cloud (clouds.cpp).
+    double smooth_sky_r2 = 0.97;
     int histogram_bins = 256;       ///< bins of lambda_N over [-1, 1] for MCE
     /// Soft mask: Gaussian sigma as a fraction of the image diagonal ("a large Gaussian").
     double blur_sigma = 0.01;
