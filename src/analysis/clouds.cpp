@@ -117,25 +117,28 @@ bool fit_sky_gradient(const ImageF& display, const ImageF& sky_mask, const ExecC
     const int w = cells.width(), h = cells.height();
     const double scale = 1.0 / display.height();
     const auto centre = [&](int i) { return (i + 0.5) * f * scale; };
-    double n = 0, sum = 0, sum2 = 0;
+    struct Cell {
+        double u, v, l;
+    };
+    std::vector<Cell> used;
+    double sum = 0, sum2 = 0;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             if (sky.at(x, y, 0) < 0.99f) continue;
-            const float l = float(ratio_n(cells.pixel(x, y)));
-            const float c[3] = {l, l, l};
-            out.fit.add(centre(x), centre(y), c);
-            n += 1, sum += l, sum2 += double(l) * l;
+            const Cell c{centre(x), centre(y), ratio_n(cells.pixel(x, y))};
+            const float l[3] = {float(c.l), float(c.l), float(c.l)};
+            out.fit.add(c.u, c.v, l);
+            used.push_back(c);
+            sum += c.l, sum2 += c.l * c.l;
         }
+    const double n = double(used.size());
     if (n < 50 || !out.fit.solve()) return false;
     double res = 0;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            if (sky.at(x, y, 0) < 0.99f) continue;
-            double e[3];
-            out.fit.eval(centre(x), centre(y), e);
-            const double d = ratio_n(cells.pixel(x, y)) - e[0];
-            res += d * d;
-        }
+    for (const Cell& c : used) {
+        double e[3];
+        out.fit.eval(c.u, c.v, e);
+        res += (c.l - e[0]) * (c.l - e[0]);
+    }
     const double tot = sum2 - sum * sum / n;
     out.r2 = tot > 0 ? 1.0 - res / tot : 1.0;
     out.sigma = std::sqrt(res / n);
@@ -238,13 +241,14 @@ CloudStats detect_clouds(const ImageF& display, const ImageF& sky_mask, const Cl
             const float* p = display.row(y);
             for (int x = 0; x < w; ++x) {
                 if (m[x] < 0.5f) continue;
-                bool cloud = ratio_n(p + 3 * x) < tau;
+                const double l = ratio_n(p + 3 * x);
+                double limit = tau;
                 if (smooth) {
                     double e[3];
                     gradient.fit.eval((x + 0.5) * scale, (y + 0.5) * scale, e);
-                    cloud = ratio_n(p + 3 * x) < e[0] - margin;
+                    limit = e[0] - margin;
                 }
-                if (cloud) {
+                if (l < limit) {
                     c[x] = 1.0f;
                     ++row_clouds[std::size_t(y)];
                 }
