@@ -163,6 +163,7 @@ int run_render(RenderOptions& o, const std::string& command_line) {
                    {"hunt_light", rs.foreground.hunt_light},
                    {"foreground_gain", rs.foreground.gain},
                    {"foreground_normals", rs.foreground.normals},
+                   {"blend_levels", std::to_string(rs.blend.levels)},
                    {"tonemap", rs.tone_map.op},
                    {"exposure_ev", std::to_string(rs.tone_map.exposure_ev)},
                    {"adaptation", std::to_string(rs.tone_map.adaptation)},
@@ -288,6 +289,11 @@ RunFn add_render_command(CLI::App& app, const std::string& command_line) {
                     "scaled (by the transfer's std ratio, as Reinhard's f alone does)")
         ->capture_default_str()
         ->check(CLI::IsMember({"full", "scaled"}));
+    cmd->add_option("--blend-levels", o->relight.blend.levels,
+                    "Bands of the Laplacian blend of the sky over the foreground: 1 the soft sky alpha alone "
+                    "(sharp skylines), up to 4 (the paper's smooth seam; a halo as wide around thin things)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 4));
     cmd->add_flag("--no-hunt", o->no_hunt, "No Hunt-effect desaturation of the foreground");
     cmd->add_option("--hunt-light", o->relight.foreground.hunt_light,
                     "Light whose fall desaturates the foreground: total (sun + sky) or sun (the paper's "

@@ -134,10 +134,17 @@ void collapse_blend(const std::vector<ImageF>& gd, const std::vector<ImageF>& gm
     {
         ImageF& out = top;
         const ImageF& x = gd.back();
-        const ImageF& m = gm.back();
-        for (int y = 0; y < x.height(); ++y)
-            for (int i = 0; i < x.width(); ++i)
-                for (int ch = 0; ch < c; ++ch) out.at(i, y, ch) = m.at(i, y, 0) * x.at(i, y, ch);
+        const ImageF& m = gm[std::size_t(levels) - 1];
+        parallel_ranges(x.height(), ctx, [&](int ya, int yb) {
+            for (int y = ya; y < yb; ++y) {
+                const float* px = x.row(y);
+                const float* pm = m.row(y);
+                float* o = out.row(y);
+                for (int i = 0; i < x.width(); ++i)
+                    for (int ch = 0; ch < c; ++ch)
+                        o[i * c + ch] = pm[i] * px[i * c + ch];
+            }
+        });
     }
     // Down the pyramid: out_l = m_l (G_l - EXPAND G_l+1) + EXPAND out_l+1 (+ b at level 0),
     // both expansions sharing one set of bilinear taps.

@@ -46,7 +46,8 @@ std::vector<ImageF> gaussian_pyramid(ImageF base, int levels, const ExecContext&
 void gaussian_pyramid(std::vector<ImageF>& g, int levels, ImageF& tmp, const ExecContext& ctx);
 
 /// The blend of the Laplacian bands of d (given by its Gaussian pyramid `gd`) with weights
-/// `gm` (the mask's Gaussian pyramid, same levels), collapsed, plus `b` at full size:
+/// `gm` (the mask's Gaussian pyramid, at least as many levels: the first gd.size() are
+/// used), collapsed, plus `b` at full size (one level: out = b + m_0 d):
 ///     out = b + collapse(m_l (G_l(d) - EXPAND G_l+1(d))).
 /// EXPAND is evaluated inline, so no level is stored twice.
 ImageF collapse_blend(const std::vector<ImageF>& gd, const std::vector<ImageF>& gm, const ImageF& b,

@@ -83,6 +83,8 @@ Status validate(const RelightSettings& s) {
         return Status::invalid_argument("--foreground-normals must be hemisphere or up");
     if (!(s.tone_map.adaptation >= 0.0 && s.tone_map.adaptation <= 1.0))
         return Status::invalid_argument("--adaptation must be in [0, 1]");
+    if (s.blend.levels < 1 || s.blend.levels > 4)
+        return Status::invalid_argument("--blend-levels must be in [1, 4]");
     if (!member(s.tone_map.op, {"reinhard", "reinhard-local", "none"}))
         return Status::invalid_argument("--tonemap must be reinhard, reinhard-local or none");
     if (!std::isfinite(s.tone_map.exposure_ev) || std::fabs(s.tone_map.exposure_ev) > 30)

@@ -31,6 +31,7 @@ using sunshift::test::palm_island;
 using sunshift::test::Photo;
 using sunshift::test::psnr;
 using sunshift::test::render_at;
+using sunshift::test::sun_at;
 
 namespace {
 
@@ -301,6 +302,67 @@ TEST_CASE("Laplacian blend: constants stay constant: a hard mask leaves no seam"
     CHECK(max_step < 0.25f * 0.5f);
     CHECK(mixed.at(5, 75, 0) == Approx(0.7f).margin(0.01));
     CHECK(mixed.at(195, 75, 0) == Approx(0.2f).margin(0.01));
+}
+
+TEST_CASE("Laplacian blend of one band is the alpha blend: no halo around a thin post", "[render][blend]") {
+    // A bright sky over a dark ground, a 3-pixel post of ground standing in the sky.
+    const int w = 200, h = 100;
+    const ImageF sky(w, h, 3, 0.9f), fg(w, h, 3, 0.1f);
+    ImageF alpha(w, h, 1, 1.0f);
+    for (int y = 0; y < h; ++y)
+        for (int x = 99; x <= 101; ++x) alpha.at(x, y, 0) = 0.0f;
+    ImageF d(w, h, 3, 0.8f);  // sky - fg
+    const std::vector<ImageF> gm = imaging::gaussian_pyramid(alpha, 4, ExecContext());
+    // One band, the mask's pyramid longer: out = fg + alpha d exactly.
+    const ImageF one = imaging::collapse_blend(imaging::gaussian_pyramid(d, 1, ExecContext()), gm, fg, ExecContext());
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            REQUIRE(one.at(x, y, 1) == Approx(0.1f + alpha.at(x, y, 0) * 0.8f).margin(1e-6));
+    // Four bands: the sky beside the post takes part of the ground's low frequencies (a
+    // dark halo) and the post part of the sky's.
+    const ImageF four = imaging::collapse_blend(imaging::gaussian_pyramid(d, 4, ExecContext()), gm, fg, ExecContext());
+    CHECK(four.at(104, 50, 1) < 0.9f - 0.05f);
+    CHECK(four.at(100, 50, 1) > 0.1f + 0.05f);
+    CHECK(four.at(5, 50, 1) == Approx(0.9f).margin(1e-4));
+
+    RelightSettings bad;
+    bad.blend.levels = 0;
+    CHECK(!validate(bad).is_ok());
+    bad.blend.levels = 5;
+    CHECK(!validate(bad).is_ok());
+    bad.blend.levels = 4;
+    CHECK(validate(bad).is_ok());
+}
+
+TEST_CASE("a low sun behind palm crowns: one blend band keeps the sky beside them, four darken it", "[render][blend]") {
+    // The sky pixels (alpha >= 0.95) within 4 px of ground (alpha < 0.5): the crowns and the
+    // island's skyline. The four-band blend mixes the dark ground into them.
+    const Photo& p = palm_island();
+    RelightSettings s = sun_at(6.0, 5.0);
+    const Frame one = render_at(p, s);
+    s.blend.levels = 4;
+    const Frame four = render_at(p, s);
+    const ImageF& a = p.scene.sky_alpha;
+    const int w = a.width(), h = a.height();
+    double sum1 = 0.0, sum4 = 0.0;
+    int n = 0;
+    for (int y = 4; y < h - 4; ++y)
+        for (int x = 4; x < w - 4; ++x) {
+            if (a.at(x, y, 0) < 0.95f) continue;
+            bool near = false;
+            for (int dy = -4; dy <= 4 && !near; ++dy)
+                for (int dx = -4; dx <= 4 && !near; ++dx) near = a.at(x + dx, y + dy, 0) < 0.5f;
+            if (!near) continue;
+            const float* p1 = one.image.pixel(x, y);
+            const float* p4 = four.image.pixel(x, y);
+            sum1 += p1[0] + p1[1] + p1[2];
+            sum4 += p4[0] + p4[1] + p4[2];
+            ++n;
+        }
+    INFO(n << " sky pixels beside the ground; mean display sum " << sum1 / std::max(n, 1) << " (1 band) vs "
+           << sum4 / std::max(n, 1) << " (4 bands)");
+    REQUIRE(n > 100);
+    CHECK(sum1 > 1.04 * sum4);  // measured 1.07 (364 pixels)
 }
 
 TEST_CASE("relight is bit-identical for 1 and 2 threads", "[render][determinism]") {

@@ -105,6 +105,19 @@ struct CloudSettings {
     std::uint32_t frame = 0;  ///< frame number: the jitter's stream (sequences)
 };
 
+/// Merging the sky layer over the foreground (blend pass, paper 6.3).
+struct BlendSettings {
+    /// Bands of Burt & Adelson's Laplacian blend, counted at the photo's full size, [1, 4].
+    /// 1: the soft sky alpha alone, out = fg + alpha (sky - fg) (in the compressed domain).
+    /// More bands spread the seam over 2^levels pixels: the paper's smooth transition, at the
+    /// price of a halo as wide around every thin thing in front of the sky, whose coarse bands
+    /// are mostly the sky's (palm crowns, branches, masts and cranes came out as blurred dark
+    /// blobs against a sunset: the band weights there are ~0.5 and the two layers differ most
+    /// at low frequencies). The soft alpha (the guided filter of the sky mask) already follows
+    /// the photo's own edges, so 1 is the default; 4 is the paper's.
+    int levels = 1;
+};
+
 /// Tone mapping (composite and tone_map passes, paper 6.3).
 struct ToneMapSettings {
     /// reinhard (2002 global) | reinhard-local (2002 dodging and burning) | none
@@ -134,6 +147,7 @@ struct RelightSettings {
     AerialSettings aerial;
     GlareSettings glare;
     CloudSettings clouds;
+    BlendSettings blend;
     ToneMapSettings tone_map;
     /// Shadows, light shafts, lens flare (passes shadows, shafts, flare; lighting/settings.h).
     /// The plan depends on lighting.shadows and lighting.shafts.

@@ -1,14 +1,20 @@
 // Pass blend (paper 6.3): Burt & Adelson's Laplacian blend of the sky layer over the
 // foreground layer, each band weighted by the soft sky alpha's Gaussian pyramid (the plan's,
-// 4 levels at 512 px and more, imaging/pyramid.h blend_levels), in the compressed domain
-// c = x / (1 + x): a sky tens of times brighter than the ground (near a low sun) leaked into
-// the foreground as a bright fog around every skyline through the pyramid's bands.
+// up to 4 levels, imaging/pyramid.h blend_levels), in the compressed domain c = x / (1 + x):
+// a sky tens of times brighter than the ground (near a low sun) leaked into the foreground
+// as a bright fog around every skyline through the pyramid's bands.
 //     out = c(fg) + collapse(alpha_l (G_l(d) - EXPAND G_l+1(d))),   d = c(sky) - c(fg).
+// settings.blend.levels bands are used (counted at the photo's full size; a reduced frame
+// has log2(scale) fewer, as the plan's pyramid): 1, the default, is the soft alpha alone,
+// out = c(fg) + alpha d. Around a thing thinner than 2^levels pixels the coarse weights are
+// ~0.5 on both sides, so the sky there takes half the foreground's low frequencies and the
+// thing half the sky's: at a low sun, palm crowns, branches and cranes became blurred dark
+// blobs in a bright sky (render/settings.h BlendSettings).
 // Fused for speed: this pass pulls the sky and foreground rows (RowLayers of sky_layer and
 // foreground) and compresses and differences them in the same pass over the frame, so neither
 // layer is stored (at 1210 x 907 a stored layer costs ~13 MB written and read back; the fused
 // loop made the frame 84 -> 69-77 ms in the A/B of afd3435).
-//   reads  sky and foreground rows; plan: alpha_pyramid
+//   reads  sky and foreground rows; plan: alpha_pyramid; settings.blend
 //   writes frame.hdr (compressed blend), buf.layer_b = c(fg), buf.pyramid, buf.collapse
 //   layers sky, foreground (the rows as pulled), sky_alpha (the scene's)
 #include <algorithm>
@@ -76,7 +82,9 @@ public:
         }
         {
             ScopedTimer tm(f.timings, "pyramid");
-            imaging::gaussian_pyramid(f.buf.pyramid, int(f.plan.alpha_pyramid.size()), f.buf.reduce_tmp, f.ctx);
+            const int levels = std::clamp(f.settings.blend.levels - blend_level_drop(f.plan.scale), 1,
+                                          int(f.plan.alpha_pyramid.size()));
+            imaging::gaussian_pyramid(f.buf.pyramid, levels, f.buf.reduce_tmp, f.ctx);
             imaging::collapse_blend(f.buf.pyramid, f.plan.alpha_pyramid, b, f.buf.collapse, f.ctx);
             f.frame.hdr = std::move(f.buf.collapse[0]);
         }

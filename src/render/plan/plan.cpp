@@ -411,8 +411,8 @@ Status make_plan(const ImageF& full_photo, const analysis::Scene& full_scene, co
         // The bands span the same photo pixels at every quality scale: a reduced frame has
         // log2(scale) levels fewer than the full one (with the full frame's count its coarse
         // bands were 4x as wide at 1/4 size and blended the sky's fill over a whole island).
-        const int drop = p.scale == 8 ? 3 : p.scale == 4 ? 2 : p.scale == 2 ? 1 : 0;
-        p.alpha_pyramid = gaussian_pyramid(sc.sky_alpha, std::max(1, blend_levels(w * p.scale, h * p.scale) - drop), ctx);
+        p.alpha_pyramid = gaussian_pyramid(
+            sc.sky_alpha, std::max(1, blend_levels(w * p.scale, h * p.scale) - blend_level_drop(p.scale)), ctx);
     }
     if (p.has_sky) {
         // The foreground's own colours carried under its soft edge and into the sky

@@ -235,6 +235,10 @@ double disc_visibility_alpha(const RelightPlan::Data& p, const glm::dvec3& sun, 
 /// thresholded at one half), pixel positions and sizes divided by k, angles kept.
 analysis::Scene scene_at_scale(const analysis::Scene& scene, int k, const ExecContext& ctx);
 
+/// Pyramid levels a frame at quality scale k has fewer than the full one, log2(k): the bands
+/// then span the same photo pixels at every scale.
+inline int blend_level_drop(int k) { return k >= 8 ? 3 : k >= 4 ? 2 : k >= 2 ? 1 : 0; }
+
 /// invalid_argument unless `settings` agree with the plan's in what the plan depends on.
 Status check_plan_settings(const RelightPlan::Data& plan, const RelightSettings& settings);
 
