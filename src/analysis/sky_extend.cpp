@@ -40,6 +40,14 @@
 // the run: a sunlit cumulus top is as textured as the ground at the pixel scale over a
 // fifth of the cloud's height and stopped every walk at the sweep's border (the palm
 // island's cumulus stayed ground, as blocks). They extend nothing by themselves.
+// A walk does not cross an outline where the sweep stopped: a first run darker than the
+// cells on both sides of it by 0.08, with another colour beyond it (its chromaticity, (R - B)
+// or (G - (R + B) / 2) over the luminance, differs by more than 0.12). The sweep stopped on a
+// roof's trim, and below it lies a painted wall as smooth as cloud (the lighthouse
+// portrait's shaded gable: warm grey under a neutral overcast, relit as a box of sky). A
+// wire, a branch or a drone across the sky has the same sky on both sides and is crossed;
+// a cloud's edge is a step from one brightness to another, no line darker than both. Only
+// the first run: deeper down, a walk that has found sky-like cells is inside its cloud.
 // Smooth water is the danger, so the walks are bounded:
 //  - by a trusted horizon of the unextended border (horizon_trusted);
 //  - by a shore: a near-level straight line that at least 40 % of the columns cross when
@@ -69,6 +77,8 @@ namespace sunshift::analysis {
 namespace {
 
 constexpr double kSmoothFloor = 2.5;  // texture of a JPEG-smooth sky, 8-bit units
+constexpr float kOutline = 0.08f;      // an outline's darkness below both its sides (display)
+constexpr float kSameColour = 0.12f;   // largest chromaticity difference of one sky on both sides
 
 using detail::median_of;
 
@@ -210,24 +220,45 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     // silhouette meets the sky at an edge, a step of luminance. The chain of such cells
     // starts at the cell above the border and survives a textured run crossed (mammatus, a
     // wire) when the luminance after it is within 0.05 of that before it.
-    const auto walk = [&](int c, int from, int limit, std::vector<int>* crossed) {
+    // An outline: a crossed run darker than the cells on both sides of it (by kOutline) with
+    // another colour beyond it (a channel differs by more than kSameColour). The trim of a
+    // roof, the edge of a wall or a window frame; beyond it a painted surface as smooth as
+    // cloud (the lighthouse portrait's shaded gable wall was relit as a box of sky). A wire
+    // or a branch across the sky has the same sky on both sides and is crossed; a cloud's
+    // edge is a step from one brightness to another, no line darker than both.
+    const auto outline = [&](const float* before, float run_min, const float* after) {
+        if (cloud_below || silhouette_ground) return false;
+        if (run_min > std::min(lum_of(before), lum_of(after)) - kOutline) return false;
+        // Chromaticity, brightness aside: (R - B) and (G - (R + B) / 2) over the luminance.
+        const auto warm = [&](const float* p) { return (p[0] - p[2]) / (lum_of(p) + 0.05f); };
+        const auto green_cast = [&](const float* p) { return (p[1] - 0.5f * (p[0] + p[2])) / (lum_of(p) + 0.05f); };
+        return std::max(std::fabs(warm(before) - warm(after)), std::fabs(green_cast(before) - green_cast(after))) >
+               kSameColour;
+    };
+    const auto walk = [&](int c, int from, int limit, std::vector<int>* crossed, bool outlines = true) {
         const int r0 = std::max(0, from);
         int last = r0 - 1, run = 0;
         bool chain = r0 > 0;
         float chain_lum = r0 > 0 ? lum_of(colour.pixel(c, r0 - 1)) : 0.0f;
+        const float* before = r0 > 0 ? colour.pixel(c, r0 - 1) : nullptr;
+        float run_min = 1e9f;
         for (int r = r0; r < limit; ++r) {
-            const float lum = lum_of(colour.pixel(c, r));
+            const float* p = colour.pixel(c, r);
+            const float lum = lum_of(p);
             const bool gradual = chain && std::fabs(lum - chain_lum) <= (run > 0 ? 0.05f : 0.02f);
             if (sky_like(c, r, gradual)) {
+                if (outlines && run > 0 && last < r0 && before && outline(before, run_min, p)) break;
                 if (run > 0 && last >= r0 && crossed) crossed->push_back(r - (run + 1) / 2);
                 last = r;
                 run = 0;
+                run_min = 1e9f;
                 chain = true;
                 chain_lum = lum;
-            } else if (!bright_cloud(c, r) && ++run > gap) {
-                break;
-            } else if (cloud_below && green(c, r)) {
-                break;  // vegetation is never cloud
+                before = p;
+            } else {
+                run_min = std::min(run_min, lum);
+                if (!bright_cloud(c, r) && ++run > gap) break;
+                if (cloud_below && green(c, r)) break;  // vegetation is never cloud
             }
         }
         return last + 1;
@@ -237,7 +268,7 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     // walks stop?
     std::vector<std::vector<int>> crossings(static_cast<std::size_t>(cw)), stops(static_cast<std::size_t>(cw));
     for (int c = 0; c < cw; ++c) {
-        const int stop = walk(c, 0, ch, &crossings[std::size_t(c)]);
+        const int stop = walk(c, 0, ch, &crossings[std::size_t(c)], false);
         if (stop < ch) stops[std::size_t(c)].push_back(stop);
     }
 

@@ -369,3 +369,48 @@ TEST_CASE("sky extension: over a black silhouette a textured dark cloud deck is 
     for (int r : grey.rows) max_row = std::max(max_row, r);
     CHECK(max_row < 170);
 }
+
+TEST_CASE("sky extension: a roof's dark trim ends the walk into the wall below it but a wire over one sky does not", "[analysis][sky]") {
+    // An overcast sky (0.50, 0.50, 0.52) over a textured ground from row 170. In the middle
+    // third a gable: a 3-pixel dark trim (0.30) at row 100, below it a smooth shaded wall
+    // (0.46, 0.44, 0.37), as smooth as the sky and brighter than a silhouette, down to the
+    // ground. The sweep stopped on the trim there and reached the ground elsewhere. A wire
+    // variant: the same trim with the sky itself below it.
+    const int w = 360, h = 240, ground = 170, trim = 100;
+    const auto scene = [&](bool wall) {
+        ImageF img(w, h, 3);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const double n = noise(x, y, 23);
+                const bool middle = x >= w / 3 && x < 2 * w / 3;
+                if (y >= ground)
+                    set(img, x, y, 0.30 + 0.25 * n, 0.32 + 0.25 * n, 0.12 + 0.10 * n);
+                else if (middle && y >= trim && y < trim + 3)
+                    set(img, x, y, 0.30 + 0.004 * n, 0.30 + 0.004 * n, 0.31 + 0.004 * n);
+                else if (middle && y >= trim + 3 && wall)
+                    set(img, x, y, 0.46 + 0.004 * n, 0.44 + 0.004 * n, 0.37 + 0.004 * n);
+                else
+                    set(img, x, y, 0.50 + 0.004 * n, 0.50 + 0.004 * n, 0.52 + 0.004 * n);
+            }
+        return img;
+    };
+    SkyBorder border;
+    border.rows.assign(std::size_t(w), ground);
+    for (int x = w / 3; x < 2 * w / 3; ++x) border.rows[std::size_t(x)] = trim;
+    border.found = true;
+    const Horizon none;
+    const SkySegmentSettings s;
+    const ExecContext ctx;
+    const auto deep_middle = [&](const SkyBorder& b) {
+        int deep = 0;
+        for (int x = w / 3 + 4; x < 2 * w / 3 - 4; ++x) deep += b.rows[std::size_t(x)] > trim + 10;
+        return deep;
+    };
+    const SkyBorder gable = extend_sky_border(scene(true), border, none, s, 35.0, ctx);
+    const SkyBorder wire = extend_sky_border(scene(false), border, none, s, 35.0, ctx);
+    const int n = w / 3 - 8;
+    INFO("middle columns walked past the line: " << deep_middle(gable) << " (wall), " << deep_middle(wire)
+                                                  << " (wire) of " << n);
+    CHECK(deep_middle(gable) == 0);
+    CHECK(deep_middle(wire) >= 0.9 * n);
+}
