@@ -134,15 +134,20 @@ void collapse_blend(const std::vector<ImageF>& gd, const std::vector<ImageF>& gm
     {
         ImageF& out = top;
         const ImageF& x = gd.back();
+        // With one level this is the base: out = b + m d, in the same pass.
         const ImageF& m = gm[std::size_t(levels) - 1];
+        const bool base = levels == 1;
         parallel_ranges(x.height(), ctx, [&](int ya, int yb) {
             for (int y = ya; y < yb; ++y) {
                 const float* px = x.row(y);
                 const float* pm = m.row(y);
                 float* o = out.row(y);
                 for (int i = 0; i < x.width(); ++i)
-                    for (int ch = 0; ch < c; ++ch)
-                        o[i * c + ch] = pm[i] * px[i * c + ch];
+                    for (int ch = 0; ch < c; ++ch) o[i * c + ch] = pm[i] * px[i * c + ch];
+                if (base) {
+                    const float* pb = b.row(y);
+                    for (int i = 0; i < x.width() * c; ++i) o[i] += pb[i];
+                }
             }
         });
     }
@@ -184,9 +189,6 @@ void collapse_blend(const std::vector<ImageF>& gd, const std::vector<ImageF>& gm
                 }
             }
         });
-    }
-    if (levels == 1) {
-        for (std::size_t i = 0; i < top.data().size(); ++i) top.data()[i] += b.data()[i];
     }
 }
 
