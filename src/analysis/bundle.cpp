@@ -164,7 +164,8 @@ Status save_scene(const std::string& dir, const Scene& sc, const ImageF& linear_
                 {"confidence", sc.sun.confidence}, {"peak_luminance", sc.sun.peak_luminance},
                 {"falloff", sc.sun.falloff}, {"smoothness", sc.sun.smoothness},
                 {"aureole_drop", sc.sun.aureole_drop}, {"aureole_warming", sc.sun.aureole_warming},
-                {"radiance_ratio", sc.sun.radiance_ratio}};
+                {"radiance_ratio", sc.sun.radiance_ratio}, {"candidate_x_px", sc.sun.candidate_x},
+                {"candidate_y_px", sc.sun.candidate_y}};
     // The flare ghosts: editable (delete one, or all, to keep them in the relit frames).
     json ghosts = json::array();
     for (const FlareGhost& g : sc.ghosts)
@@ -285,6 +286,8 @@ Status load_scene(const std::string& dir, Scene& sc, bool check_photo, const Exe
         s.sun.aureole_drop = get_or(su, "aureole_drop", -1.0);
         s.sun.aureole_warming = get_or(su, "aureole_warming", 0.0);
         s.sun.radiance_ratio = get_or(su, "radiance_ratio", 0.0);
+        s.sun.candidate_x = get_or(su, "candidate_x_px", -1.0);
+        s.sun.candidate_y = get_or(su, "candidate_y_px", -1.0);
         s.ghosts.clear();
         if (su.contains("ghosts")) {
             constexpr std::size_t kProfile = FlareGhost::profile_size();

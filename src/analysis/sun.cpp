@@ -484,6 +484,7 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
     constexpr std::size_t kMaxCandidates = 5;
     const double diagonal = std::hypot(double(w), double(h));
     double first_falloff = 0.0;
+    double first_x = -1.0, first_y = -1.0;
     for (std::size_t c = 0; c < std::min(kMaxCandidates, ranked.size()); ++c) {
         const int best = ranked[c].second;
         int bx = 0, by = 0;
@@ -505,7 +506,11 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
         fill_from_seed(display, bx, by, s, cand, cand_mask, &red);
         cand.confidence = ranked[c].first;
         cand.falloff = glow_falloff(display, sky_mask, use_mask, cand.x, cand.y, cand.radius_px);
-        if (c == 0) first_falloff = cand.falloff;
+        if (c == 0) {
+            first_falloff = cand.falloff;
+            first_x = bx;
+            first_y = by;
+        }
         cand.smoothness = glow_smoothness(display, sky_mask, use_mask, cand.x, cand.y, cand.radius_px);
         // A runner-up must also fill a round region (the second moments' axis ratio at least
         // 0.5; a half disc is 0.28): a clipped band of haze cut by the sky border is not; and
@@ -549,6 +554,8 @@ Status detect_sun(const ImageF& display, const ImageF& sky_mask, const SunSettin
     obs.source = "none";
     obs.confidence = best_score;
     obs.falloff = first_falloff;
+    obs.candidate_x = first_x;
+    obs.candidate_y = first_y;
     return Status::ok();
 }
 

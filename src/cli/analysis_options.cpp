@@ -102,4 +102,14 @@ Status resolve_analysis(AnalysisOptions& o) {
     return analysis::validate(s);
 }
 
+std::string sun_candidate_hint(const analysis::SunObservation& sun) {
+    if (sun.present || sun.source != "none" || sun.candidate_x < 0.0 || sun.confidence < 0.5 || sun.falloff != 0.0)
+        return {};
+    // Not the blob's place: the best-shaped blob is not always the sun (through branches the
+    // sun's clipped glare merges with the sky's and is no longer round; a patch of sky between
+    // two branches can be rounder).
+    return "sun: none found, but the sky has round clipped blobs whose glow could not be tested (the sky "
+           "around them is hidden); if the photo shows the sun, give it with --sun X,Y";
+}
+
 }  // namespace sunshift::cli

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <sunshift/analysis/scene.h>
 #include <sunshift/analysis/settings.h>
 #include <sunshift/core/status.h>
 #include <sunshift/io/image_io.h>
@@ -41,5 +42,10 @@ bool analysis_options_given(const CLI::App& cmd);
 /// Turn the parsed options into `o.settings` and validate them; invalid_argument names the
 /// flag.
 Status resolve_analysis(AnalysisOptions& o);
+
+/// When no sun was found automatically but a well-shaped bright blob was (shape score at
+/// least 0.5) whose glow could not be tested (falloff 0: branches or the frame hide the sky
+/// around it): a line asking for --sun; else empty.
+std::string sun_candidate_hint(const analysis::SunObservation& sun);
 
 }  // namespace sunshift::cli

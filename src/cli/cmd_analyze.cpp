@@ -49,6 +49,7 @@ int run_analyze(AnalyzeOptions& o) {
         else
             std::printf("  sun: none (%s; best candidate confidence %.2f)\n",
                         s.sun.mode == analysis::SunMode::none ? "--no-sun" : "not detected", scene.sun.confidence);
+        if (const std::string hint = sun_candidate_hint(scene.sun); !hint.empty()) std::printf("  %s\n", hint.c_str());
         if (scene.sun.radiance_ratio > 0.0)
             std::printf("  sun: decided by the HDR photo's radiance: sky peak %.0f times its median (a sun from %.0f)\n",
                         scene.sun.radiance_ratio, s.sun.hdr_min_ratio);

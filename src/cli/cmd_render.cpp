@@ -124,6 +124,10 @@ int run_render(RenderOptions& o, const std::string& command_line) {
         if (int rc = report(analysis::analyze(photo.rgb, photo.info, o.analysis.settings, ctx, scene, &analysis_t)))
             return rc;
         timings.add("Analysis (inline)", analysis_t.total_ms());
+        // The relit frame guesses the original sun when the photo shows none: say so when
+        // one was probably there.
+        if (const std::string hint = sun_candidate_hint(scene.sun); !hint.empty() && !o.common.quiet)
+            std::fprintf(stderr, "sunshift: %s\n", hint.c_str());
     }
     atmosphere::AtmosphereLuts luts;
     {

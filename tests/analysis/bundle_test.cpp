@@ -92,6 +92,8 @@ TEST_CASE("scene bundle round trip: edited horizon and maps are honoured", "[ana
     CHECK(back.sky_mask == sc.sky_mask);
     CHECK(back.horizon.theta_deg == Approx(sc.horizon.theta_deg).margin(1e-9));
     CHECK(back.camera.pitch_deg == Approx(sc.camera.pitch_deg).margin(1e-9));
+    CHECK(back.sun.candidate_x == sc.sun.candidate_x);
+    CHECK(back.sun.candidate_y == sc.sun.candidate_y);
     for (std::size_t i = 0; i < sc.depth.size(); ++i) REQUIRE(back.depth.data()[i] == sc.depth.data()[i]);
     for (std::size_t c = 0; c < 3; ++c) {
         CHECK(back.stats.sky_lab_mean[c] == Approx(sc.stats.sky_lab_mean[c]).margin(1e-12));
@@ -108,6 +110,7 @@ TEST_CASE("scene bundle round trip: edited horizon and maps are honoured", "[ana
     { std::ifstream in(tmp / "scene" / "scene.json"); j = nlohmann::json::parse(in); }
     j["horizon"]["y_left_px"] = 40.0;
     j["horizon"]["y_right_px"] = 60.0;
+    j["sun"]["candidate_x_px"] = 12.5;
     { std::ofstream out(tmp / "scene" / "scene.json"); out << j.dump(2); }
     {
         auto out = OIIO::ImageOutput::create("png");
@@ -121,6 +124,7 @@ TEST_CASE("scene bundle round trip: edited horizon and maps are honoured", "[ana
     CHECK(back.horizon.theta_deg == Approx(std::atan2(20.0, 160.0) * 180 / M_PI));
     CHECK(back.camera.roll_deg == Approx(back.horizon.theta_deg));
     CHECK(back.cloud_mask.at(10, 10, 0) == 1.0f);
+    CHECK(back.sun.candidate_x == 12.5);
 }
 
 TEST_CASE("scene bundle: flare ghosts round trip exactly, and a bad one is refused", "[analysis][bundle][ghosts]") {

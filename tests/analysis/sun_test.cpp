@@ -115,6 +115,8 @@ TEST_CASE("automatic detection: a clipped glint with no glow around it is no sun
     REQUIRE(detect_sun(sun, islet, SunSettings{}, ExecContext(), o, mask).is_ok());
     CHECK(!o.present);
     CHECK(o.falloff == 0.0);
+    // The candidate is kept (the CLI then asks for --sun): its seed inside the disc.
+    CHECK(std::hypot(o.candidate_x + 0.5 - 200.0, o.candidate_y + 0.5 - 120.0) <= 6.0);
     // The test can be switched off; a click is always trusted.
     SunSettings lenient;
     lenient.min_falloff = -1.0;

@@ -48,6 +48,12 @@ struct SunObservation {
     /// HDR photos (sun_radiance.cpp): the sky's peak linear luminance over its median; 0 when
     /// the photo holds no radiance above display white (8-bit) or the sun was clicked.
     double radiance_ratio = 0.0;
+    /// No sun found automatically (source "none"): the best-shaped bright candidate's seed
+    /// (its brightest pixel), -1 without one. A sun seen through branches is a round
+    /// clipped blob whose glow cannot be tested (the branches hide the sky around it, falloff
+    /// 0), and the CLI then asks for --sun (the best-shaped blob need not be the sun: through
+    /// branches its glare merges with the sky's and is no longer round).
+    double candidate_x = -1.0, candidate_y = -1.0;
 };
 
 /// A lens-flare ghost of the photo's sun over the foreground (analysis/flare_ghosts.cpp):
