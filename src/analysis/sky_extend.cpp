@@ -220,12 +220,9 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
     // silhouette meets the sky at an edge, a step of luminance. The chain of such cells
     // starts at the cell above the border and survives a textured run crossed (mammatus, a
     // wire) when the luminance after it is within 0.05 of that before it.
-    // An outline: a crossed run darker than the cells on both sides of it (by kOutline) with
-    // another colour beyond it (a channel differs by more than kSameColour). The trim of a
-    // roof, the edge of a wall or a window frame; beyond it a painted surface as smooth as
-    // cloud (the lighthouse portrait's shaded gable wall was relit as a box of sky). A wire
-    // or a branch across the sky has the same sky on both sides and is crossed; a cloud's
-    // edge is a step from one brightness to another, no line darker than both.
+    // An outline (file comment): a crossed run darker than the cells on both sides of it by
+    // kOutline, with another chromaticity beyond it (by more than kSameColour). Not over cloud
+    // ground nor a silhouette photo, whose walks follow their own rules.
     const auto outline = [&](const float* before, float run_min, const float* after) {
         if (cloud_below || silhouette_ground) return false;
         if (run_min > std::min(lum_of(before), lum_of(after)) - kOutline) return false;
@@ -264,8 +261,8 @@ SkyBorder extend_sky_border(const ImageF& display, const SkyBorder& border, cons
         return last + 1;
     };
 
-    // Pass 1, no limit: where are the thin textured lines the walks cross, and where do the
-    // walks stop?
+    // Pass 1, no limit and no outline rule: where are the thin textured lines the walks
+    // cross (a shore among them), and where do the walks stop?
     std::vector<std::vector<int>> crossings(static_cast<std::size_t>(cw)), stops(static_cast<std::size_t>(cw));
     for (int c = 0; c < cw; ++c) {
         const int stop = walk(c, 0, ch, &crossings[std::size_t(c)], false);
